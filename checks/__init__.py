@@ -1,0 +1,1 @@
+"""Judges of the derivation and of the generated code: they compare and verify, never derive."""

@@ -1,0 +1,39 @@
+"""Terminal tables and the JSON report of `rods check`."""
+import json
+
+from derive.files import write_atomic
+
+
+def _clip(text, width):
+    text = " ".join(str(text).split())
+    return text if len(text) <= width else text[: width - 3] + "..."
+
+
+def table(rows, headers, widths):
+    """Fixed-width text table; the last column is clipped to its width."""
+    lines = ["  ".join(h.ljust(w) for h, w in zip(headers, widths)).rstrip()]
+    lines.append("  ".join("-" * w for w in widths))
+    for row in rows:
+        lines.append("  ".join(_clip(cell, w).ljust(w) for cell, w in zip(row, widths)).rstrip())
+    return "\n".join(lines)
+
+
+def equation_table(verdicts):
+    rows = [(v.label, v.status, v.method, v.detail) for v in verdicts]
+    return table(rows, ("label", "status", "method", "detail"), (14, 13, 30, 70))
+
+
+def verdict_table(verdicts):
+    rows = [(v["name"], v["status"], v["method"], v["max_residual"], v["detail"]) for v in verdicts]
+    return table(rows, ("name", "status", "method", "max residual", "detail"), (26, 10, 34, 12, 50))
+
+
+def counts(statuses):
+    tally = {}
+    for status in statuses:
+        tally[status] = tally.get(status, 0) + 1
+    return ", ".join(f"{n} {status}" for status, n in tally.items())
+
+
+def write_json(path, report):
+    write_atomic(path, json.dumps(report, indent=2, sort_keys=False) + "\n")

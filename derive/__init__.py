@@ -1,0 +1,1 @@
+"""Symbolic derivation of the equilibria of inhomogeneous Kirchhoff rods (SymPy only)."""

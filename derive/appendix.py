@@ -1,0 +1,89 @@
+"""Appendix A: from the Frenet-substituted system (ar)-(fr) to the curvature-torsion equations."""
+from sympy import Derivative, Eq, cos, sin
+
+from .model import B, C, M3, f1, f2, kF, s, tau, xi
+from .rewrite import abbreviate, collect_angle, pythagoras, solve_linear
+from .statics import torsional_moment
+
+BENDING_MOMENT = B(s) * kF(s)  # B k_F, the magnitude of the bending moment
+BINORMAL_FORCE = M3 * kF(s) - B(s) * kF(s) * tau(s)  # [M3 k_F - B k_F tau_F], F . b by (F2)
+UNITS = (BINORMAL_FORCE, BENDING_MOMENT)
+
+
+def _frenet_twist(*hel_k):
+    return {law.lhs: law.rhs for law in hel_k}
+
+
+def ar(component_a, *hel_k):
+    """(a) with k1, k2, k3 from (hel_k1)-(hel_k3) (ar)."""
+    return component_a.subs(_frenet_twist(*hel_k))
+
+
+br = cr = dr = er = fr = ar  # each of (b)-(f) is substituted the same way
+
+
+def twist_rate(component_fr):
+    """xi' = M3 / C - tau_F, from the first integral C (xi' + tau_F) = M3 of (fr)."""
+    law = torsional_moment(component_fr)
+    return Eq(Derivative(xi(s), s), solve_linear(law.lhs - law.rhs, Derivative(xi(s), s)))
+
+
+def _force_component(equation, unknown, component_fr):
+    value, restore = abbreviate(solve_linear(equation, unknown(s)), [BENDING_MOMENT])
+    rate = twist_rate(component_fr)
+    value = restore(value.doit()).subs(rate.lhs, rate.rhs)
+    return Eq(unknown(s), collect_angle(value, xi(s)))
+
+
+def f1r(component_er, component_fr):
+    """f1 from (er), using C (xi' + tau_F) = M3 (f1r)."""
+    return _force_component(component_er, f1, component_fr)
+
+
+def f2r(component_dr, component_fr):
+    """f2 from (dr), using C (xi' + tau_F) = M3 (f2r)."""
+    return _force_component(component_dr, f2, component_fr)
+
+
+def _eliminate_forces(equation, f1_law, f2_law):
+    substituted = equation.subs({f1_law.lhs: f1_law.rhs, f2_law.lhs: f2_law.rhs})
+    abbreviated, restore = abbreviate(substituted, UNITS)
+    return abbreviated.doit(), restore
+
+
+def eq_A(component_ar, f1_law, f2_law):
+    """(ar) with f1, f2 from (f1r), (f2r) and their derivatives (eq_A)."""
+    value, restore = _eliminate_forces(component_ar, f1_law, f2_law)
+    return restore(collect_angle(value, xi(s)))
+
+
+def eq_B(component_br, f1_law, f2_law):
+    """(br) with f1, f2 from (f1r), (f2r) and their derivatives (eq_B)."""
+    value, restore = _eliminate_forces(component_br, f1_law, f2_law)
+    return restore(collect_angle(value, xi(s)))
+
+
+def _combine(first, first_weight, second, second_weight):
+    abbreviated, restore = abbreviate(first * first_weight + second * second_weight, UNITS)
+    return restore(pythagoras(abbreviated, xi(s)))
+
+
+def dif1r(combination_A, combination_B):
+    """sin xi (eq_A) + cos xi (eq_B) (dif1r)."""
+    return _combine(combination_A, sin(xi(s)), combination_B, cos(xi(s)))
+
+
+def dif2r(combination_A, combination_B):
+    """-cos xi (eq_A) + sin xi (eq_B) (dif2r)."""
+    return _combine(combination_A, -cos(xi(s)), combination_B, sin(xi(s)))
+
+
+def dif3r(component_cr, f1_law, f2_law):
+    """(cr) with f1, f2 from (f1r), (f2r) (dif3r)."""
+    value, restore = _eliminate_forces(component_cr, f1_law, f2_law)
+    return restore(pythagoras(value, xi(s)))
+
+
+def restate(equation):
+    """The appendix result, as the main text states it (dif_1 = dif1r, ...)."""
+    return equation

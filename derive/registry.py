@@ -1,0 +1,120 @@
+"""The derivation as an ordered chain of named steps, read top to bottom like the paper.
+
+Each row is (label, inputs, rule, step): `step` is called with the results of `inputs`.  Labels are
+the paper's `\\label`s; the few steps the paper does in prose carry descriptive names.
+"""
+from dataclasses import dataclass
+from functools import cache
+
+from . import appendix, frenet, helical, planar, statics
+
+CHAIN = (
+    # Vector statics and the component equations (Sec. II)
+    ("F", (), "definition: F = f1 d1 + f2 d2 + f3 d3", statics.F),
+    ("dis", (), "definition: d_i' = k x d_i with k = k1 d1 + k2 d2 + k3 d3", statics.dis),
+    ("kir1_c", ("dis",), "constitutive law", statics.kir1_c),
+    ("kir1_a", ("F", "dis"), "F' = 0, derivative in the moving basis (components' + k x F)", statics.kir1_a),
+    ("kir1_b", ("kir1_c", "F", "dis"), "M' - F x d3 = 0, derivative in the moving basis", statics.kir1_b),
+    ("a", ("kir1_a",), "project on d1", statics.eq_a),
+    ("b", ("kir1_a",), "project on d2", statics.eq_b),
+    ("c", ("kir1_a",), "project on d3", statics.eq_c),
+    ("d", ("kir1_b",), "project on d1", statics.eq_d),
+    ("e", ("kir1_b",), "project on d2", statics.eq_e),
+    ("f", ("kir1_b",), "project on d3", statics.eq_f),
+    ("k3", ("f",), "integrate once (C k3 = M3), solve for k3", statics.k3_law),
+    # Frenet description
+    ("def_xi", (), "definition: directors = Frenet frame turned by xi about t", frenet.def_xi),
+    ("frenet_rotation", (), "definition: Darboux vector k_F b + tau_F t of the Frenet frame", frenet.frenet_rotation),
+    ("sf1", ("frenet_rotation",), "t' = omega x t", frenet.sf1),
+    ("sf2", ("frenet_rotation",), "n' = omega x n", frenet.sf2),
+    ("sf3", ("frenet_rotation",), "b' = omega x b", frenet.sf3),
+    ("hel_k1", ("def_xi", "frenet_rotation"), "k1 = d2' . d3", frenet.hel_k1),
+    ("hel_k2", ("def_xi", "frenet_rotation"), "k2 = d3' . d1", frenet.hel_k2),
+    ("hel_k3", ("def_xi", "frenet_rotation"), "k3 = d1' . d2", frenet.hel_k3),
+    # Appendix A
+    ("ar", ("a", "hel_k1", "hel_k2", "hel_k3"), "substitute (hel_k1)-(hel_k3)", appendix.ar),
+    ("br", ("b", "hel_k1", "hel_k2", "hel_k3"), "substitute (hel_k1)-(hel_k3)", appendix.br),
+    ("cr", ("c", "hel_k1", "hel_k2", "hel_k3"), "substitute (hel_k1)-(hel_k3)", appendix.cr),
+    ("dr", ("d", "hel_k1", "hel_k2", "hel_k3"), "substitute (hel_k1)-(hel_k3)", appendix.dr),
+    ("er", ("e", "hel_k1", "hel_k2", "hel_k3"), "substitute (hel_k1)-(hel_k3)", appendix.er),
+    ("fr", ("f", "hel_k1", "hel_k2", "hel_k3"), "substitute (hel_k1)-(hel_k3)", appendix.fr),
+    ("f1r", ("er", "fr"), "solve for f1, use C (xi' + tau_F) = M3", appendix.f1r),
+    ("f2r", ("dr", "fr"), "solve for f2, use C (xi' + tau_F) = M3", appendix.f2r),
+    ("eq_A", ("ar", "f1r", "f2r"), "substitute f1, f2, differentiate, collect on cos xi, sin xi", appendix.eq_A),
+    ("eq_B", ("br", "f1r", "f2r"), "substitute f1, f2, differentiate, collect on cos xi, sin xi", appendix.eq_B),
+    ("dif1r", ("eq_A", "eq_B"), "sin xi (eq_A) + cos xi (eq_B)", appendix.dif1r),
+    ("dif2r", ("eq_A", "eq_B"), "-cos xi (eq_A) + sin xi (eq_B)", appendix.dif2r),
+    ("dif3r", ("cr", "f1r", "f2r"), "substitute f1, f2", appendix.dif3r),
+    ("dif_1", ("dif1r",), "restate", appendix.restate),
+    ("dif_2", ("dif2r",), "restate", appendix.restate),
+    ("dif_3", ("dif3r",), "restate", appendix.restate),
+    # Planar branch (Sec. III)
+    ("p1", ("dif_1",), "set tau_F = 0", planar.p1),
+    ("p2", ("dif_2",), "set tau_F = 0", planar.p2),
+    ("p3", ("dif_3",), "set tau_F = 0", planar.p3),
+    ("ring_curvature", ("p1",), "dsolve, M3 != 0", planar.ring_curvature),
+    ("eqBaux", ("p2", "p3", "ring_curvature"), "solve (p2) for f3, substitute in (p3), integrate under d/ds", planar.eqBaux),
+    ("eqB", ("eqBaux",), "integrate once", planar.eqB),
+    ("ring", ("eqB",), "dsolve", planar.ring),
+    ("f3", ("p2",), "solve for f3", planar.f3_planar),
+    ("NLeq", ("f3", "p3"), "differentiate (f3), substitute in (p3), multiply by k_F^2", planar.NLeq),
+    ("eqB2", ("NLeq", "ring_curvature"), "set k_F = K, normalise", planar.eqB2),
+    ("f3per", ("f3", "ring_curvature", "ring"), "substitute", planar.f3per),
+    ("solk_F", ("NLeq",), "branch (B k_F)' = 0, dsolve", planar.solk_F),
+    ("solk_F_tension", ("f3", "solk_F"), "substitute", planar.solk_F_tension),
+    # Helical branch (Sec. IV)
+    ("lan2", (), "assume (Lancret's theorem)", helical.lan2),
+    ("eq_B1", ("dif_1", "lan2"), "substitute, divide by beta", helical.eq_B1),
+    ("f3_2", ("dif_2", "lan2"), "substitute, solve for f3", helical.f3_2),
+    ("eq_B2", ("dif_3", "lan2", "f3_2", "eq_B1"), "substitute, differentiate, subtract (eq_B1)", helical.eq_B2),
+    ("sol1", ("eq_B2",), "branch: every term holds a derivative of B tau_F", helical.sol1),
+    ("aux5", ("eq_B1", "sol1"), "substitute", helical.aux5),
+    ("tf_1", ("aux5",), "factor, tau_F' != 0", helical.tf_1),
+    ("f3Zero", ("f3_2", "sol1", "tf_1"), "substitute", helical.f3Zero),
+    ("kf_1", ("lan2", "tf_1"), "substitute", helical.kf_1),
+    ("F_frenet", ("F", "def_xi"), "change of basis", helical.F_frenet),
+    ("F2", ("F_frenet", "f1r", "f2r"), "substitute, sin^2 + cos^2 = 1", helical.F2),
+    ("F2_on_helix", ("F2", "tf_1", "kf_1", "f3Zero"), "substitute", helical.F2_on_helix),
+    ("Blinha", ("dif_1",), "set k_F, tau_F constant", helical.Blinha),
+    ("helix_axis_angle", ("lan2", "sf2"), "axial component of (sf2) on a Lancret frame", helical.helix_axis_angle),
+    ("X0", ("helix_axis_angle", "lan2", "tf_1"), "1 / curvature of the projection on the plane normal to the axis", helical.X0),
+)
+
+
+@dataclass(frozen=True)
+class Step:
+    label: str
+    inputs: tuple
+    rule: str
+    result: object
+    function: str
+
+
+@cache
+def derivation():
+    """Run the chain once; label -> Step, in order."""
+    results, steps = {}, {}
+    for label, inputs, rule, step in CHAIN:
+        result = step(*(results[name] for name in inputs))
+        results[label] = result
+        steps[label] = Step(label, inputs, rule, result, f"{step.__module__}.{step.__name__}")
+    return steps
+
+
+def result(label):
+    """The derived SymPy object of one step."""
+    return derivation()[label].result
+
+
+def lineage(label):
+    """The steps that lead to `label`, in chain order, ending with it."""
+    steps = derivation()
+    if label not in steps:
+        raise KeyError(label)
+    needed, todo = set(), [label]
+    while todo:
+        name = todo.pop()
+        if name not in needed:
+            needed.add(name)
+            todo.extend(steps[name].inputs)
+    return [step for name, step in steps.items() if name in needed]

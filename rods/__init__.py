@@ -1,0 +1,1 @@
+"""Command line of the inhomogeneous-rod toolkit: argument parsing and dispatch only."""

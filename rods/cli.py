@@ -1,0 +1,75 @@
+"""`rods derive | check | reproduce`: parse the arguments and call into the packages."""
+import argparse
+import sys
+import time
+
+
+def _derive(args):
+    from derive.registry import derivation, lineage
+    from derive.latex import latex
+
+    if args.explain:
+        try:
+            steps = lineage(args.explain)
+        except KeyError:
+            known = ", ".join(derivation())
+            print(f"rods derive: no step labelled {args.explain!r}; known labels: {known}", file=sys.stderr)
+            return 2
+        for step in steps:
+            inputs = ", ".join(f"({name})" for name in step.inputs) or "-"
+            print(f"({step.label})  {step.rule}   from {inputs}   [{step.function}]")
+            print(f"    {latex(step.result)}")
+        return 0
+    started = time.perf_counter()
+    steps = derivation()
+    print(f"derived {len(steps)} steps in {time.perf_counter() - started:.2f} s")
+    return 0
+
+
+def _check(args):
+    from checks import report
+    from checks.equations import audit
+
+    status = 0
+    sections = {}
+    started = time.perf_counter()
+    verdicts = audit()
+    print(report.equation_table(verdicts))
+    print(f"equations: {report.counts(v.status for v in verdicts)}  ({time.perf_counter() - started:.1f} s)")
+    sections["equations"] = [v.as_json() for v in verdicts]
+    if any(v.status == "undecided" for v in verdicts):
+        status = 1
+    if args.json:
+        report.write_json(args.json, sections)
+        print(f"wrote {args.json}")
+    return status
+
+
+def _reproduce(args):
+    status = _derive(argparse.Namespace(explain=None))
+    status = max(status, _check(argparse.Namespace(json=None, equations=True)))
+    print("reproduce:", "ok" if status == 0 else "FAILED")
+    return status
+
+
+def parser():
+    top = argparse.ArgumentParser(prog="rods", description=__doc__.split(":")[0])
+    commands = top.add_subparsers(dest="command", required=True)
+
+    derive = commands.add_parser("derive", help="run the symbolic derivation")
+    derive.add_argument("--explain", metavar="LABEL", help="print the chain of steps that leads to LABEL")
+    derive.set_defaults(run=_derive)
+
+    check = commands.add_parser("check", help="audit the printed equations against the derivation")
+    check.add_argument("--equations", action="store_true", help="the printed-vs-derived equation audit")
+    check.add_argument("--json", metavar="FILE", help="also write the verdicts as JSON")
+    check.set_defaults(run=_check)
+
+    reproduce = commands.add_parser("reproduce", help="derivation and checks, with a summary")
+    reproduce.set_defaults(run=_reproduce)
+    return top
+
+
+def main(argv=None):
+    args = parser().parse_args(argv)
+    return args.run(args)

@@ -1,0 +1,28 @@
+"""The command line: exit codes, JSON shape, explanations, errors."""
+import json
+
+from rods.cli import main
+from tests.paper import paper_labels
+
+
+def test_check_equations_writes_every_label_with_status_and_method(tmp_path, capsys):
+    target = tmp_path / "report.json"
+    assert main(["check", "--equations", "--json", str(target)]) == 0
+    report = json.loads(target.read_text())
+    rows = report["equations"]
+    assert {row["label"] for row in rows} == set(paper_labels())
+    for row in rows:
+        assert set(row) == {"label", "status", "method", "printed", "derived", "detail"}
+    dif3r = next(row for row in rows if row["label"] == "dif3r")
+    assert dif3r["status"] == "misprint" and "srepr" in dif3r["printed"] and "latex" in dif3r["derived"]
+
+
+def test_explain_prints_the_chain_with_results(capsys):
+    assert main(["derive", "--explain", "eq_B2"]) == 0
+    out = capsys.readouterr().out
+    assert "(eq_B1)" in out and "(lan2)" in out and "(kir1_a)" in out and "\\tau_{F}" in out
+
+
+def test_explain_an_unknown_label_names_it(capsys):
+    assert main(["derive", "--explain", "dif_9"]) == 2
+    assert "no step labelled 'dif_9'" in capsys.readouterr().err
