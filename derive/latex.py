@@ -45,6 +45,8 @@ def latex(obj):
     printer = RodLatexPrinter()
     if isinstance(obj, Eq):
         return f"{printer.doprint(obj.lhs)} = {printer.doprint(obj.rhs)}"
+    if isinstance(obj, MatrixBase) and obj.shape[1] > 1:
+        return printer.doprint(obj)
     if isinstance(obj, MatrixBase):
         return r"\begin{pmatrix}" + r" \\ ".join(printer.doprint(x) for x in obj) + r"\end{pmatrix}"
     return printer.doprint(obj)

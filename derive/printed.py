@@ -125,3 +125,19 @@ PRINTED = (
 )
 
 BY_LABEL = {entry.label: entry for entry in PRINTED}
+
+# The paper's sections, each named with the label that opens it.
+SECTIONS = (
+    ("def_xi", "The static Kirchhoff equations"),
+    ("p1", "Planar solutions of inhomogeneous rods"),
+    ("lan2", "Helical solutions of inhomogeneous rods"),
+    ("es1_r", "Appendix A: the differential equations for the curvature and torsion"),
+)
+
+
+def section_of(label):
+    """Title of the paper's section that holds `label`."""
+    order = [entry.label for entry in PRINTED]
+    starts = [(order.index(first), title) for first, title in SECTIONS]
+    position = order.index(label)
+    return [title for start, title in starts if start <= position][-1]

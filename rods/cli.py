@@ -20,9 +20,26 @@ def _derive(args):
             print(f"({step.label})  {step.rule}   from {inputs}   [{step.function}]")
             print(f"    {latex(step.result)}")
         return 0
+    from checks.equations import audit
+    from derive import emit
+
     started = time.perf_counter()
     steps = derivation()
-    print(f"derived {len(steps)} steps in {time.perf_counter() - started:.2f} s")
+    derived_at = time.perf_counter()
+    files = emit.render([verdict.as_json() for verdict in audit()])
+    print(f"derived {len(steps)} steps in {derived_at - started:.2f} s; "
+          f"audited and rendered {len(files)} files in {time.perf_counter() - derived_at:.2f} s")
+    target = args.out or emit.GENERATED
+    if args.check:
+        diff = emit.differences(files, target)
+        if diff:
+            sys.stdout.write(diff)
+            print(f"rods derive --check: {target} is stale; run `rods derive` to update it", file=sys.stderr)
+            return 1
+        print(f"{target}: up to date")
+        return 0
+    emit.write(files, target)
+    print(f"wrote {len(files)} files to {target}")
     return 0
 
 
@@ -46,7 +63,7 @@ def _check(args):
 
 
 def _reproduce(args):
-    status = _derive(argparse.Namespace(explain=None))
+    status = _derive(argparse.Namespace(explain=None, check=True, update=False, out=None))
     status = max(status, _check(argparse.Namespace(json=None, equations=True)))
     print("reproduce:", "ok" if status == 0 else "FAILED")
     return status
@@ -56,8 +73,12 @@ def parser():
     top = argparse.ArgumentParser(prog="rods", description=__doc__.split(":")[0])
     commands = top.add_subparsers(dest="command", required=True)
 
-    derive = commands.add_parser("derive", help="run the symbolic derivation")
+    derive = commands.add_parser("derive", help="run the symbolic derivation and emit generated/")
     derive.add_argument("--explain", metavar="LABEL", help="print the chain of steps that leads to LABEL")
+    mode = derive.add_mutually_exclusive_group()
+    mode.add_argument("--check", action="store_true", help="compare generated/ with a fresh rendering; exit 1 with a diff if stale")
+    mode.add_argument("--update", action="store_true", help="rewrite generated/ (the default)")
+    derive.add_argument("--out", metavar="DIR", help="folder to write or check instead of generated/")
     derive.set_defaults(run=_derive)
 
     check = commands.add_parser("check", help="audit the printed equations against the derivation")

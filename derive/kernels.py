@@ -1,0 +1,119 @@
+"""The quantities a scene evaluates numerically, taken from the derivation's results.
+
+Every derivative and every undefined function is replaced by a plain symbol named for what it is
+(B'' -> bending_d2), so that the printed code holds no `Derivative` and works for any profile:
+the caller passes B, B', B'', ... at its points.
+"""
+from dataclasses import dataclass
+
+from sympy import Derivative, Symbol, atan, expand, sin, sqrt
+from sympy.core.function import AppliedUndef
+
+from .model import A0, B, B0, C, C0, K, M3, beta, c, f3, kF, kappa0, s, tau, tau0
+from .registry import result
+from .rewrite import solve_linear
+
+FUNCTION_NAMES = {B: "bending", C: "twisting", kF: "curvature", tau: "torsion", f3: "tension"}
+SYMBOL_NAMES = {
+    s: "s", M3: "torsional_moment", beta: "lancret_ratio", K: "ring_curvature", A0: "ring_a0",
+    B0: "ring_b0", C0: "ring_c0", c: "moment_constant", kappa0: "helix_curvature", tau0: "helix_torsion",
+}
+
+
+@dataclass(frozen=True)
+class Kernel:
+    name: str
+    source: str  # the registry label(s) the expression comes from
+    doc: str
+    expr: object
+    arguments: tuple  # Symbols, in call order
+    degenerate: str = ""  # what happens where a denominator can vanish
+
+
+def plain(expr):
+    """Replace f(s), f(0) and d^n f/ds^n by the named symbols of FUNCTION_NAMES / SYMBOL_NAMES."""
+    replacements = {}
+    for derivative in expr.atoms(Derivative):
+        if not isinstance(derivative.expr, AppliedUndef):
+            raise ValueError(f"derivative of a compound expression left in {expr}: expand it first")
+        name = FUNCTION_NAMES[derivative.expr.func]
+        replacements[derivative] = Symbol(f"{name}_d{derivative.derivative_count}", real=True)
+    expr = expr.subs(replacements)
+    for applied in expr.atoms(AppliedUndef):
+        name = FUNCTION_NAMES[applied.func]
+        suffix = "" if applied.args == (s,) else "_at_" + str(applied.args[0])
+        replacements[applied] = Symbol(name + suffix, real=True)
+    expr = expr.subs(replacements).subs({k: Symbol(v, real=True) for k, v in SYMBOL_NAMES.items()})
+    left = expr.atoms(AppliedUndef) | expr.atoms(Derivative)
+    if left:
+        raise ValueError(f"undefined functions survive into code: {left}")
+    return expr
+
+
+def _arguments(expr, order):
+    names = sorted(str(x) for x in expr.free_symbols)
+    unknown = set(names) - set(order)
+    if unknown:
+        raise ValueError(f"no argument order for {unknown}")
+    return tuple(Symbol(name, real=True) for name in order if name in names)
+
+
+ORDER = (
+    "s", "bending", "bending_d1", "bending_d2", "bending_d3", "twisting", "curvature", "curvature_d1",
+    "curvature_d2", "curvature_d3", "torsion", "torsion_d1", "torsion_d2", "tension", "tension_d1", "bending_at_0", "curvature_at_0",
+    "torsional_moment", "lancret_ratio", "moment_constant", "ring_curvature", "ring_a0", "ring_b0",
+    "ring_c0", "helix_curvature", "helix_torsion",
+)
+
+
+def kernel(name, source, doc, expr, degenerate="", extra=()):
+    code = plain(expand(expr.doit()) if expr.has(Derivative) else expr)
+    arguments = _arguments(code, ORDER)
+    arguments += tuple(Symbol(x, real=True) for x in extra if Symbol(x, real=True) not in arguments)
+    return Kernel(name, source, doc, code, arguments, degenerate)
+
+
+def kernels():
+    """Every kernel, in a fixed order."""
+    helix_torsion, helix_curvature = result("tf_1").rhs, result("kf_1").rhs
+    axis_angle = result("helix_axis_angle").rhs
+    force = result("F2")
+    return (
+        kernel("generalized_helix_curvature", "kf_1", "k_F = beta M3 / B on the generalized helix.",
+               helix_curvature, "B must be positive; B = 0 gives an infinite curvature."),
+        kernel("generalized_helix_torsion", "tf_1", "tau_F = M3 / B on the generalized helix.",
+               helix_torsion, "B must be positive; B = 0 gives an infinite torsion."),
+        kernel("generalized_helix_turning_rate", "kf_1, helix_axis_angle",
+               "theta' = k_F / sin(alpha): rate at which the tangent turns about the helix axis.",
+               expand(helix_curvature / sin(axis_angle)), "B must be positive."),
+        kernel("axis_angle", "helix_axis_angle", "alpha = atan(beta): angle between tangent and helix axis.",
+               axis_angle),
+        kernel("initial_radius", "X0", "x(0) = k_F(0) B(0)^2 / (M3^2 + k_F(0)^2 B(0)^2).",
+               result("X0").rhs,
+               "The denominator vanishes only when M3 = 0 and k_F(0) B(0) = 0 (a straight rod): "
+               "then the radius is undefined and the value is nan."),
+        kernel("lancret_ratio_of", "lan2", "beta = k_F / tau_F.",
+               solve_linear(result("lan2").lhs - result("lan2").rhs, beta),
+               "tau_F = 0 (a planar curve) gives an infinite ratio, +-inf by the sign of k_F."),
+        kernel("twist_density", "k3", "k3 = M3 / C.", result("k3").rhs,
+               "C must be positive; C = 0 gives an infinite twist density."),
+        kernel("twist_rate", "fr", "xi' = M3 / C - tau_F: turning of the directors against the Frenet frame.",
+               M3 / C(s) - tau(s), "C must be positive."),
+        kernel("planar_curvature", "solk_F", "k_F = c / B on the non-twisted planar branch.",
+               result("solk_F").rhs, "B must be positive."),
+        kernel("ring_stiffness", "ring", "B(s) of a ring of curvature K.", result("ring").rhs,
+               "K must be positive; C0 / K^2 is infinite at K = 0."),
+        kernel("ring_stiffness_d1", "ring", "B'(s) of a ring.", result("ring").rhs.diff(s)),
+        kernel("ring_tension", "f3per", "f3 of the non-twisted ring.", result("f3per").rhs),
+        kernel("planar_tension", "f3", "f3 = (B k_F)'' / k_F on a planar curve.", result("f3").rhs,
+               "k_F must be nonzero: a straight piece leaves f3 undetermined by (f3)."),
+        kernel("helical_tension", "f3_2", "f3 = (B tau_F)'' / tau_F + tau_F (M3 - B tau_F) on a Lancret helix.",
+               result("f3_2").rhs, "tau_F must be nonzero."),
+        kernel("force_normal", "F2", "F . n = -(B k_F)'.", force[0]),
+        kernel("force_binormal", "F2", "F . b = k_F (M3 - B tau_F).", force[1]),
+        kernel("residual_dif_1", "dif_1", "Left side of (dif_1).", result("dif_1")),
+        kernel("residual_dif_2", "dif_2", "Left side of (dif_2).", result("dif_2")),
+        kernel("residual_dif_3", "dif_3", "Left side of (dif_3).", result("dif_3")),
+        kernel("circular_helix_residual", "Blinha", "(dif_1) on a circular helix: -2 k_F tau_F B'.",
+               result("Blinha")),
+    )

@@ -1,0 +1,108 @@
+"""Differential tests of the generated kernels: numpy vs mpmath vs SymPy's evalf of the same expression.
+
+Bound used: |numpy - reference| <= 64 eps (|f| + sum of |terms| + sum_i |x_i df/dx_i|): float64
+rounding of every term plus the propagated rounding of the inputs (the condition number), with the
+reference computed at 40 digits.
+"""
+import random
+import re
+import tokenize
+from pathlib import Path
+
+import mpmath
+import numpy
+import pytest
+from sympy import Add, Symbol, expand, lambdify
+
+from derive.kernels import kernels
+from generated import mpmath_kernels, numpy_kernels
+
+EPS = numpy.finfo(float).eps
+KERNELS = {k.name: k for k in kernels()}
+
+POSITIVE = {"bending", "twisting", "bending_at_0", "ring_curvature"}
+
+
+def _draw(name, rng, scale):
+    """A valid input: stiffnesses positive, denominators bounded away from zero."""
+    magnitude = rng.uniform(0.2, 3.0) * scale
+    if name in POSITIVE or name.startswith("curvature") and name == "curvature":
+        return magnitude
+    if name in {"torsion", "curvature_at_0", "lancret_ratio", "torsional_moment", "helix_curvature", "helix_torsion"}:
+        return magnitude * rng.choice((-1, 1))
+    return rng.uniform(-3, 3) * scale
+
+
+def _inputs(kernel, rng, scale=1.0):
+    return {str(a): _draw(str(a), rng, 1.0 if str(a) == "s" else scale) for a in kernel.arguments}
+
+
+def _reference(kernel, values):
+    with mpmath.workdps(40):
+        exact = {Symbol(k, real=True): mpmath.mpf(v) for k, v in values.items()}
+        terms = list(Add.make_args(expand(kernel.expr)))
+        terms += [x * kernel.expr.diff(x) for x in kernel.arguments]
+        term_values = [abs(mpmath.mpf(str(t.evalf(40, subs=exact)))) for t in terms]
+        value = mpmath.mpf(str(kernel.expr.evalf(40, subs=exact)))
+        return value, mpmath.fsum(term_values)
+
+
+@pytest.mark.parametrize("name", sorted(KERNELS))
+@pytest.mark.parametrize("scale", [1.0, 1e-6, 1e3])
+def test_numpy_and_mpmath_kernels_agree_with_sympy_evalf(name, scale):
+    kernel, rng = KERNELS[name], random.Random(f"{name}-{scale}")
+    numpy_kernel, mpmath_kernel = getattr(numpy_kernels, name), getattr(mpmath_kernels, name)
+    for _ in range(20):
+        values = _inputs(kernel, rng, scale)
+        reference, term_scale = _reference(kernel, values)
+        with mpmath.workdps(40):
+            high = mpmath_kernel(**{k: mpmath.mpf(v) for k, v in values.items()})
+            assert abs(high - reference) <= mpmath.mpf(10) ** -30 * (abs(reference) + term_scale)
+        low = float(numpy_kernel(**values))
+        bound = 64 * EPS * float(abs(reference) + term_scale)
+        assert abs(low - float(reference)) <= bound, (values, low, reference)
+
+
+@pytest.mark.parametrize("name", sorted(KERNELS))
+def test_numpy_kernels_are_vectorised_and_never_nan_on_valid_input(name):
+    kernel, rng = KERNELS[name], random.Random(name)
+    samples = [_inputs(kernel, rng) for _ in range(200)]
+    arrays = {k: numpy.array([sample[k] for sample in samples]) for k in samples[0]}
+    values = getattr(numpy_kernels, name)(**arrays)
+    assert values.shape == (200,) and values.dtype == numpy.float64
+    assert numpy.all(numpy.isfinite(values))
+
+
+def test_constant_kernels_broadcast_to_the_input_shape():
+    bending = numpy.linspace(1, 2, 7)
+    torsion = numpy_kernels.generalized_helix_torsion(bending, 0.05)
+    assert torsion.shape == (7,)
+    assert numpy_kernels.axis_angle(numpy.full((2, 3), 4.8)).shape == (2, 3)
+
+
+def test_every_kernel_that_divides_says_what_happens_at_zero():
+    for kernel in kernels():
+        _, denominator = kernel.expr.as_numer_denom()
+        if denominator.free_symbols:
+            assert kernel.degenerate, kernel.name
+            assert kernel.degenerate in " ".join(getattr(numpy_kernels, kernel.name).__doc__.split())
+
+
+def test_mpmath_kernels_hold_no_float_literal():
+    with open(mpmath_kernels.__file__, "rb") as source:
+        numbers = [tok.string for tok in tokenize.tokenize(source.readline) if tok.type == tokenize.NUMBER]
+    assert numbers and all(re.fullmatch(r"\d+", number) for number in numbers), numbers
+
+
+def test_mpmath_kernels_follow_the_callers_precision():
+    with mpmath.workdps(60):
+        value = mpmath_kernels.initial_radius(1, mpmath.mpf(24) / 100, mpmath.mpf(5) / 100)
+        exact = mpmath.mpf(24) / 100 / ((mpmath.mpf(24) / 100) ** 2 + (mpmath.mpf(5) / 100) ** 2)
+        assert abs(value - exact) < mpmath.mpf(10) ** -58
+
+
+def test_kernel_tables_list_every_kernel_with_its_arguments():
+    for module in (numpy_kernels, mpmath_kernels):
+        assert set(module.ARGUMENTS) == set(KERNELS)
+        for name, arguments in module.ARGUMENTS.items():
+            assert arguments == tuple(str(a) for a in KERNELS[name].arguments)
