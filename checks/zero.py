@@ -9,7 +9,7 @@ import random
 from dataclasses import dataclass
 
 import mpmath
-from sympy import Add, Derivative, Integer, Lambda, Matrix, MatrixBase, Rational, cos, exp, expand, fraction, lambdify, sin, together
+from sympy import Add, Derivative, Dummy, Lambda, MatrixBase, Rational, cos, exp, expand, fraction, lambdify, sin, together
 from sympy.core.function import AppliedUndef
 from sympy.functions.elementary.trigonometric import TrigonometricFunction
 
@@ -26,6 +26,16 @@ class ZeroTest:
     residual: float = 0.0  # largest |value| seen by the numeric layer
 
 
+def _pythagoras_all(expr):
+    """Every sin(x)^n with n >= 2 rewritten through sin^2 = 1 - cos^2, then expanded."""
+    def lower(power):
+        angle, exponent = power.base.args[0], int(power.exp)
+        return (1 - cos(angle) ** 2) ** (exponent // 2) * sin(angle) ** (exponent % 2)
+
+    is_sine_power = lambda e: e.is_Pow and isinstance(e.base, sin) and e.exp.is_Integer and e.exp >= 2
+    return expand(expr.replace(is_sine_power, lower))
+
+
 def _symbolic_layers(expr):
     if expr == 0:
         return "structural"
@@ -35,10 +45,8 @@ def _symbolic_layers(expr):
     numerator = expand(fraction(together(expanded))[0])
     if numerator == 0:
         return "cancel"
-    if numerator.has(TrigonometricFunction):
-        squares = {sin(f.args[0]) ** 2: 1 - cos(f.args[0]) ** 2 for f in numerator.atoms(sin)}
-        if expand(numerator.subs(squares)) == 0:
-            return "trig"
+    if numerator.has(TrigonometricFunction) and _pythagoras_all(numerator) == 0:
+        return "trig"
     return None
 
 
@@ -58,17 +66,36 @@ def concrete_symbols(expr, rng):
     return {symbol: Rational(rng.randint(7, 90), 37) for symbol in sorted(expr.free_symbols - {s}, key=str)}
 
 
+def _value_of(key, stand_ins):
+    """A function evaluating the stand-in of f(a) or of d^n f/ds^n at s."""
+    if isinstance(key, Derivative):
+        function, order = stand_ins[key.expr.func], key.derivative_count
+        return lambdify(s, function(s).diff(s, order), "mpmath")
+    value = stand_ins[key.func](*key.args)
+    return lambdify(s, value, "mpmath")
+
+
 def numeric_values(expr, seed=0, points=POINTS, digits=DIGITS):
-    """(values, scales) of expr at `points` random points, functions and symbols made concrete."""
+    """(values, scales) of expr at random points, with seeded stand-ins for functions and symbols.
+
+    The expression's terms are evaluated with every f(s), f(0) and f^(n)(s) as a number, so the
+    stand-ins are never expanded into the expression.
+    """
     rng = random.Random(seed)
-    concrete = expr.subs(concrete_functions(expr, rng)).subs(concrete_symbols(expr, rng)).doit()
-    terms = Add.make_args(expand(concrete))
-    evaluate_terms = lambdify(s, list(terms), "mpmath")
+    expanded = expand(expr.doit())
+    stand_ins = concrete_functions(expanded, rng)
+    constants = concrete_symbols(expanded, rng)
+    keys = sorted(expanded.atoms(Derivative) | expanded.atoms(AppliedUndef), key=str)
+    placeholders = {key: Dummy(f"v{i}") for i, key in enumerate(keys)}
+    plain = expanded.xreplace(placeholders).subs(constants)
+    terms = list(Add.make_args(plain))
+    evaluate_terms = lambdify([s] + list(placeholders.values()), terms, "mpmath")
     values, scales = [], []
     with mpmath.workdps(digits):
+        evaluators = [_value_of(key, stand_ins) for key in keys]
         for _ in range(points):
             point = mpmath.mpf(rng.randint(5, 95)) / 40
-            parts = evaluate_terms(point)
+            parts = evaluate_terms(point, *(evaluate(point) for evaluate in evaluators))
             values.append(abs(mpmath.fsum(parts)))
             scales.append(mpmath.fsum(abs(part) for part in parts))
     return values, scales
