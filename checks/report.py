@@ -25,7 +25,7 @@ def equation_table(verdicts):
 
 def verdict_table(verdicts):
     rows = [(v["name"], v["status"], v["method"], v["max_residual"], v["detail"]) for v in verdicts]
-    return table(rows, ("name", "status", "method", "max residual", "detail"), (26, 10, 34, 12, 50))
+    return table(rows, ("name", "status", "method", "max residual", "detail"), (38, 10, 50, 12, 40))
 
 
 def counts(statuses):

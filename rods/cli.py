@@ -45,17 +45,32 @@ def _derive(args):
 
 def _check(args):
     from checks import report
-    from checks.equations import audit
 
-    status = 0
-    sections = {}
-    started = time.perf_counter()
-    verdicts = audit()
-    print(report.equation_table(verdicts))
-    print(f"equations: {report.counts(v.status for v in verdicts)}  ({time.perf_counter() - started:.1f} s)")
-    sections["equations"] = [v.as_json() for v in verdicts]
-    if any(v.status == "undecided" for v in verdicts):
-        status = 1
+    chosen = [name for name in ("equations", "solutions", "theorems") if getattr(args, name, False)]
+    chosen = chosen or ["equations", "solutions", "theorems"]
+    sections, status = {}, 0
+    for name in chosen:
+        started = time.perf_counter()
+        if name == "equations":
+            from checks.equations import audit
+
+            verdicts = audit()
+            print(report.equation_table(verdicts))
+            rows = [v.as_json() for v in verdicts]
+            bad = [row for row in rows if row["status"] == "undecided"]
+        else:
+            from checks.solutions import check_solutions
+            from checks.theorems import check_theorems
+
+            rows = check_solutions() if name == "solutions" else check_theorems()
+            print(report.verdict_table(rows))
+            if name == "theorems":
+                for row in rows:
+                    print(f"  {row['name']}: {row['detail']}")
+            bad = [row for row in rows if row["status"] != "verified"]
+        print(f"{name}: {report.counts(row['status'] for row in rows)}  ({time.perf_counter() - started:.1f} s)\n")
+        sections[name] = rows
+        status = status or (1 if bad else 0)
     if args.json:
         report.write_json(args.json, sections)
         print(f"wrote {args.json}")
@@ -64,7 +79,7 @@ def _check(args):
 
 def _reproduce(args):
     status = _derive(argparse.Namespace(explain=None, check=True, update=False, out=None))
-    status = max(status, _check(argparse.Namespace(json=None, equations=True)))
+    status = max(status, _check(argparse.Namespace(json=None)))
     print("reproduce:", "ok" if status == 0 else "FAILED")
     return status
 
@@ -81,8 +96,10 @@ def parser():
     derive.add_argument("--out", metavar="DIR", help="folder to write or check instead of generated/")
     derive.set_defaults(run=_derive)
 
-    check = commands.add_parser("check", help="audit the printed equations against the derivation")
+    check = commands.add_parser("check", help="audit the printed equations, verify solutions and theorems")
     check.add_argument("--equations", action="store_true", help="the printed-vs-derived equation audit")
+    check.add_argument("--solutions", action="store_true", help="closed-form solutions in the full equations")
+    check.add_argument("--theorems", action="store_true", help="the paper's theorems, proved by computation")
     check.add_argument("--json", metavar="FILE", help="also write the verdicts as JSON")
     check.set_defaults(run=_check)
 

@@ -1,0 +1,196 @@
+"""Closed-form solutions checked where it matters: in the full component equations (a)-(f) and,
+separately, in the vector equations with an explicit director frame."""
+from dataclasses import dataclass
+from functools import lru_cache
+
+import mpmath
+from sympy import Derivative, Matrix, S, Symbol, cos, lambdify, sin
+from sympy.core.function import AppliedUndef
+
+from derive.model import A0, B, B0, C, C0, K, M3, beta, c, f1, f2, f3, k1, k2, k3, kF, s, tau, theta, xi
+from derive.registry import result
+
+from .frames import LAB_Z, apply_rates, helix_frame, planar_frame, rates
+from .zero import all_zero
+
+VERIFIED, FAILED, UNDECIDED = "verified", "failed", "undecided"
+
+
+@dataclass(frozen=True)
+class Solution:
+    """A candidate equilibrium: curvature, torsion and tension as functions of s."""
+    name: str
+    description: str
+    kind: str  # "planar", "helix" or "straight"
+    curvature: object = S.Zero
+    torsion: object = S.Zero
+    tension: object = S.Zero
+    moment: object = M3
+    stiffness: object = None  # an expression for B(s), or None for an arbitrary B
+    lancret_ratio: object = None
+    force_free: bool = False
+    axial_moment: bool = False
+
+
+def paper_solutions():
+    """The closed-form solutions of the paper, with every formula taken from the derivation."""
+    ring_stiffness, ring_tension = result("ring").rhs, result("f3per").rhs
+    return (
+        Solution("twisted ring", "k_F = K, tau_F = 0, M3 != 0, B from (ring), f3 from (f3per), any C",
+                 "planar", K, S.Zero, ring_tension, M3, ring_stiffness),
+        Solution("non-twisted ring", "as the twisted ring with M3 = 0", "planar", K, S.Zero, ring_tension,
+                 S.Zero, ring_stiffness),
+        Solution("non-twisted planar k_F = c/B", "(solk_F) with f3 = 0 and M3 = 0, any B and C", "planar",
+                 result("solk_F").rhs, S.Zero, result("solk_F_tension").rhs, S.Zero, force_free=True),
+        Solution("straight twisted rod", "k1 = k2 = 0, k3 = M3/C from (k3), F = 0", "straight",
+                 force_free=True, axial_moment=True),
+        Solution("generalized helix", "(tf_1), (kf_1), (f3Zero): tau_F = M3/B, k_F = beta M3/B, any B and C",
+                 "helix", result("kf_1").rhs, result("tf_1").rhs, result("f3Zero").rhs, M3,
+                 lancret_ratio=beta, force_free=True, axial_moment=True),
+    )
+
+
+def _fields(solution):
+    """Twist and force components of the solution in the director basis."""
+    stiffness = {B(s): solution.stiffness} if solution.stiffness is not None else {}
+    if solution.kind == "straight":
+        twist = [S.Zero, S.Zero, result("k3").rhs]
+        force = [S.Zero, S.Zero, S.Zero]
+    else:
+        frenet = {kF(s): solution.curvature, tau(s): solution.torsion}
+        twist = [solution.curvature * sin(xi(s)), solution.curvature * cos(xi(s)), solution.moment / C(s)]
+        force = [result(label).rhs.subs(frenet) for label in ("f1r", "f2r")] + [S(solution.tension)]
+    twist = [x.subs(M3, solution.moment).subs(stiffness) for x in twist]
+    force = [x.subs(M3, solution.moment).subs(stiffness).doit() for x in force]
+    return twist, force
+
+
+def _angle_rates(solution):
+    curvature = solution.curvature.subs(B(s), solution.stiffness) if solution.stiffness is not None else solution.curvature
+    torsion = solution.torsion.subs(B(s), solution.stiffness) if solution.stiffness is not None else solution.torsion
+    return {angle: rate.subs(M3, solution.moment) for angle, rate in
+            rates(curvature, torsion, solution.kind, solution.lancret_ratio).items()}
+
+
+@lru_cache(maxsize=64)
+def component_residuals(solution):
+    """(a)-(f) of the derivation with the solution substituted."""
+    twist, force = _fields(solution)
+    unknowns = {k1(s): twist[0], k2(s): twist[1], k3(s): twist[2], f1(s): force[0], f2(s): force[1], f3(s): force[2]}
+    stiffness = {B(s): solution.stiffness} if solution.stiffness is not None else {}
+    residuals = []
+    for label in "abcdef":
+        expr = result(label).subs(unknowns).subs(stiffness).subs(M3, solution.moment).doit()
+        residuals.append(apply_rates(expr, _angle_rates(solution)).doit())
+    return residuals
+
+
+def director_frame(solution):
+    """d1, d2, d3 in the lab: the Frenet frame turned by xi about t (def_xi)."""
+    if solution.kind == "straight":
+        return (Matrix([cos(theta(s)), sin(theta(s)), 0]), Matrix([-sin(theta(s)), cos(theta(s)), 0]), LAB_Z)
+    if solution.kind == "helix":
+        tangent, normal, binormal = helix_frame(solution.lancret_ratio)
+    else:
+        tangent, normal, binormal = planar_frame()
+    d1 = cos(xi(s)) * normal + sin(xi(s)) * binormal
+    d2 = -sin(xi(s)) * normal + cos(xi(s)) * binormal
+    return d1, d2, tangent
+
+
+@lru_cache(maxsize=64)
+def vector_residuals(solution):
+    """F', M' - F x d3, d_i' - k x d_i in the lab (and F, M x z, M' where the solution claims them)."""
+    directors = director_frame(solution)
+    twist, force = _fields(solution)
+    stiffness = solution.stiffness if solution.stiffness is not None else B(s)
+    lab = lambda comps: sum((x * d for x, d in zip(comps, directors)), Matrix([0, 0, 0]))
+    k_lab = lab(twist)
+    force_lab = lab(force)
+    moment_lab = lab([stiffness * twist[0], stiffness * twist[1], C(s) * twist[2]])
+    angle_rates = _angle_rates(solution)
+    derivative = lambda v: apply_rates(v.diff(s), angle_rates).doit()
+    residuals = list(derivative(force_lab)) + list(derivative(moment_lab) - force_lab.cross(directors[2]))
+    for d in directors:
+        residuals += list(derivative(d) - k_lab.cross(d))
+    if solution.force_free:
+        residuals += list(force_lab)
+    if solution.axial_moment:
+        residuals += list(moment_lab.cross(LAB_Z))
+    return [r.subs(M3, solution.moment) for r in residuals]
+
+
+def verdict(name, residuals, extra_method=""):
+    test = all_zero(residuals)
+    status = {True: VERIFIED, False: FAILED, None: UNDECIDED}[test.zero]
+    method = test.method if test.method.startswith("numeric") else f"symbolic ({test.method})"
+    return {"name": name, "status": status, "method": method + extra_method,
+            "max_residual": float(test.residual), "detail": ""}
+
+
+def check_solution(solution):
+    """Two verdicts: the full components (a)-(f), and the vector equations in the lab."""
+    components = verdict(f"{solution.name}: (a)-(f)", component_residuals(solution))
+    components["detail"] = solution.description + "; f1, f2 from (f1r), (f2r)"
+    vectors = verdict(f"{solution.name}: vector form", vector_residuals(solution))
+    claims = ["F' = 0", "M' = F x d3", "d_i' = k x d_i"]
+    claims += ["F = 0"] if solution.force_free else []
+    claims += ["M parallel to the axis"] if solution.axial_moment else []
+    vectors["detail"] = "explicit lab frame: " + ", ".join(claims)
+    return [components, vectors]
+
+
+def check_solutions(solutions=None):
+    rows = []
+    for solution in solutions or paper_solutions():
+        rows.extend(check_solution(solution))
+        rows.append(check_integrated(solution))
+    return rows
+
+
+def numeric_residuals(solution, bending, twisting=None, constants=None, points=(0.5, 1.7, 3.1, 4.6), digits=30,
+                      vector=False):
+    """Largest |residual| of (a)-(f) (or the vector form) for concrete B(s), C(s) at 30 digits.
+
+    The angles are integrated: xi(s) = int_0^s (M3/C - tau_F), theta(s) = int_0^s theta'.
+    """
+    twisting = twisting if twisting is not None else 1 + s / 10
+    constants = dict(constants or {})
+    residuals = vector_residuals(solution) if vector else component_residuals(solution)
+    concrete = {B(s): bending, C(s): twisting}
+    angle_symbols = {xi(s): Symbol("xi_value"), theta(s): Symbol("theta_value")}
+    rates_ = {angle: rate.subs(B(s), bending).subs(C(s), twisting).subs(constants).doit()
+              for angle, rate in _angle_rates(solution).items()}
+    worst = mpmath.mpf(0)
+    with mpmath.workdps(digits):
+        rate_functions = {angle: lambdify(s, rate, "mpmath") for angle, rate in rates_.items()}
+        for residual in residuals:
+            expr = residual.subs(concrete).doit().subs(constants).subs(angle_symbols)
+            if expr.atoms(AppliedUndef) or expr.atoms(Derivative):
+                raise ValueError(f"residual still holds unknown functions: {expr.atoms(AppliedUndef)}")
+            evaluate = lambdify((s, Symbol("xi_value"), Symbol("theta_value")), expr, "mpmath")
+            for point in points:
+                point = mpmath.mpf(point)
+                angles = [mpmath.quad(rate_functions[angle], [0, point]) for angle in (xi, theta)]
+                worst = max(worst, abs(evaluate(point, *angles)))
+    return worst
+
+
+def _concrete_case(solution):
+    """A concrete profile and parameters on which to integrate the frame of each solution."""
+    fig2c = 1 + sin(s / 25 + 2) / 10
+    twisting = 1 + s / 10
+    if solution.stiffness is not None:  # the rings: B from (ring) with K = 1/2
+        values = {K: S(1) / 2, A0: S(1) / 10, B0: S(1) / 20, C0: S(1) / 4}
+        return solution.stiffness.subs(values), twisting, {**values, M3: S(1) / 20}
+    return fig2c, twisting, {M3: S(1) / 20, beta: S(24) / 5, c: S(6) / 25}
+
+
+def check_integrated(solution, digits=30):
+    """The vector equations at `digits` digits on a concrete profile, angles integrated by quadrature."""
+    bending, twisting, values = _concrete_case(solution)
+    worst = numeric_residuals(solution, bending, twisting, values, digits=digits, vector=True)
+    status = VERIFIED if worst < mpmath.mpf(10) ** (5 - digits) else FAILED
+    return {"name": f"{solution.name}: integrated frame", "status": status,
+            "method": f"numeric ({digits} digits, 4 points, xi and theta by quadrature)",
+            "max_residual": float(worst), "detail": f"vector form with B = {bending}, C = {twisting}"}

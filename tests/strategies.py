@@ -1,0 +1,45 @@
+"""Hypothesis strategies: positive stiffness profiles built directly as SymPy expressions.
+
+Every parameter is a bounded rational (integers over 100), so there are no NaNs, infinities or
+subnormals, and each family is bounded below by 0.2 on [0, LENGTH].
+"""
+from hypothesis import strategies as st
+from sympy import Rational, cos, exp, sin
+
+from derive.model import s
+
+LENGTH = 10
+
+
+def _rationals(low, high, denominator=100):
+    return st.integers(int(low * denominator), int(high * denominator)).map(lambda n: Rational(n, denominator))
+
+
+def _bounded_coefficients(count, budget=Rational(8, 10)):
+    """`count` rationals whose absolute values add up to at most `budget`."""
+    return st.lists(_rationals(-1, 1), min_size=count, max_size=count).map(
+        lambda xs: [x * budget / max(1, sum(abs(y) for y in xs)) for x in xs])
+
+
+polynomials = st.integers(1, 4).flatmap(_bounded_coefficients).map(
+    lambda coefficients: 1 + sum(a * (s / LENGTH) ** (k + 1) for k, a in enumerate(coefficients)))
+
+fourier_series = st.tuples(st.integers(1, 3).flatmap(lambda n: _bounded_coefficients(2 * n)), _rationals(0.1, 1.5)).map(
+    lambda args: 1 + sum(args[0][2 * k] * cos((k + 1) * args[1] * s) + args[0][2 * k + 1] * sin((k + 1) * args[1] * s)
+                         for k in range(len(args[0]) // 2)))
+
+soft_spots = st.lists(st.tuples(_rationals(0.05, 0.4), _rationals(0, LENGTH), _rationals(0.3, 2)), min_size=1, max_size=3).map(
+    lambda spots: 1 - sum(depth * exp(-((s - centre) / width) ** 2) for depth, centre, width in spots))
+
+exponentials = st.tuples(_rationals(0.5, 2), _rationals(-1, 1)).map(lambda ab: ab[0] * exp(ab[1] * s / LENGTH))
+
+rationals = st.tuples(_rationals(0, 2), _rationals(0, 2)).map(lambda ab: (1 + ab[0] * s / LENGTH) / (1 + ab[1] * s / LENGTH))
+
+stiffness_profiles = st.one_of(polynomials, fourier_series, soft_spots, exponentials, rationals)
+
+
+def nonconstant(profile):
+    return profile.diff(s) != 0
+
+
+nonconstant_profiles = stiffness_profiles.filter(nonconstant)
