@@ -17,6 +17,42 @@ def generalized_helix_curvature(bending, torsional_moment, lancret_ratio):
     return lancret_ratio*torsional_moment/bending
 
 
+def generalized_helix_curvature_d1(bending, bending_d1, torsional_moment, lancret_ratio):
+    """k_F' on the generalized helix.
+
+    From (kf_1). B must be positive.
+    """
+    bending = mpmath.mpmathify(bending)
+    bending_d1 = mpmath.mpmathify(bending_d1)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    return -bending_d1*lancret_ratio*torsional_moment/bending**2
+
+
+def generalized_helix_curvature_d2(bending, bending_d1, bending_d2, torsional_moment, lancret_ratio):
+    """k_F'' on the generalized helix.
+
+    From (kf_1). B must be positive.
+    """
+    bending = mpmath.mpmathify(bending)
+    bending_d1 = mpmath.mpmathify(bending_d1)
+    bending_d2 = mpmath.mpmathify(bending_d2)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    return -bending_d2*lancret_ratio*torsional_moment/bending**2 + 2*bending_d1**2*lancret_ratio*torsional_moment/bending**3
+
+
+def generalized_helix_torsion_d1(bending, bending_d1, torsional_moment):
+    """tau_F' on the generalized helix.
+
+    From (tf_1). B must be positive.
+    """
+    bending = mpmath.mpmathify(bending)
+    bending_d1 = mpmath.mpmathify(bending_d1)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    return -bending_d1*torsional_moment/bending**2
+
+
 def generalized_helix_torsion(bending, torsional_moment):
     """tau_F = M3 / B on the generalized helix.
 
@@ -100,6 +136,29 @@ def planar_curvature(bending, moment_constant):
     return moment_constant/bending
 
 
+def planar_curvature_d1(bending, bending_d1, moment_constant):
+    """k_F' on the non-twisted planar branch.
+
+    From (solk_F). B must be positive.
+    """
+    bending = mpmath.mpmathify(bending)
+    bending_d1 = mpmath.mpmathify(bending_d1)
+    moment_constant = mpmath.mpmathify(moment_constant)
+    return -bending_d1*moment_constant/bending**2
+
+
+def planar_curvature_d2(bending, bending_d1, bending_d2, moment_constant):
+    """k_F'' on the non-twisted planar branch.
+
+    From (solk_F). B must be positive.
+    """
+    bending = mpmath.mpmathify(bending)
+    bending_d1 = mpmath.mpmathify(bending_d1)
+    bending_d2 = mpmath.mpmathify(bending_d2)
+    moment_constant = mpmath.mpmathify(moment_constant)
+    return -bending_d2*moment_constant/bending**2 + 2*bending_d1**2*moment_constant/bending**3
+
+
 def ring_stiffness(s, ring_curvature, ring_a0, ring_b0, ring_c0):
     """B(s) of a ring of curvature K.
 
@@ -127,6 +186,19 @@ def ring_stiffness_d1(s, ring_curvature, ring_a0, ring_b0):
     return -ring_a0*ring_curvature*mpmath.sin(common_0) + ring_b0*ring_curvature*mpmath.cos(common_0)
 
 
+def ring_stiffness_d2(s, ring_curvature, ring_a0, ring_b0):
+    """Second derivative of B(s) of a ring.
+
+    From (ring).
+    """
+    s = mpmath.mpmathify(s)
+    ring_curvature = mpmath.mpmathify(ring_curvature)
+    ring_a0 = mpmath.mpmathify(ring_a0)
+    ring_b0 = mpmath.mpmathify(ring_b0)
+    common_0 = ring_curvature*s
+    return -ring_curvature**2*(ring_a0*mpmath.cos(common_0) + ring_b0*mpmath.sin(common_0))
+
+
 def ring_tension(s, ring_curvature, ring_a0, ring_b0):
     """f3 of the non-twisted ring.
 
@@ -138,6 +210,19 @@ def ring_tension(s, ring_curvature, ring_a0, ring_b0):
     ring_b0 = mpmath.mpmathify(ring_b0)
     common_0 = ring_curvature*s
     return -ring_curvature**2*(ring_a0*mpmath.cos(common_0) + ring_b0*mpmath.sin(common_0))
+
+
+def ring_tension_d1(s, ring_curvature, ring_a0, ring_b0):
+    """f3' of the non-twisted ring.
+
+    From (f3per).
+    """
+    s = mpmath.mpmathify(s)
+    ring_curvature = mpmath.mpmathify(ring_curvature)
+    ring_a0 = mpmath.mpmathify(ring_a0)
+    ring_b0 = mpmath.mpmathify(ring_b0)
+    common_0 = ring_curvature*s
+    return -ring_curvature**2*(-ring_a0*ring_curvature*mpmath.sin(common_0) + ring_b0*ring_curvature*mpmath.cos(common_0))
 
 
 def planar_tension(bending, bending_d1, bending_d2, curvature, curvature_d1, curvature_d2):
@@ -254,6 +339,9 @@ def circular_helix_residual(bending_d1, helix_curvature, helix_torsion):
 
 ARGUMENTS = {
     'generalized_helix_curvature': ('bending', 'torsional_moment', 'lancret_ratio'),
+    'generalized_helix_curvature_d1': ('bending', 'bending_d1', 'torsional_moment', 'lancret_ratio'),
+    'generalized_helix_curvature_d2': ('bending', 'bending_d1', 'bending_d2', 'torsional_moment', 'lancret_ratio'),
+    'generalized_helix_torsion_d1': ('bending', 'bending_d1', 'torsional_moment'),
     'generalized_helix_torsion': ('bending', 'torsional_moment'),
     'generalized_helix_turning_rate': ('bending', 'torsional_moment', 'lancret_ratio'),
     'axis_angle': ('lancret_ratio',),
@@ -262,9 +350,13 @@ ARGUMENTS = {
     'twist_density': ('twisting', 'torsional_moment'),
     'twist_rate': ('twisting', 'torsion', 'torsional_moment'),
     'planar_curvature': ('bending', 'moment_constant'),
+    'planar_curvature_d1': ('bending', 'bending_d1', 'moment_constant'),
+    'planar_curvature_d2': ('bending', 'bending_d1', 'bending_d2', 'moment_constant'),
     'ring_stiffness': ('s', 'ring_curvature', 'ring_a0', 'ring_b0', 'ring_c0'),
     'ring_stiffness_d1': ('s', 'ring_curvature', 'ring_a0', 'ring_b0'),
+    'ring_stiffness_d2': ('s', 'ring_curvature', 'ring_a0', 'ring_b0'),
     'ring_tension': ('s', 'ring_curvature', 'ring_a0', 'ring_b0'),
+    'ring_tension_d1': ('s', 'ring_curvature', 'ring_a0', 'ring_b0'),
     'planar_tension': ('bending', 'bending_d1', 'bending_d2', 'curvature', 'curvature_d1', 'curvature_d2'),
     'helical_tension': ('bending', 'bending_d1', 'bending_d2', 'torsion', 'torsion_d1', 'torsion_d2', 'torsional_moment'),
     'force_normal': ('bending', 'bending_d1', 'curvature', 'curvature_d1'),
@@ -277,6 +369,9 @@ ARGUMENTS = {
 
 SOURCES = {
     'generalized_helix_curvature': 'kf_1',
+    'generalized_helix_curvature_d1': 'kf_1',
+    'generalized_helix_curvature_d2': 'kf_1',
+    'generalized_helix_torsion_d1': 'tf_1',
     'generalized_helix_torsion': 'tf_1',
     'generalized_helix_turning_rate': 'kf_1, helix_axis_angle',
     'axis_angle': 'helix_axis_angle',
@@ -285,9 +380,13 @@ SOURCES = {
     'twist_density': 'k3',
     'twist_rate': 'fr',
     'planar_curvature': 'solk_F',
+    'planar_curvature_d1': 'solk_F',
+    'planar_curvature_d2': 'solk_F',
     'ring_stiffness': 'ring',
     'ring_stiffness_d1': 'ring',
+    'ring_stiffness_d2': 'ring',
     'ring_tension': 'f3per',
+    'ring_tension_d1': 'f3per',
     'planar_tension': 'f3',
     'helical_tension': 'f3_2',
     'force_normal': 'F2',

@@ -22,6 +22,48 @@ def generalized_helix_curvature(bending, torsional_moment, lancret_ratio):
     return _shaped(value, bending, torsional_moment, lancret_ratio)
 
 
+def generalized_helix_curvature_d1(bending, bending_d1, torsional_moment, lancret_ratio):
+    """k_F' on the generalized helix.
+
+    From (kf_1). B must be positive.
+    """
+    bending = numpy.asarray(bending, dtype=numpy.float64)
+    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -bending_d1*lancret_ratio*torsional_moment/bending**2
+    return _shaped(value, bending, bending_d1, torsional_moment, lancret_ratio)
+
+
+def generalized_helix_curvature_d2(bending, bending_d1, bending_d2, torsional_moment, lancret_ratio):
+    """k_F'' on the generalized helix.
+
+    From (kf_1). B must be positive.
+    """
+    bending = numpy.asarray(bending, dtype=numpy.float64)
+    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
+    bending_d2 = numpy.asarray(bending_d2, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -bending_d2*lancret_ratio*torsional_moment/bending**2 + 2*bending_d1**2*lancret_ratio*torsional_moment/bending**3
+    return _shaped(value, bending, bending_d1, bending_d2, torsional_moment, lancret_ratio)
+
+
+def generalized_helix_torsion_d1(bending, bending_d1, torsional_moment):
+    """tau_F' on the generalized helix.
+
+    From (tf_1). B must be positive.
+    """
+    bending = numpy.asarray(bending, dtype=numpy.float64)
+    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -bending_d1*torsional_moment/bending**2
+    return _shaped(value, bending, bending_d1, torsional_moment)
+
+
 def generalized_helix_torsion(bending, torsional_moment):
     """tau_F = M3 / B on the generalized helix.
 
@@ -121,6 +163,33 @@ def planar_curvature(bending, moment_constant):
     return _shaped(value, bending, moment_constant)
 
 
+def planar_curvature_d1(bending, bending_d1, moment_constant):
+    """k_F' on the non-twisted planar branch.
+
+    From (solk_F). B must be positive.
+    """
+    bending = numpy.asarray(bending, dtype=numpy.float64)
+    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
+    moment_constant = numpy.asarray(moment_constant, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -bending_d1*moment_constant/bending**2
+    return _shaped(value, bending, bending_d1, moment_constant)
+
+
+def planar_curvature_d2(bending, bending_d1, bending_d2, moment_constant):
+    """k_F'' on the non-twisted planar branch.
+
+    From (solk_F). B must be positive.
+    """
+    bending = numpy.asarray(bending, dtype=numpy.float64)
+    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
+    bending_d2 = numpy.asarray(bending_d2, dtype=numpy.float64)
+    moment_constant = numpy.asarray(moment_constant, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -bending_d2*moment_constant/bending**2 + 2*bending_d1**2*moment_constant/bending**3
+    return _shaped(value, bending, bending_d1, bending_d2, moment_constant)
+
+
 def ring_stiffness(s, ring_curvature, ring_a0, ring_b0, ring_c0):
     """B(s) of a ring of curvature K.
 
@@ -152,6 +221,21 @@ def ring_stiffness_d1(s, ring_curvature, ring_a0, ring_b0):
     return _shaped(value, s, ring_curvature, ring_a0, ring_b0)
 
 
+def ring_stiffness_d2(s, ring_curvature, ring_a0, ring_b0):
+    """Second derivative of B(s) of a ring.
+
+    From (ring).
+    """
+    s = numpy.asarray(s, dtype=numpy.float64)
+    ring_curvature = numpy.asarray(ring_curvature, dtype=numpy.float64)
+    ring_a0 = numpy.asarray(ring_a0, dtype=numpy.float64)
+    ring_b0 = numpy.asarray(ring_b0, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = ring_curvature*s
+        value = -ring_curvature**2*(ring_a0*numpy.cos(common_0) + ring_b0*numpy.sin(common_0))
+    return _shaped(value, s, ring_curvature, ring_a0, ring_b0)
+
+
 def ring_tension(s, ring_curvature, ring_a0, ring_b0):
     """f3 of the non-twisted ring.
 
@@ -164,6 +248,21 @@ def ring_tension(s, ring_curvature, ring_a0, ring_b0):
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = ring_curvature*s
         value = -ring_curvature**2*(ring_a0*numpy.cos(common_0) + ring_b0*numpy.sin(common_0))
+    return _shaped(value, s, ring_curvature, ring_a0, ring_b0)
+
+
+def ring_tension_d1(s, ring_curvature, ring_a0, ring_b0):
+    """f3' of the non-twisted ring.
+
+    From (f3per).
+    """
+    s = numpy.asarray(s, dtype=numpy.float64)
+    ring_curvature = numpy.asarray(ring_curvature, dtype=numpy.float64)
+    ring_a0 = numpy.asarray(ring_a0, dtype=numpy.float64)
+    ring_b0 = numpy.asarray(ring_b0, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = ring_curvature*s
+        value = -ring_curvature**2*(-ring_a0*ring_curvature*numpy.sin(common_0) + ring_b0*ring_curvature*numpy.cos(common_0))
     return _shaped(value, s, ring_curvature, ring_a0, ring_b0)
 
 
@@ -297,6 +396,9 @@ def circular_helix_residual(bending_d1, helix_curvature, helix_torsion):
 
 ARGUMENTS = {
     'generalized_helix_curvature': ('bending', 'torsional_moment', 'lancret_ratio'),
+    'generalized_helix_curvature_d1': ('bending', 'bending_d1', 'torsional_moment', 'lancret_ratio'),
+    'generalized_helix_curvature_d2': ('bending', 'bending_d1', 'bending_d2', 'torsional_moment', 'lancret_ratio'),
+    'generalized_helix_torsion_d1': ('bending', 'bending_d1', 'torsional_moment'),
     'generalized_helix_torsion': ('bending', 'torsional_moment'),
     'generalized_helix_turning_rate': ('bending', 'torsional_moment', 'lancret_ratio'),
     'axis_angle': ('lancret_ratio',),
@@ -305,9 +407,13 @@ ARGUMENTS = {
     'twist_density': ('twisting', 'torsional_moment'),
     'twist_rate': ('twisting', 'torsion', 'torsional_moment'),
     'planar_curvature': ('bending', 'moment_constant'),
+    'planar_curvature_d1': ('bending', 'bending_d1', 'moment_constant'),
+    'planar_curvature_d2': ('bending', 'bending_d1', 'bending_d2', 'moment_constant'),
     'ring_stiffness': ('s', 'ring_curvature', 'ring_a0', 'ring_b0', 'ring_c0'),
     'ring_stiffness_d1': ('s', 'ring_curvature', 'ring_a0', 'ring_b0'),
+    'ring_stiffness_d2': ('s', 'ring_curvature', 'ring_a0', 'ring_b0'),
     'ring_tension': ('s', 'ring_curvature', 'ring_a0', 'ring_b0'),
+    'ring_tension_d1': ('s', 'ring_curvature', 'ring_a0', 'ring_b0'),
     'planar_tension': ('bending', 'bending_d1', 'bending_d2', 'curvature', 'curvature_d1', 'curvature_d2'),
     'helical_tension': ('bending', 'bending_d1', 'bending_d2', 'torsion', 'torsion_d1', 'torsion_d2', 'torsional_moment'),
     'force_normal': ('bending', 'bending_d1', 'curvature', 'curvature_d1'),
@@ -320,6 +426,9 @@ ARGUMENTS = {
 
 SOURCES = {
     'generalized_helix_curvature': 'kf_1',
+    'generalized_helix_curvature_d1': 'kf_1',
+    'generalized_helix_curvature_d2': 'kf_1',
+    'generalized_helix_torsion_d1': 'tf_1',
     'generalized_helix_torsion': 'tf_1',
     'generalized_helix_turning_rate': 'kf_1, helix_axis_angle',
     'axis_angle': 'helix_axis_angle',
@@ -328,9 +437,13 @@ SOURCES = {
     'twist_density': 'k3',
     'twist_rate': 'fr',
     'planar_curvature': 'solk_F',
+    'planar_curvature_d1': 'solk_F',
+    'planar_curvature_d2': 'solk_F',
     'ring_stiffness': 'ring',
     'ring_stiffness_d1': 'ring',
+    'ring_stiffness_d2': 'ring',
     'ring_tension': 'f3per',
+    'ring_tension_d1': 'f3per',
     'planar_tension': 'f3',
     'helical_tension': 'f3_2',
     'force_normal': 'F2',
