@@ -60,7 +60,7 @@ def _arguments(expr, order):
 
 ORDER = (
     "s", "bending", "bending_d1", "bending_d2", "bending_d3", "twisting", "curvature", "curvature_d1",
-    "curvature_d2", "curvature_d3", "torsion", "torsion_d1", "torsion_d2", "tension", "tension_d1", "bending_at_0", "curvature_at_0",
+    "curvature_d2", "curvature_d3", "torsion", "torsion_d1", "torsion_d2", "torsion_d3", "tension", "tension_d1", "bending_at_0", "curvature_at_0",
     "torsional_moment", "lancret_ratio", "moment_constant", "ring_curvature", "ring_a0", "ring_b0",
     "ring_c0", "helix_curvature", "helix_torsion",
 )
@@ -121,6 +121,8 @@ def kernels():
                "k_F must be nonzero: a straight piece leaves f3 undetermined by (f3)."),
         kernel("helical_tension", "f3_2", "f3 = (B tau_F)'' / tau_F + tau_F (M3 - B tau_F) on a Lancret helix.",
                result("f3_2").rhs, "tau_F must be nonzero."),
+        kernel("helical_tension_d1", "f3_2", "f3' on a Lancret helix, from (f3_2).",
+               result("f3_2").rhs.diff(s), "tau_F must be nonzero."),
         kernel("force_normal", "F2", "F . n = -(B k_F)'.", force[0]),
         kernel("force_binormal", "F2", "F . b = k_F (M3 - B tau_F).", force[1]),
         kernel("residual_dif_1", "dif_1", "Left side of (dif_1).", result("dif_1")),

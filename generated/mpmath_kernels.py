@@ -256,6 +256,27 @@ def helical_tension(bending, bending_d1, bending_d2, torsion, torsion_d1, torsio
     return bending*common_0*torsion_d2 - bending*torsion**2 + 2*bending_d1*common_0*torsion_d1 + bending_d2 + torsion*torsional_moment
 
 
+def helical_tension_d1(bending, bending_d1, bending_d2, bending_d3, torsion, torsion_d1, torsion_d2, torsion_d3, torsional_moment):
+    """f3' on a Lancret helix, from (f3_2).
+
+    From (f3_2). tau_F must be nonzero.
+    """
+    bending = mpmath.mpmathify(bending)
+    bending_d1 = mpmath.mpmathify(bending_d1)
+    bending_d2 = mpmath.mpmathify(bending_d2)
+    bending_d3 = mpmath.mpmathify(bending_d3)
+    torsion = mpmath.mpmathify(torsion)
+    torsion_d1 = mpmath.mpmathify(torsion_d1)
+    torsion_d2 = mpmath.mpmathify(torsion_d2)
+    torsion_d3 = mpmath.mpmathify(torsion_d3)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    common_0 = 2*torsion_d1
+    common_1 = torsion**2
+    common_2 = 1/torsion
+    common_3 = 1/common_1
+    return -bending*common_0*torsion + bending*common_2*torsion_d3 - bending*common_3*torsion_d1*torsion_d2 - bending_d1*common_1 + 3*bending_d1*common_2*torsion_d2 - 2*bending_d1*common_3*torsion_d1**2 + bending_d2*common_0*common_2 + bending_d3 + torsion_d1*torsional_moment
+
+
 def force_normal(bending, bending_d1, curvature, curvature_d1):
     """F . n = -(B k_F)'.
 
@@ -359,6 +380,7 @@ ARGUMENTS = {
     'ring_tension_d1': ('s', 'ring_curvature', 'ring_a0', 'ring_b0'),
     'planar_tension': ('bending', 'bending_d1', 'bending_d2', 'curvature', 'curvature_d1', 'curvature_d2'),
     'helical_tension': ('bending', 'bending_d1', 'bending_d2', 'torsion', 'torsion_d1', 'torsion_d2', 'torsional_moment'),
+    'helical_tension_d1': ('bending', 'bending_d1', 'bending_d2', 'bending_d3', 'torsion', 'torsion_d1', 'torsion_d2', 'torsion_d3', 'torsional_moment'),
     'force_normal': ('bending', 'bending_d1', 'curvature', 'curvature_d1'),
     'force_binormal': ('bending', 'curvature', 'torsion', 'torsional_moment'),
     'residual_dif_1': ('bending', 'bending_d1', 'curvature', 'curvature_d1', 'torsion', 'torsion_d1', 'torsional_moment'),
@@ -389,6 +411,7 @@ SOURCES = {
     'ring_tension_d1': 'f3per',
     'planar_tension': 'f3',
     'helical_tension': 'f3_2',
+    'helical_tension_d1': 'f3_2',
     'force_normal': 'F2',
     'force_binormal': 'F2',
     'residual_dif_1': 'dif_1',

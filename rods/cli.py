@@ -1,4 +1,4 @@
-"""`rods derive | check | reproduce`: parse the arguments and call into the packages."""
+"""`rods derive | check | scene | reproduce`: parse the arguments and call into the packages."""
 import argparse
 import sys
 import time
@@ -77,9 +77,57 @@ def _check(args):
     return status
 
 
+def _scene(args):
+    from simulate.errors import SceneError
+    from simulate.plan import describe
+    from simulate.run import run
+    from simulate.scene import load
+
+    status = 0
+    for path in args.files:
+        try:
+            scene = load(path)
+            if args.plan:
+                print(describe(scene))
+                continue
+            code, summary = run(scene, args.out, strict=args.strict)
+        except SceneError as error:
+            print(f"rods scene: {error}", file=sys.stderr)
+            status = max(status, 3)
+            continue
+        print(_scene_line(summary, code, args.out))
+        for warning in summary["warnings"]:
+            print(f"    warning: {warning}")
+        status = max(status, code)
+    return status
+
+
+def _scene_line(summary, code, out):
+    verdict = summary["verdict"]
+    expected = "" if verdict == "equilibrium" else f" (expected {summary['expected']})"
+    extra = ""
+    if "centerline" in summary["computed"]:
+        extra = f", centerline error <= {summary['computed']['centerline']['error_estimate']:.2g}"
+    if "equilibrium_residual_max" in summary:
+        extra += f", max |residual| = {summary['equilibrium_residual_max']:.3g}"
+    if "closure_gap" in summary:
+        extra += f", closure gap {summary['closure_gap']:.2g}"
+    mark = "ok" if code == 0 else "FAILED"
+    return f"  {mark:6s} {summary['scene']:32s} {verdict}{expected}{extra}  -> {out}/{summary['scene']}/"
+
+
 def _reproduce(args):
+    from pathlib import Path
+
+    import simulate
+
+    print("== rods derive --check")
     status = _derive(argparse.Namespace(explain=None, check=True, update=False, out=None))
-    status = max(status, _check(argparse.Namespace(json=None)))
+    print("== rods check")
+    status = max(status, _check(argparse.Namespace(json=str(Path(args.out) / "check.json"))))
+    scenes = sorted((Path(simulate.__file__).resolve().parents[1] / "scenes").glob("*.toml"))
+    print(f"== rods scene ({len(scenes)} scenes)")
+    status = max(status, _scene(argparse.Namespace(files=scenes, out=args.out, plan=False, strict=True)))
     print("reproduce:", "ok" if status == 0 else "FAILED")
     return status
 
@@ -103,7 +151,15 @@ def parser():
     check.add_argument("--json", metavar="FILE", help="also write the verdicts as JSON")
     check.set_defaults(run=_check)
 
-    reproduce = commands.add_parser("reproduce", help="derivation and checks, with a summary")
+    scene = commands.add_parser("scene", help="compute what scene files ask for")
+    scene.add_argument("files", nargs="+", metavar="FILE", help="scene files (TOML)")
+    scene.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
+    scene.add_argument("--plan", action="store_true", help="print the plan of each scene; compute nothing")
+    scene.add_argument("--strict", action="store_true", help="exit 1 when a tolerance cannot be met")
+    scene.set_defaults(run=_scene)
+
+    reproduce = commands.add_parser("reproduce", help="derivation check, rods check and every shipped scene")
+    reproduce.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
     reproduce.set_defaults(run=_reproduce)
     return top
 

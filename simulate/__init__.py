@@ -1,0 +1,1 @@
+"""Numbers from the generated kernels: scenes, plans, centerlines, frames, forces, figures."""

@@ -1,0 +1,99 @@
+"""Centerlines from the turning angle: theta(s) = int theta', tangent t(theta), x = int t.
+
+The frame of a Lancret helix with axis z is t = (-sin a sin theta, sin a cos theta, cos a),
+n = (-cos theta, -sin theta, 0), b = t x n (planar curves: a = pi/2). Closed forms are used where
+the turning rate allows them (constant rate; rate A / B with B linear); otherwise both integrals
+are adaptive piecewise-Chebyshev antiderivatives.
+"""
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy
+
+from .expressions import linear_coefficients
+from .spectral import antiderivative
+
+ROUNDING = 4 * numpy.finfo(float).eps
+
+
+@dataclass
+class Curve:
+    angle: Callable  # theta(s)
+    position: Callable  # canonical x(s), shape (3, n)
+    method: str
+    error: float
+    evaluations: int
+    converged: bool = True
+
+
+def canonical_frame(theta, alpha):
+    """t, n, b (each shape (3, n)) for turning angles theta and axis angle alpha."""
+    sa, ca = math.sin(alpha), math.cos(alpha)
+    tangent = numpy.stack([-sa * numpy.sin(theta), sa * numpy.cos(theta), numpy.full_like(theta, ca)])
+    normal = numpy.stack([-numpy.cos(theta), -numpy.sin(theta), numpy.zeros_like(theta)])
+    binormal = numpy.stack([ca * numpy.sin(theta), -ca * numpy.cos(theta), numpy.full_like(theta, sa)])
+    return tangent, normal, binormal
+
+
+def _rate_kind(scene):
+    if scene.family in ("ring", "circular-helix"):
+        return "constant", None
+    if scene.family in ("planar", "generalized-helix"):
+        line = linear_coefficients(scene.bending)
+        if line is not None:
+            return ("constant", None) if line[1] == 0 else ("linear", line)
+    return "general", None
+
+
+def curve(scene, fields):
+    """The turning angle and canonical centerline of the scene, with method and error estimate."""
+    alpha, x0, length = fields.axis_angle, fields.initial_radius, scene.length
+    sa, ca = math.sin(alpha), math.cos(alpha)
+    kind, line = _rate_kind(scene)
+    if kind == "constant":
+        rate = float(fields.turning_rate(numpy.array([0.0]))[0])
+        angle = lambda s: rate * numpy.asarray(s, dtype=float)
+        def position(s):
+            s = numpy.asarray(s, dtype=float)
+            return numpy.stack([x0 - sa * (1 - numpy.cos(rate * s)) / rate, sa * numpy.sin(rate * s) / rate, ca * s])
+        return Curve(angle, position, "closed form (constant turning rate)", ROUNDING * length * (1 + abs(rate) * length), 1)
+    if kind == "linear":
+        b0, b1 = line
+        strength = float(fields.turning_rate(numpy.array([0.0]))[0]) * b0  # theta' = strength / B
+        a = strength / b1
+        angle = lambda s: a * numpy.log1p(b1 * numpy.asarray(s, dtype=float) / b0)
+        def position(s):
+            s = numpy.asarray(s, dtype=float)
+            u, theta = 1 + b1 * s / b0, angle(s)
+            scale = b0 / b1 / (1 + a * a)
+            sine_integral = scale * (u * (numpy.sin(theta) - a * numpy.cos(theta)) + a)
+            cosine_integral = scale * (u * (numpy.cos(theta) + a * numpy.sin(theta)) - 1)
+            return numpy.stack([x0 - sa * sine_integral, sa * cosine_integral, ca * s])
+        return Curve(angle, position, "closed form (B linear: logarithmic turning angle)",
+                     ROUNDING * length * (1 + abs(a) * math.log1p(abs(b1) * length / b0)), 1)
+    tolerance = scene.tolerance
+    theta = antiderivative(lambda s: fields.turning_rate(s)[None, :], length, tolerance / (4 * length))
+    angle = lambda s: theta(numpy.asarray(s, dtype=float))[0]
+    tangent = lambda s: canonical_frame(angle(s), alpha)[0]
+    x = antiderivative(tangent, length, tolerance / 2, start=(x0, 0.0, 0.0))
+    error = x.error + length * theta.error
+    return Curve(angle, x, "spectral (adaptive piecewise Chebyshev, turning angle then position)", error,
+                 theta.evaluations + x.evaluations, theta.converged and x.converged)
+
+
+def placement(scene, fields):
+    """Rotation R and offset so that x = R x_canonical + offset honours the scene's initial frame and position."""
+    if scene.initial_frame is None:
+        rotation = numpy.eye(3)
+    else:
+        tangent, normal = (numpy.array(v, dtype=float) for v in scene.initial_frame)
+        tangent /= numpy.linalg.norm(tangent)
+        normal = normal - normal.dot(tangent) * tangent
+        normal /= numpy.linalg.norm(normal)
+        user = numpy.column_stack([tangent, normal, numpy.cross(tangent, normal)])
+        canonical = numpy.column_stack([v[:, 0] for v in canonical_frame(numpy.zeros(1), fields.axis_angle)])
+        rotation = user @ canonical.T
+    start = numpy.array([fields.initial_radius, 0.0, 0.0]) if scene.family != "straight" else numpy.zeros(3)
+    target = numpy.array(scene.initial_position) if scene.initial_position is not None else start
+    return rotation, target - rotation @ start

@@ -1,0 +1,48 @@
+"""Pictures of a scene: 3-D with the helix axis for helices, a curvature-coloured line for planar curves."""
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+
+
+def _equal_3d(axes, points):
+    centre = points.mean(axis=0)
+    radius = numpy.max(numpy.ptp(points, axis=0)) / 2 or 1.0
+    for set_limits, c in zip((axes.set_xlim, axes.set_ylim, axes.set_zlim), centre):
+        set_limits(c - radius, c + radius)
+    axes.set_box_aspect((1, 1, 1))
+
+
+def figure_png(scene, s, centerline, curvature):
+    """PNG bytes of the scene's centerline."""
+    planar = numpy.ptp(centerline[:, 2]) < 1e-9 * max(1.0, numpy.ptp(centerline[:, :2]))
+    fig = plt.figure(figsize=(6, 6), dpi=100)
+    if planar:
+        axes = fig.add_subplot()
+        segments = numpy.stack([centerline[:-1, :2], centerline[1:, :2]], axis=1)
+        lines = LineCollection(segments, array=curvature[:-1], cmap="viridis", linewidth=2)
+        axes.add_collection(lines)
+        fig.colorbar(lines, ax=axes, label="curvature $k_F$")
+        axes.set_xlabel("x")
+        axes.set_ylabel("y")
+        axes.set_aspect("equal")
+        axes.autoscale()
+    else:
+        axes = fig.add_subplot(projection="3d")
+        axes.plot(*centerline.T, linewidth=1.2, label="centerline")
+        z = centerline[:, 2]
+        axes.plot([0, 0], [0, 0], [z.min(), z.max()], "k--", linewidth=1, label="helix axis")
+        axes.set_xlabel("x")
+        axes.set_ylabel("y")
+        axes.set_zlabel("z")
+        _equal_3d(axes, centerline)
+        axes.legend(loc="upper left")
+    axes.set_title(f"{scene.name}: {scene.family}, L = {scene.length:g}")
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    plt.close(fig)
+    return buffer.getvalue()

@@ -1,0 +1,204 @@
+"""Scene files (TOML): schema, validation and the errors a user can act on."""
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from sympy import Rational
+
+from .errors import SceneError
+from .expressions import FUNCTIONS, Profile, parse
+
+FAMILIES = {
+    "ring": {"curvature", "a0", "b0", "c0"},
+    "planar": {"moment_constant", "initial_curvature", "closed"},
+    "generalized-helix": {"lancret_ratio", "initial_curvature"},
+    "circular-helix": {"curvature", "torsion"},
+    "straight": set(),
+}
+COMMON_SOLUTION_KEYS = {"family", "expect", "initial_frame", "initial_position"}
+WANTS = ("curvature", "torsion", "centerline", "frenet-frame", "material-frame", "twist-density", "force",
+         "moment", "residual", "figure")
+TABLES = {
+    "rod": {"length", "bending", "twisting", "torsional_moment"},
+    "parameters": None,  # any identifier
+    "solution": None,  # checked against the family
+    "output": {"want", "samples", "tolerance"},
+}
+EXPECTATIONS = ("equilibrium", "not-an-equilibrium")
+
+
+@dataclass
+class Scene:
+    path: Path
+    length: float
+    bending: Profile
+    twisting: Profile
+    torsional_moment: float
+    family: str
+    settings: dict
+    want: tuple
+    samples: int
+    tolerance: float
+    expect: str = "equilibrium"
+    initial_frame: tuple = None
+    initial_position: tuple = None
+    parameters: dict = field(default_factory=dict)
+
+    @property
+    def name(self):
+        return self.path.stem
+
+
+def _nearest(key, allowed):
+    near = difflib.get_close_matches(key, sorted(allowed), n=1, cutoff=0.6)
+    return f" (did you mean {near[0]!r}?)" if near else ""
+
+
+def _check_keys(where, table, allowed):
+    for key in table:
+        if key not in allowed:
+            raise SceneError(where, f"unknown key {key!r}{_nearest(key, allowed)}; allowed: {', '.join(sorted(allowed))}")
+
+
+def _number(where, value, positive=False, integer=False, nonnegative=False):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SceneError(where, f"expected a number, got {value!r}")
+    if not math.isfinite(value):
+        raise SceneError(where, f"{value!r} is not a finite number")
+    if integer and not isinstance(value, int):
+        raise SceneError(where, f"expected a whole number, got {value!r}")
+    if positive and value <= 0:
+        raise SceneError(where, f"must be positive, got {value!r}")
+    if nonnegative and value < 0:
+        raise SceneError(where, f"must not be negative, got {value!r}")
+    return value
+
+
+def _vector(where, value):
+    if not isinstance(value, list) or len(value) != 3:
+        raise SceneError(where, f"expected a list of three numbers, got {value!r}")
+    return tuple(float(_number(where, x)) for x in value)
+
+
+def load(path):
+    """Read and validate a scene file; every problem raises SceneError naming file, table and key."""
+    path = Path(path)
+    label = f"scene {path.name}"
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise SceneError(label, "file not found")
+    except tomllib.TOMLDecodeError as error:
+        raise SceneError(label, f"not valid TOML ({error})")
+    _check_keys(label, data, TABLES)
+    for name in ("rod", "solution", "output"):
+        if name not in data:
+            raise SceneError(label, f"missing table [{name}]")
+        if not isinstance(data[name], dict):
+            raise SceneError(label, f"[{name}] must be a table")
+
+    parameters = {}
+    for key, value in data.get("parameters", {}).items():
+        where = f"{label}: [parameters] {key}"
+        if not key.isidentifier() or key == "s" or key in FUNCTIONS:
+            raise SceneError(where, "a parameter name must be an identifier other than s and the function names")
+        parameters[key] = Rational(repr(float(_number(where, value))))
+
+    rod, solution, output = data["rod"], data["solution"], data["output"]
+    _check_keys(f"{label}: [rod]", rod, TABLES["rod"])
+    _check_keys(f"{label}: [output]", output, TABLES["output"])
+    if "family" not in solution:
+        raise SceneError(f"{label}: [solution]", f"missing key 'family'; one of: {', '.join(FAMILIES)}")
+    family = solution["family"]
+    if family not in FAMILIES:
+        raise SceneError(f"{label}: [solution] family", f"unknown family {family!r}{_nearest(str(family), FAMILIES)}; "
+                                                         f"one of: {', '.join(FAMILIES)}")
+    _check_keys(f"{label}: [solution]", solution, FAMILIES[family] | COMMON_SOLUTION_KEYS)
+
+    if "length" not in rod:
+        raise SceneError(f"{label}: [rod]", "missing key 'length'")
+    length = float(_number(f"{label}: [rod] length", rod["length"], positive=True))
+    if family == "ring" and "bending" in rod:
+        raise SceneError(f"{label}: [rod] bending", "the ring family takes B(s) from (ring): give curvature, a0, b0, c0 in [solution]")
+    if family != "ring" and "bending" not in rod:
+        raise SceneError(f"{label}: [rod]", "missing key 'bending'")
+    bending_text = rod.get("bending", "1")
+    bending = Profile(parse(bending_text, parameters, f"{label}: [rod] bending"), str(bending_text), f"{label}: [rod] bending")
+    twisting_text = rod.get("twisting")
+    twisting = None
+    if twisting_text is not None:
+        twisting = Profile(parse(twisting_text, parameters, f"{label}: [rod] twisting"), str(twisting_text),
+                           f"{label}: [rod] twisting", orders=1)
+    moment = float(_number(f"{label}: [rod] torsional_moment", rod.get("torsional_moment", 0.0)))
+
+    settings = {}
+    for key in FAMILIES[family]:
+        if key in solution:
+            value = solution[key]
+            settings[key] = value if key == "closed" else float(_number(f"{label}: [solution] {key}", value))
+    expect = solution.get("expect", "equilibrium")
+    if expect not in EXPECTATIONS:
+        raise SceneError(f"{label}: [solution] expect", f"must be one of {', '.join(EXPECTATIONS)}, got {expect!r}")
+    frame = None
+    if "initial_frame" in solution:
+        table = solution["initial_frame"]
+        where = f"{label}: [solution] initial_frame"
+        if not isinstance(table, dict):
+            raise SceneError(where, "expected a table with keys tangent and normal")
+        _check_keys(where, table, {"tangent", "normal"})
+        if set(table) != {"tangent", "normal"}:
+            raise SceneError(where, "needs both tangent and normal")
+        frame = (_vector(f"{where}.tangent", table["tangent"]), _vector(f"{where}.normal", table["normal"]))
+    position = _vector(f"{label}: [solution] initial_position", solution["initial_position"]) if "initial_position" in solution else None
+
+    if "want" not in output:
+        raise SceneError(f"{label}: [output]", f"missing key 'want'; any of: {', '.join(WANTS)}")
+    want = output["want"]
+    if not isinstance(want, list) or not want:
+        raise SceneError(f"{label}: [output] want", f"expected a non-empty list, got {want!r}")
+    for item in want:
+        if item not in WANTS:
+            raise SceneError(f"{label}: [output] want", f"unknown quantity {item!r}{_nearest(str(item), WANTS)}; any of: {', '.join(WANTS)}")
+    samples = int(_number(f"{label}: [output] samples", output.get("samples", 1001), integer=True))
+    if samples < 2 or samples > 10**7:
+        raise SceneError(f"{label}: [output] samples", f"must be between 2 and 10^7, got {samples}")
+    tolerance = float(_number(f"{label}: [output] tolerance", output.get("tolerance", 1e-10), positive=True))
+
+    scene = Scene(path, length, bending, twisting, moment, family, settings, tuple(dict.fromkeys(want)), samples,
+                  tolerance, expect, frame, position, parameters)
+    _validate_family(scene, label)
+    return scene
+
+
+def _validate_family(scene, label):
+    where = f"{label}: [solution]"
+    settings = scene.settings
+    needs_twist = {"material-frame", "twist-density"} & set(scene.want)
+    if needs_twist and scene.twisting is None:
+        raise SceneError(f"{label}: [rod]", f"missing key 'twisting': {', '.join(sorted(needs_twist))} needs C(s)")
+    if scene.family == "generalized-helix":
+        given = {"lancret_ratio", "initial_curvature"} & set(settings)
+        if len(given) != 1:
+            raise SceneError(where, "give exactly one of lancret_ratio, initial_curvature")
+        if scene.torsional_moment == 0:
+            raise SceneError(f"{label}: [rod] torsional_moment", "a generalized helix needs M3 != 0 (tau_F = M3 / B)")
+    if scene.family == "planar":
+        given = {"moment_constant", "initial_curvature"} & set(settings)
+        closed = settings.get("closed", False)
+        if not isinstance(closed, bool):
+            raise SceneError(f"{where} closed", f"expected true or false, got {closed!r}")
+        if len(given) + bool(closed) != 1:
+            raise SceneError(where, "give exactly one of moment_constant, initial_curvature, closed = true")
+    if scene.family == "ring":
+        for key in ("curvature",):
+            if key not in settings:
+                raise SceneError(where, f"missing key {key!r}")
+        _number(f"{where} curvature", settings["curvature"], positive=True)
+    if scene.family == "circular-helix":
+        for key in ("curvature", "torsion"):
+            if key not in settings:
+                raise SceneError(where, f"missing key {key!r}")
+            if settings[key] == 0:
+                raise SceneError(f"{where} {key}", "must be nonzero for a circular helix")
