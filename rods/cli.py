@@ -48,6 +48,7 @@ def _check(args):
 
     chosen = [name for name in ("equations", "solutions", "theorems") if getattr(args, name, False)]
     chosen = chosen or ["equations", "solutions", "theorems"]
+    quiet = getattr(args, "quiet", False)
     sections, status = {}, 0
     for name in chosen:
         started = time.perf_counter()
@@ -55,7 +56,8 @@ def _check(args):
             from checks.equations import audit
 
             verdicts = audit()
-            print(report.equation_table(verdicts))
+            if not quiet:
+                print(report.equation_table(verdicts))
             rows = [v.as_json() for v in verdicts]
             bad = [row for row in rows if row["status"] == "undecided"]
         else:
@@ -63,12 +65,15 @@ def _check(args):
             from checks.theorems import check_theorems
 
             rows = check_solutions() if name == "solutions" else check_theorems()
-            print(report.verdict_table(rows))
-            if name == "theorems":
+            if not quiet:
+                print(report.verdict_table(rows))
+            if name == "theorems" and not quiet:
                 for row in rows:
                     print(f"  {row['name']}: {row['detail']}")
             bad = [row for row in rows if row["status"] != "verified"]
-        print(f"{name}: {report.counts(row['status'] for row in rows)}  ({time.perf_counter() - started:.1f} s)\n")
+        print(f"{name}: {report.counts(row['status'] for row in rows)}  ({time.perf_counter() - started:.1f} s)")
+        if not quiet:
+            print()
         sections[name] = rows
         status = status or (1 if bad else 0)
     if args.json:
@@ -124,7 +129,7 @@ def _reproduce(args):
     print("== rods derive --check")
     status = _derive(argparse.Namespace(explain=None, check=True, update=False, out=None))
     print("== rods check")
-    status = max(status, _check(argparse.Namespace(json=str(Path(args.out) / "check.json"))))
+    status = max(status, _check(argparse.Namespace(json=str(Path(args.out) / "check.json"), quiet=True)))
     scenes = sorted((Path(simulate.__file__).resolve().parents[1] / "scenes").glob("*.toml"))
     print(f"== rods scene ({len(scenes)} scenes)")
     status = max(status, _scene(argparse.Namespace(files=scenes, out=args.out, plan=False, strict=True)))

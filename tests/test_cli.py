@@ -26,3 +26,11 @@ def test_explain_prints_the_chain_with_results(capsys):
 def test_explain_an_unknown_label_names_it(capsys):
     assert main(["derive", "--explain", "dif_9"]) == 2
     assert "no step labelled 'dif_9'" in capsys.readouterr().err
+
+
+def test_reproduce_runs_everything_and_fits_on_one_screen(tmp_path, capsys):
+    assert main(["reproduce", "--out", str(tmp_path)]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert len(lines) <= 30 and lines[-1] == "reproduce: ok"
+    assert (tmp_path / "check.json").exists() and (tmp_path / "fig2b" / "centerline.csv").exists()
+    assert (tmp_path / "fig2c" / "figure.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
