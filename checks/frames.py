@@ -7,7 +7,7 @@ every derivative can be evaluated symbolically, independently of the director-ba
 from sympy import Derivative, Matrix, atan, cos, sin
 
 from derive.helical import lancret_frame
-from derive.model import B, C, M3, alpha, beta, s, theta, xi
+from derive.model import C, M3, alpha, s, theta, xi
 
 LAB_Z = Matrix([0, 0, 1])
 

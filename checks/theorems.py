@@ -1,7 +1,7 @@
 """The paper's theorems, each stated and proved by computation on the derived equations."""
 from sympy import Derivative, Eq, Symbol, dsolve, expand, factor, solve
 
-from derive.model import B, K, M3, beta, f3, kF, kappa0, s, tau, tau0
+from derive.model import B, K, M3, f3, kF, kappa0, s, tau, tau0
 from derive.registry import result
 from derive.rewrite import solve_linear
 

@@ -1,7 +1,7 @@
 """Appendix A: from the Frenet-substituted system (ar)-(fr) to the curvature-torsion equations."""
 from sympy import Derivative, Eq, cos, sin
 
-from .model import B, C, M3, f1, f2, kF, s, tau, xi
+from .model import B, M3, f1, f2, kF, s, tau, xi
 from .rewrite import abbreviate, collect_angle, pythagoras, solve_linear
 from .statics import torsional_moment
 

@@ -19,46 +19,53 @@ def _docstring(kernel, indent="    "):
     return text + f'\n{indent}"""'
 
 
-def numpy_module(kernels):
-    printer = NumPyPrinter({"strict": True, "fully_qualified_modules": True})
-    out = [BANNER.format(printer="NumPyPrinter"), "import numpy", "", ""]
-    out += [
-        "def _shaped(value, *inputs):",
-        '    """value as a float64 array of the broadcast shape of the inputs."""',
-        "    shape = numpy.broadcast_shapes(*(numpy.shape(x) for x in inputs))",
-        "    return numpy.broadcast_to(numpy.asarray(value, dtype=numpy.float64), shape).copy()",
-        "",
-    ]
+NUMPY_PREAMBLE = [
+    "import numpy",
+    "",
+    "",
+    "def _shaped(value, *inputs):",
+    '    """value as a float64 array of the broadcast shape of the inputs."""',
+    "    shape = numpy.broadcast_shapes(*(numpy.shape(x) for x in inputs))",
+    "    return numpy.broadcast_to(numpy.asarray(value, dtype=numpy.float64), shape).copy()",
+    "",
+]
+MPMATH_PREAMBLE = [
+    "# Scalars at the caller's precision (mpmath.mp.dps or mpmath.workdps); rational constants",
+    "# are built from integers, so no float literal limits the precision. A zero denominator",
+    "# raises ZeroDivisionError.",
+    "import mpmath",
+    "",
+]
+
+
+def _module(kernels, printer, preamble, convert, body):
+    """Module text: banner, preamble, then per kernel its signature, docstring, conversions and body."""
+    out = [BANNER.format(printer=type(printer).__name__)] + preamble
     for kernel in kernels:
         names = [str(a) for a in kernel.arguments]
         out += ["", f"def {kernel.name}({', '.join(names)}):", _docstring(kernel)]
-        out += [f"    {name} = numpy.asarray({name}, dtype=numpy.float64)" for name in names]
+        out += [f"    {name} = {convert.format(name=name)}" for name in names]
         lines, value = _body(kernel, printer)
-        out += ["    with numpy.errstate(divide='ignore', invalid='ignore'):"]
-        out += ["    " + line for line in lines]
-        out += [f"        value = {value}", f"    return _shaped(value, {', '.join(names)})", ""]
+        out += body(lines, value, names) + [""]
     out += _table(kernels)
     return "\n".join(out) + "\n"
+
+
+def numpy_module(kernels):
+    """Vectorised float64 kernels; numpy's inf/nan semantics where a denominator vanishes."""
+    def body(lines, value, names):
+        return (["    with numpy.errstate(divide='ignore', invalid='ignore'):"] + ["    " + line for line in lines]
+                + [f"        value = {value}", f"    return _shaped(value, {', '.join(names)})"])
+
+    printer = NumPyPrinter({"strict": True, "fully_qualified_modules": True})
+    return _module(kernels, printer, NUMPY_PREAMBLE, "numpy.asarray({name}, dtype=numpy.float64)", body)
 
 
 def mpmath_module(kernels):
+    """Scalar kernels at arbitrary precision."""
     printer = MpmathPrinter({"strict": True, "fully_qualified_modules": True})
-    out = [
-        BANNER.format(printer="MpmathPrinter"),
-        "# Scalars at the caller's precision (mpmath.mp.dps or mpmath.workdps); rational constants",
-        "# are built from integers, so no float literal limits the precision. A zero denominator",
-        "# raises ZeroDivisionError.",
-        "import mpmath",
-        "",
-    ]
-    for kernel in kernels:
-        names = [str(a) for a in kernel.arguments]
-        out += ["", f"def {kernel.name}({', '.join(names)}):", _docstring(kernel)]
-        out += [f"    {name} = mpmath.mpmathify({name})" for name in names]
-        lines, value = _body(kernel, printer)
-        out += lines + [f"    return {value}", ""]
-    out += _table(kernels)
-    return "\n".join(out) + "\n"
+    return _module(kernels, printer, MPMATH_PREAMBLE, "mpmath.mpmathify({name})",
+                   lambda lines, value, names: lines + [f"    return {value}"])
 
 
 def _table(kernels):

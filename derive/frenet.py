@@ -1,5 +1,5 @@
 """The Frenet frame, the twist angle xi and the twist vector in Frenet terms (def_xi, sf1-sf3, hel_k1-hel_k3)."""
-from sympy import Eq, Matrix, cos, expand, sin
+from sympy import Eq, Matrix, cos, sin
 
 from .model import TANGENT, kF, k1, k2, k3, moving_derivative, s, tau, vector, xi
 from .rewrite import pythagoras

@@ -1,8 +1,8 @@
 """Helical branch: Lancret helices (lan2)-(kf_1), the force (F_frenet), (F2), (Blinha), (X0)."""
 from sympy import Derivative, Eq, Matrix, Symbol, atan, collect, cos, expand, factor, sin, sqrt
 
-from .appendix import BENDING_MOMENT, UNITS
-from .model import B, M3, alpha, beta, f1, f2, f3, kF, kappa0, s, tau, tau0, theta, x0, xi, vector
+from .appendix import UNITS
+from .model import B, alpha, beta, f3, kF, kappa0, s, tau, tau0, theta, x0, xi, vector
 from .rewrite import abbreviate, differentiate_keeping, pythagoras, solve_linear
 
 BENDING_TORSION = B(s) * tau(s)  # B tau_F, kept whole as the paper does

@@ -6,7 +6,7 @@ the caller passes B, B', B'', ... at its points.
 """
 from dataclasses import dataclass
 
-from sympy import Derivative, Symbol, atan, expand, sin, sqrt
+from sympy import Derivative, Symbol, expand, sin
 from sympy.core.function import AppliedUndef
 
 from .model import A0, B, B0, C, C0, K, M3, beta, c, f3, kF, kappa0, s, tau, tau0

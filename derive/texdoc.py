@@ -1,7 +1,7 @@
 """LaTeX emitted from the derivation: the equations fragment and the step-by-step document."""
 import re
 
-from sympy import Add, Eq, MatrixBase, S
+from sympy import Add, Eq, MatrixBase
 
 from .latex import RodLatexPrinter, latex
 from .printed import ALIAS, BY_LABEL, PRINTED, section_of

@@ -22,7 +22,8 @@ _BINARY = {ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b, ast.Mult: l
            ast.Div: lambda a, b: a / b, ast.Pow: lambda a, b: a**b}
 
 
-def _number(value, where):
+def exact_number(value, where):
+    """An exact SymPy number for a TOML number (decimal floats become their exact decimal)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(where, f"{value!r} is not a number")
     if isinstance(value, float) and not math.isfinite(value):
@@ -34,7 +35,7 @@ def _convert(node, parameters, where):
     if isinstance(node, ast.Expression):
         return _convert(node.body, parameters, where)
     if isinstance(node, ast.Constant):
-        return _number(node.value, where)
+        return exact_number(node.value, where)
     if isinstance(node, ast.Name):
         if node.id == "s":
             return S
@@ -64,7 +65,7 @@ def parse(text, parameters, where):
     if not isinstance(text, (str, int, float)) or isinstance(text, bool):
         raise SceneError(where, f"expected an expression in s (a string or a number), got {type(text).__name__}")
     if not isinstance(text, str):
-        return _number(text, where)
+        return exact_number(text, where)
     if len(text) > MAX_LENGTH:
         raise SceneError(where, f"expression longer than {MAX_LENGTH} characters")
     try:

@@ -7,10 +7,9 @@ import numpy
 from generated import numpy_kernels as kernels
 
 from .centerline import canonical_frame, curve, placement
-from .errors import SceneError
 from .families import fields as family_fields
 from .output import write_atomic, write_csv, write_json
-from .plan import needs_verdict, plan
+from .plan import plan
 from .spectral import antiderivative
 
 EQUILIBRIUM, NOT_EQUILIBRIUM = "equilibrium", "not-an-equilibrium"

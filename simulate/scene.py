@@ -5,10 +5,9 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from sympy import Rational
 
 from .errors import SceneError
-from .expressions import FUNCTIONS, Profile, parse
+from .expressions import FUNCTIONS, Profile, exact_number, parse
 
 FAMILIES = {
     "ring": {"curvature", "a0", "b0", "c0"},
@@ -104,7 +103,7 @@ def load(path):
         where = f"{label}: [parameters] {key}"
         if not key.isidentifier() or key == "s" or key in FUNCTIONS:
             raise SceneError(where, "a parameter name must be an identifier other than s and the function names")
-        parameters[key] = Rational(repr(float(_number(where, value))))
+        parameters[key] = exact_number(_number(where, value), where)
 
     rod, solution, output = data["rod"], data["solution"], data["output"]
     _check_keys(f"{label}: [rod]", rod, TABLES["rod"])

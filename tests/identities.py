@@ -1,5 +1,4 @@
 """Helpers for tests that assert a symbolic identity."""
-from sympy import Matrix
 
 from checks.zero import all_zero, components
 

@@ -1,7 +1,7 @@
 """Properties over random stiffness profiles (tests/strategies.py), checked at 30 digits."""
 import mpmath
-from hypothesis import example, given, strategies as st
-from sympy import Derivative, Rational, S, exp, lambdify, sin
+from hypothesis import example, given
+from sympy import Derivative, Rational, S, lambdify, sin
 
 from checks.solutions import Solution, component_residuals, numeric_residuals, paper_solutions
 from checks.zero import all_zero

@@ -2,7 +2,7 @@
 import json
 
 import pytest
-from sympy import Derivative, Rational, S, sin
+from sympy import Derivative, S, sin
 
 from checks.solutions import FAILED, VERIFIED, Solution, check_integrated, check_solution, paper_solutions
 from checks.theorems import check_theorems

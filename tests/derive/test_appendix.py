@@ -2,7 +2,7 @@
 import pytest
 from sympy import Derivative, cos, sin
 
-from derive.model import C, M3, f1, f2, k1, k2, k3, s, tau, xi
+from derive.model import C, M3, k1, k2, k3, s, tau, xi
 from derive.registry import result
 from tests.identities import assert_identity
 

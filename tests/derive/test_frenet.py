@@ -1,5 +1,5 @@
 """(def_xi), (sf1)-(sf3), (hel_k1)-(hel_k3)."""
-from sympy import Matrix, eye, simplify
+from sympy import Matrix, eye
 
 from derive.model import cross, k1, k2, k3, moving_derivative, s
 from derive.registry import result

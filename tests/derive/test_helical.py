@@ -1,9 +1,8 @@
 """Helical branch: Lancret helices, the force, the circular helix and x(0)."""
-import mpmath
-from sympy import Derivative, Matrix, Rational, Symbol, atan, cos, lambdify, sin, tan
+from sympy import Derivative, Matrix, Rational, Symbol, atan, sin
 
 from derive.helical import lancret_frame
-from derive.model import B, M3, alpha, beta, f1, f2, f3, kF, kappa0, s, tau, tau0, theta, x0
+from derive.model import B, M3, alpha, beta, f1, f2, f3, kF, kappa0, s, tau, tau0, theta
 from derive.registry import result
 from tests.identities import assert_identity, assert_not_identity
 

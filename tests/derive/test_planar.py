@@ -1,7 +1,6 @@
 """Planar branch: (p1)-(p3), the ring and the non-twisted solutions."""
-from sympy import Derivative, Symbol, cos, sin
 
-from derive.model import A0, B, B0, C0, K, M3, c, f3, kF, s, tau
+from derive.model import A0, B, B0, C0, K, c, kF, s, tau
 from derive.registry import result
 from tests.identities import assert_identity, assert_not_identity
 

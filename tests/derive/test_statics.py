@@ -1,5 +1,5 @@
 """(a)-(f) and (k3): checked against an independent lab-frame computation."""
-from sympy import Derivative, Function, Matrix, cos, sin
+from sympy import Function, Matrix, cos, sin
 
 from derive.model import B, C, M3, f1, f2, f3, k1, k2, k3, s
 from derive.registry import result

@@ -7,12 +7,11 @@ reference computed at 40 digits.
 import random
 import re
 import tokenize
-from pathlib import Path
 
 import mpmath
 import numpy
 import pytest
-from sympy import Add, Symbol, expand, lambdify
+from sympy import Add, Symbol, expand
 
 from derive.kernels import kernels
 from generated import mpmath_kernels, numpy_kernels

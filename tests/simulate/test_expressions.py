@@ -3,7 +3,7 @@ import ast
 
 import pytest
 from hypothesis import given, settings, strategies as st
-from sympy import Expr, Rational, Symbol, sin
+from sympy import Expr, Rational, sin
 
 from simulate.errors import SceneError
 from simulate.expressions import FUNCTIONS, S, parse

@@ -1,5 +1,4 @@
 """The shipped scenes against the paper and against independent integrations."""
-import json
 import math
 
 import mpmath
@@ -121,3 +120,12 @@ def test_straight_rod_twist_follows_the_twisting_stiffness(tmp_path):
     table = numpy.loadtxt(tmp_path / "out" / "straight_twisted" / "twist-density.csv", delimiter=",", skiprows=1)
     s, k3 = table[:, 0], table[:, 1]
     assert k3.max() == pytest.approx(0.2 / 0.4, rel=1e-9) and s[k3.argmax()] == pytest.approx(10.0)
+
+
+def test_an_unreachable_tolerance_is_reported_and_fails_under_strict(tmp_path):
+    path = variant(tmp_path, "fig2c", "too_strict", {("output", "tolerance"): 1e-18, ("output", "want"): ["centerline"]})
+    status, summary = run(load(path), tmp_path / "out")
+    assert status == 0 and summary["warnings"] and "tolerance 1e-18 not met" in summary["warnings"][0]
+    strict, _ = run(load(path), tmp_path / "out", strict=True)
+    assert strict == 1
+    assert main(["scene", str(path), "--strict", "--out", str(tmp_path / "cli")]) == 1

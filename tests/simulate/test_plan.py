@@ -1,7 +1,5 @@
 """Only what a scene asks for is computed: minimal plans, and C(s) untouched unless needed."""
-import json
 
-import pytest
 
 from rods.cli import main
 from simulate.expressions import Profile

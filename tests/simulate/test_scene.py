@@ -4,7 +4,7 @@ import pytest
 from simulate.errors import SceneError
 from simulate.scene import load
 from simulate.run import run
-from tests.simulate.scenes import SHIPPED, variant, write_scene
+from tests.simulate.scenes import SHIPPED, variant
 
 
 def _error(path):
