@@ -138,7 +138,7 @@ def _reproduce(args):
 
 
 def parser():
-    top = argparse.ArgumentParser(prog="rods", description=__doc__.split(":")[0])
+    top = argparse.ArgumentParser(prog="rods", description="Derive, check and evaluate the equilibria of Kirchhoff rods with varying bending and twisting stiffness.")
     commands = top.add_subparsers(dest="command", required=True)
 
     derive = commands.add_parser("derive", help="run the symbolic derivation and emit generated/")
