@@ -6,6 +6,7 @@ from numpy.polynomial import chebyshev
 
 DEGREES = (16, 32, 64, 128)
 TAIL = 3  # coefficients whose size estimates the truncation error
+ROUNDING_FLOOR = 64 * numpy.finfo(float).eps
 
 
 def chebyshev_coefficients(values):
@@ -48,7 +49,8 @@ def antiderivative(integrand, length, tolerance, start=None, max_panels=4096, pa
 
     Panels are refined (degree up to 128, then bisection) until each panel's coefficient tail,
     times its width, is below its share of `tolerance`. `converged` is False when the panel budget
-    ran out first; `error` is then the estimate reached, larger than asked.
+    ran out first or a panel's tail reached the rounding floor of its values; `error` is then the
+    estimate reached, larger than asked.
     """
     count = max(1, int(numpy.ceil(length / panel_length)))
     pending = [(length * i / count, length * (i + 1) / count) for i in range(count)]
@@ -64,7 +66,10 @@ def antiderivative(integrand, length, tolerance, start=None, max_panels=4096, pa
             tail = float(numpy.max(numpy.abs(coefficients[:, -TAIL:]))) * 2 * half
             if tail < share:
                 break
-        if tail >= share and len(accepted) + len(pending) + 2 <= max_panels and half > length * 1e-12:
+        # at the rounding floor of this panel's values, bisecting cannot lower the tail any more
+        floor = ROUNDING_FLOOR * float(numpy.max(numpy.abs(coefficients))) * 2 * half
+        refinable = tail > floor and half > length * 1e-12
+        if tail >= share and refinable and len(accepted) + len(pending) + 2 <= max_panels:
             pending += [(lo + half, hi), (lo, lo + half)]
             continue
         converged = converged and tail < share

@@ -123,9 +123,8 @@ def test_straight_rod_twist_follows_the_twisting_stiffness(tmp_path):
 
 
 def test_an_unreachable_tolerance_is_reported_and_fails_under_strict(tmp_path):
-    path = variant(tmp_path, "fig2c", "too_strict", {("output", "tolerance"): 1e-18, ("output", "want"): ["centerline"]})
+    path = variant(tmp_path, "fig2c", "too_strict", {("rod", "length"): 20, ("output", "tolerance"): 1e-18,
+                                                     ("output", "want"): ["centerline"]})
     status, summary = run(load(path), tmp_path / "out")
     assert status == 0 and summary["warnings"] and "tolerance 1e-18 not met" in summary["warnings"][0]
-    strict, _ = run(load(path), tmp_path / "out", strict=True)
-    assert strict == 1
     assert main(["scene", str(path), "--strict", "--out", str(tmp_path / "cli")]) == 1
