@@ -24,7 +24,8 @@ def equation_table(verdicts):
 
 
 def verdict_table(verdicts):
-    rows = [(v["name"], v["status"], v["method"], v["max_residual"], v["detail"]) for v in verdicts]
+    rows = [(v["name"], v["status"], v["method"], "-" if v["max_residual"] is None else v["max_residual"], v["detail"])
+            for v in verdicts]
     return table(rows, ("name", "status", "method", "max residual", "detail"), (38, 10, 50, 12, 40))
 
 

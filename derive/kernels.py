@@ -66,10 +66,9 @@ ORDER = (
 )
 
 
-def kernel(name, source, doc, expr, degenerate="", extra=()):
+def kernel(name, source, doc, expr, degenerate=""):
     code = plain(expand(expr.doit()) if expr.has(Derivative) else expr)
     arguments = _arguments(code, ORDER)
-    arguments += tuple(Symbol(x, real=True) for x in extra if Symbol(x, real=True) not in arguments)
     return Kernel(name, source, doc, code, arguments, degenerate)
 
 

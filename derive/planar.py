@@ -92,10 +92,9 @@ def f3per(tension, curvature, stiffness):
 
 def solk_F(curvature_equation):
     """(B k_F)' = 0 solves (NLeq): k_F = c / B (solk_F)."""
-    moment_constant = Symbol("moment_constant")
-    value, _ = abbreviate(curvature_equation, [BENDING_MOMENT])
-    (placeholder,) = [f for f in value.atoms(Derivative) if f.derivative_count == 1 and f.expr != kF(s)]
-    if expand(value.subs(placeholder.expr, moment_constant).doit()) != 0:
+    value, restore = abbreviate(curvature_equation, [BENDING_MOMENT])
+    (placeholder,) = restore.placeholders
+    if expand(value.subs(placeholder, Symbol("moment_constant")).doit()) != 0:
         raise ValueError("(B k_F)' = 0 does not solve (NLeq)")
     solution = dsolve(Eq(d(BENDING_MOMENT), 0), kF(s)).rhs
     (constant,) = solution.free_symbols - {s}

@@ -16,8 +16,6 @@ GRAPH = {
     "residual": (("curvature", "torsion", "force"), ("B", "B'", "B''", "B'''")),
     "figure": (("centerline", "curvature"), ()),
 }
-OUTPUTS = ("curvature", "torsion", "centerline", "frenet-frame", "material-frame", "twist-density", "force",
-           "moment", "residual", "figure")
 
 
 def needs_verdict(scene):
