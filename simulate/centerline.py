@@ -12,7 +12,8 @@ from typing import Callable
 import numpy
 
 from .expressions import linear_coefficients
-from .spectral import antiderivative
+from .errors import SceneError
+from .spectral import DEGREE, MAX_NODES, antiderivative, fixed, fixed_from_values
 
 ROUNDING = 4 * numpy.finfo(float).eps
 
@@ -25,6 +26,7 @@ class Curve:
     error: float
     evaluations: int
     converged: bool = True
+    note: str = ""
 
 
 def canonical_frame(theta, alpha):
@@ -34,6 +36,12 @@ def canonical_frame(theta, alpha):
     normal = numpy.stack([-numpy.cos(theta), -numpy.sin(theta), numpy.zeros_like(theta)])
     binormal = numpy.stack([ca * numpy.sin(theta), -ca * numpy.cos(theta), numpy.full_like(theta, sa)])
     return tangent, normal, binormal
+
+
+def canonical_tangent(theta, alpha):
+    """t alone (shape (3,) + theta.shape): what the position integral needs."""
+    sa = math.sin(alpha)
+    return numpy.stack([-sa * numpy.sin(theta), sa * numpy.cos(theta), numpy.full_like(theta, math.cos(alpha))])
 
 
 def _rate_kind(scene):
@@ -72,14 +80,37 @@ def curve(scene, fields):
             return numpy.stack([x0 - sa * sine_integral, sa * cosine_integral, ca * s])
         return Curve(angle, position, "closed form (B linear: logarithmic turning angle)",
                      ROUNDING * length * (1 + abs(a) * math.log1p(abs(b1) * length / b0)), 1)
-    tolerance = scene.tolerance
-    theta = antiderivative(lambda s: fields.turning_rate(s)[None, :], length, tolerance / (4 * length))
+    try:
+        return spectral_curve(fields.turning_rate, alpha, x0, length, scene.tolerance,
+                              scene.max_nodes)
+    except FloatingPointError as error:
+        raise SceneError(f"scene {scene.path.name}: centerline", str(error)) from None
+
+
+def _position_integrand(angle, alpha):
+    return lambda s: canonical_tangent(angle(s), alpha)
+
+
+def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NODES):
+    """Adaptive spectral centerline: theta to tolerance / (2 L), then x to tolerance / 2."""
+    theta = antiderivative(lambda s: turning_rate(s)[None, :], length, tolerance / (2 * length), max_nodes=max_nodes)
     angle = lambda s: theta(numpy.asarray(s, dtype=float))[0]
-    tangent = lambda s: canonical_frame(angle(s), alpha)[0]
-    x = antiderivative(tangent, length, tolerance / 2, start=(x0, 0.0, 0.0))
-    error = x.error + length * theta.error
+    x = antiderivative(_position_integrand(angle, alpha), length, tolerance / 2, start=(x0, 0.0, 0.0), max_nodes=max_nodes)
+    error = x.error + math.sin(alpha) * length * theta.error  # |dt/dtheta| = sin(alpha)
+    notes = "; ".join(f"{name}: {a.note}" for name, a in (("turning angle", theta), ("position", x)) if a.note)
     return Curve(angle, x, "spectral (adaptive piecewise Chebyshev, turning angle then position)", error,
-                 theta.evaluations + x.evaluations, theta.converged and x.converged)
+                 theta.evaluations + x.evaluations, theta.converged and x.converged, notes)
+
+
+def fixed_curve(turning_rate, alpha, x0, length, panels, degree=DEGREE):
+    """Spectral centerline on a fixed mesh: `panels` equal panels of `degree` points for both integrals."""
+    theta = fixed(lambda s: turning_rate(s)[None, :], length, panels, degree)
+    angle = lambda s: theta(numpy.asarray(s, dtype=float))[0]
+    tangents = canonical_tangent(theta.at_nodes()[0], alpha)  # the same mesh: no interpolation
+    x = fixed_from_values(tangents, theta.edges, start=(x0, 0.0, 0.0))
+    return Curve(angle, x, f"spectral ({panels} panels of {degree} points)",
+                 x.error + math.sin(alpha) * length * theta.error,
+                 theta.evaluations + x.evaluations)
 
 
 def placement(scene, fields):

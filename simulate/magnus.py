@@ -1,49 +1,88 @@
 """A geometric integrator of the Frenet-Serret equations (sf1)-(sf3): fourth-order Magnus steps.
 
-The frame Q = [t n b] obeys Q' = Q W(s) with W skew; each step multiplies by the exponential of a
-skew matrix (Rodrigues' formula), so Q stays orthonormal to rounding however long the rod.
-The position takes Simpson's rule on the tangent at the ends and the middle of each step.
+The frame Q = [t n b] obeys Q' = Q W(s) with W skew; each half step multiplies by the exponential
+of a skew matrix (Rodrigues' formula), an exact rotation.
+The exponentials are computed for all steps at once and multiplied together by a parallel prefix
+product, in chunks that bound the memory; each float64 factor is orthogonal only to within its
+rounding and thousands of nearly equal factors add that up, so every product takes one polar
+(Newton) step back to the orthogonal group. The position
+takes Simpson's rule on the tangent at the ends and the middle of each step, summed in extended
+precision.
 """
+from dataclasses import dataclass
+
 import numpy
 
 SQRT3 = numpy.sqrt(3.0)
+CHUNK = 1 << 15  # half steps per chunk
 
 
-def _generator(curvature, torsion):
-    """Axis vector w of the skew matrix W with Q' = Q W (body frame t, n, b)."""
-    # W = [[0, -k, 0], [k, 0, -tau], [0, tau, 0]]  <->  w = (tau, 0, k) in the (t, n, b) body frame
-    return numpy.stack([torsion, numpy.zeros_like(torsion), curvature], axis=-1)
+@dataclass
+class Path:
+    frames: numpy.ndarray  # (steps + 1, 3, 3), columns t, n, b; only the end when not kept
+    positions: numpy.ndarray  # (steps + 1, 3)
+    orthonormality: float  # max |Q^T Q - I| over every half step
+    evaluations: int
 
 
-def _rotation(w):
-    """exp of the skew matrix of axis w (Rodrigues)."""
-    angle = numpy.linalg.norm(w)
-    if angle < 1e-300:
-        return numpy.eye(3)
-    k = w / angle
-    K = numpy.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return numpy.eye(3) + numpy.sin(angle) * K + (1 - numpy.cos(angle)) * (K @ K)
+def _magnus_vectors(curvature, torsion, starts, h):
+    """Order-4 Magnus vectors over [s0, s0 + h] for each s0 (two Gauss-Legendre points)."""
+    nodes = (starts[:, None] + h * (0.5 + numpy.array([-1.0, 1.0]) * SQRT3 / 6)).reshape(-1)
+    kappa, tau = curvature(nodes), torsion(nodes)
+    # Q' = Q W with W = [[0, -k, 0], [k, 0, -tau], [0, tau, 0]]  <->  axis w = (tau, 0, k) in the body frame
+    w = numpy.stack([tau, numpy.zeros_like(tau), kappa], axis=-1).reshape(-1, 2, 3)
+    return h / 2 * (w[:, 0] + w[:, 1]) + SQRT3 * h * h / 12 * numpy.cross(w[:, 1], w[:, 0])
 
 
-def _half_step_rotations(curvature, torsion, s0, h):
-    """Magnus (order 4) rotation over [s0, s0 + h] with the Gauss-Legendre points."""
-    nodes = s0 + h * (0.5 + numpy.array([-1, 1]) * SQRT3 / 6)
-    w1, w2 = _generator(curvature(nodes), torsion(nodes))
-    return h / 2 * (w1 + w2) + SQRT3 * h * h / 12 * numpy.cross(w2, w1)
+def _rotations(omega):
+    """exp of the skew matrices of the axes omega (n, 3), by Rodrigues' formula."""
+    angle = numpy.linalg.norm(omega, axis=1)
+    safe = numpy.where(angle > 0, angle, 1.0)
+    k = omega / safe[:, None]
+    K = numpy.zeros((omega.shape[0], 3, 3))
+    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -k[:, 2], k[:, 1], -k[:, 0]
+    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = k[:, 2], -k[:, 1], k[:, 0]
+    sine, versine = numpy.sin(angle)[:, None, None], (2 * numpy.sin(angle / 2) ** 2)[:, None, None]
+    return numpy.eye(3) + sine * K + versine * (K @ K)
 
 
-def integrate(curvature, torsion, length, steps, frame, position):
-    """Frames and positions at steps + 1 evenly spaced points; frame = 3x3 with columns t, n, b."""
+def _prefix_products(matrices):
+    """P_k = M_0 M_1 ... M_k (Hillis-Steele scan)."""
+    products = matrices.copy()
+    shift = 1
+    while shift < products.shape[0]:
+        products[shift:] = products[:-shift] @ products[shift:]
+        shift *= 2
+    return products
+
+
+def _polar_step(frames):
+    """One Newton step towards the nearest orthogonal matrix: removes the drift the factors' rounding adds."""
+    return 1.5 * frames - 0.5 * frames @ (numpy.swapaxes(frames, -1, -2) @ frames)
+
+
+def integrate(curvature, torsion, length, steps, frame, position, keep=True):
+    """Frames and positions at steps + 1 evenly spaced points (only the end point unless keep)."""
     h = length / steps
     Q = numpy.array(frame, dtype=float)
-    x = numpy.array(position, dtype=float)
-    frames, positions = [Q.copy()], [x.copy()]
-    for step in range(steps):
-        s0 = step * h
-        middle = Q @ _rotation(_half_step_rotations(curvature, torsion, s0, h / 2))
-        end = middle @ _rotation(_half_step_rotations(curvature, torsion, s0 + h / 2, h / 2))
-        x = x + h / 6 * (Q[:, 0] + 4 * middle[:, 0] + end[:, 0])
-        Q = end
-        frames.append(Q.copy())
-        positions.append(x.copy())
-    return numpy.array(frames), numpy.array(positions)
+    x = numpy.array(position, dtype=numpy.longdouble)
+    frames, positions = [Q[None]], [x.astype(float)[None]]
+    worst = float(numpy.max(numpy.abs(Q.T @ Q - numpy.eye(3))))
+    for first in range(0, steps, CHUNK // 2):
+        count = min(CHUNK // 2, steps - first)
+        half_starts = (first + numpy.arange(count)[:, None] + numpy.array([0.0, 0.5])).reshape(-1) * h
+        rotations = _rotations(_magnus_vectors(curvature, torsion, half_starts, h / 2))
+        chunk = _polar_step(Q @ _prefix_products(rotations))  # frames after each half step
+        gram = numpy.einsum("nji,njk->nik", chunk, chunk) - numpy.eye(3)
+        worst = max(worst, float(numpy.max(numpy.abs(gram))))
+        tangents = chunk[:, :, 0].reshape(count, 2, 3)
+        previous = numpy.concatenate([Q[None, :, 0], tangents[:-1, 1]])
+        increments = h / 6 * (previous + 4 * tangents[:, 0] + tangents[:, 1])
+        walked = x + numpy.cumsum(increments.astype(numpy.longdouble), axis=0)
+        if keep:
+            frames.append(chunk[1::2])
+            positions.append(walked.astype(float))
+        Q, x = chunk[-1], walked[-1]
+    if not keep:
+        frames, positions = [Q[None]], [x.astype(float)[None]]
+    return Path(numpy.concatenate(frames), numpy.concatenate(positions), worst, 4 * steps)

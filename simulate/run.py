@@ -82,7 +82,8 @@ def run(scene, out_dir, strict=False):
                                       "seconds": round(time.perf_counter() - tick + computed["turning-angle"]["seconds"], 6),
                                       "evaluations": shape.evaluations}
             if not shape.converged or shape.error > scene.tolerance:
-                warnings.append(f"centerline: tolerance {scene.tolerance:g} not met (error estimate {shape.error:.3g})")
+                reason = f": {shape.note}" if shape.note else ""
+                warnings.append(f"centerline: tolerance {scene.tolerance:g} not met (error estimate {shape.error:.3g}){reason}")
         elif quantity == "twist-density":
             values["twist_density"] = kernels.twist_density(scene.twisting(s), scene.torsional_moment)
             values["twist_rate"] = kernels.twist_rate(scene.twisting(s), fields.torsion(s), scene.torsional_moment)
@@ -90,7 +91,7 @@ def run(scene, out_dir, strict=False):
             record(quantity, "generated kernels (k3), twist_rate", time.perf_counter() - tick, 0.0, s.size)
         elif quantity == "twist-angle":
             rate = lambda x: kernels.twist_rate(scene.twisting(x), fields.torsion(x), scene.torsional_moment)[None, :]
-            xi = antiderivative(rate, scene.length, scene.tolerance)
+            xi = antiderivative(rate, scene.length, scene.tolerance, max_nodes=scene.max_nodes)
             values["xi"] = xi(s)[0]
             record(quantity, "spectral (adaptive piecewise Chebyshev)", time.perf_counter() - tick, xi.error, xi.evaluations)
         elif quantity == "material-frame":

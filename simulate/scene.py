@@ -8,6 +8,7 @@ from pathlib import Path
 
 from .errors import SceneError
 from .expressions import FUNCTIONS, Profile, exact_number, parse
+from .spectral import MAX_NODES
 
 FAMILIES = {
     "ring": {"curvature", "a0", "b0", "c0"},
@@ -23,7 +24,7 @@ TABLES = {
     "rod": {"length", "bending", "twisting", "torsional_moment"},
     "parameters": None,  # any identifier
     "solution": None,  # checked against the family
-    "output": {"want", "samples", "tolerance"},
+    "output": {"want", "samples", "tolerance", "max_nodes"},
 }
 EXPECTATIONS = ("equilibrium", "not-an-equilibrium")
 
@@ -44,6 +45,7 @@ class Scene:
     initial_frame: tuple = None
     initial_position: tuple = None
     parameters: dict = field(default_factory=dict)
+    max_nodes: int = MAX_NODES  # budget of each adaptive integral
 
     @property
     def name(self):
@@ -164,9 +166,12 @@ def load(path):
     if samples < 2 or samples > 10**7:
         raise SceneError(f"{label}: [output] samples", f"must be between 2 and 10^7, got {samples}")
     tolerance = float(_number(f"{label}: [output] tolerance", output.get("tolerance", 1e-10), positive=True))
+    max_nodes = int(_number(f"{label}: [output] max_nodes", output.get("max_nodes", MAX_NODES), integer=True))
+    if not 64 <= max_nodes <= 2 ** 26:
+        raise SceneError(f"{label}: [output] max_nodes", f"must be between 64 and 2^26, got {max_nodes}")
 
     scene = Scene(path, length, bending, twisting, moment, family, settings, tuple(dict.fromkeys(want)), samples,
-                  tolerance, expect, frame, position, parameters)
+                  tolerance, expect, frame, position, parameters, max_nodes)
     _validate_family(scene, label)
     return scene
 

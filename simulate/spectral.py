@@ -1,88 +1,176 @@
-"""Adaptive piecewise-Chebyshev antiderivatives: spectral accuracy, an error estimate, a budget."""
+"""Piecewise-Chebyshev antiderivatives: spectral accuracy, an error estimate, a node budget.
+
+Every panel carries the same number of first-kind Chebyshev points, so the map from values to
+coefficients and the integration map are two small matrices computed once; a whole mesh of panels
+is evaluated with one call of the integrand and one matrix product. Adaptivity bisects, in one
+batch per round, the panels whose coefficient tail is above their share of the tolerance.
+"""
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy
 from numpy.polynomial import chebyshev
 
-DEGREES = (16, 32, 64, 128)
-TAIL = 3  # coefficients whose size estimates the truncation error
-ROUNDING_FLOOR = 64 * numpy.finfo(float).eps
+DEGREE = 32  # Chebyshev points per panel
+TAIL = 3  # trailing coefficients whose size estimates the truncation error
+EPS = numpy.finfo(float).eps
+ROUNDING_FLOOR = 64 * EPS  # a tail below this, relative to the panel's values, is rounding noise
+MAX_NODES = 2 ** 21
+LONG_EPS = float(numpy.finfo(numpy.longdouble).eps)
 
 
-def chebyshev_coefficients(values):
-    """Coefficients of the interpolant through values at the N first-kind Chebyshev points (last axis)."""
-    n = values.shape[-1]
-    k = numpy.arange(n)
-    basis = numpy.cos(numpy.pi * numpy.outer(k, k + 0.5) / n)  # [j, k]
-    coefficients = 2.0 / n * values @ basis.T
-    coefficients[..., 0] /= 2
-    return coefficients
+@lru_cache(maxsize=None)
+def rule(degree):
+    """(points on [-1, 1], values -> coefficients, coefficients -> antiderivative coefficients)."""
+    k = numpy.arange(degree)
+    points = numpy.cos(numpy.pi * (k + 0.5) / degree)
+    to_coefficients = 2.0 / degree * numpy.cos(numpy.pi * numpy.outer(k + 0.5, k) / degree)  # [node, coefficient]
+    to_coefficients[:, 0] /= 2
+    integrate = numpy.stack([chebyshev.chebint(row, lbnd=-1) for row in numpy.eye(degree)], axis=1)  # [degree+1, degree]
+    return points, to_coefficients, integrate
 
 
-def chebyshev_points(n):
-    return numpy.cos(numpy.pi * (numpy.arange(n) + 0.5) / n)
+@lru_cache(maxsize=None)
+def node_basis(degree):
+    """T_k at the degree Chebyshev points, [k, node], for k = 0 .. degree."""
+    points = rule(degree)[0]
+    return numpy.cos(numpy.arange(degree + 1)[:, None] * numpy.arccos(points)[None, :])
+
+
+def chebyshev_points(degree):
+    return rule(degree)[0]
 
 
 @dataclass
 class Antiderivative:
-    """F(s) = F(a) + int_a^s f, piecewise Chebyshev; `error` bounds |F - exact| estimated from the tails."""
-    edges: numpy.ndarray
-    series: list  # per panel: coefficients (components, degree) of the antiderivative on [-1, 1]
+    """F(s) = F(0) + int_0^s f, piecewise Chebyshev; `error` estimates max |F - exact|."""
+    edges: numpy.ndarray  # (panels + 1,)
+    coefficients: numpy.ndarray  # (components, panels, degree + 1), on each panel mapped to [-1, 1]
     error: float
     evaluations: int
     converged: bool
+    note: str = ""
 
     def __call__(self, points):
         points = numpy.asarray(points, dtype=float)
-        panel = numpy.clip(numpy.searchsorted(self.edges, points, side="right") - 1, 0, len(self.series) - 1)
-        out = numpy.empty((self.series[0].shape[0],) + points.shape)
-        for index in numpy.unique(panel):
-            mask = panel == index
-            lo, hi = self.edges[index], self.edges[index + 1]
-            x = (2 * points[mask] - lo - hi) / (hi - lo)
-            out[:, mask] = chebyshev.chebval(x, self.series[index].T)
-        return out
+        flat = points.reshape(-1)
+        panel = numpy.clip(numpy.searchsorted(self.edges, flat, side="right") - 1, 0, self.edges.size - 2)
+        lo, hi = self.edges[panel], self.edges[panel + 1]
+        x = (2 * flat - lo - hi) / (hi - lo)
+        c = self.coefficients[:, panel, :]  # (components, points, degree + 1)
+        # T_k(x) = cos(k arccos x): one vectorised step instead of a recurrence over k
+        basis = numpy.cos(numpy.arccos(numpy.clip(x, -1.0, 1.0))[:, None] * numpy.arange(c.shape[2]))
+        values = numpy.einsum("cpk,pk->cp", c, basis)
+        return values.reshape((c.shape[0],) + points.shape)
+
+    @property
+    def end(self):
+        return self.coefficients[:, -1, :].sum(axis=1)
+
+    def at_nodes(self):
+        """Values (components, panels, degree) at each panel's own Chebyshev points."""
+        degree = self.coefficients.shape[2] - 1
+        return self.coefficients @ node_basis(degree)
 
 
-def antiderivative(integrand, length, tolerance, start=None, max_panels=4096, panel_length=8.0):
-    """Antiderivative on [0, length] of a vectorised integrand returning shape (components, n).
+def nodes(lo, hi, degree):
+    """The Chebyshev points of each panel, (panels, degree)."""
+    return lo[:, None] + ((hi - lo) / 2)[:, None] * (rule(degree)[0][None, :] + 1)
 
-    Panels are refined (degree up to 128, then bisection) until each panel's coefficient tail,
-    times its width, is below its share of `tolerance`. `converged` is False when the panel budget
-    ran out first or a panel's tail reached the rounding floor of its values; `error` is then the
-    estimate reached, larger than asked.
+
+def _coefficients(integrand, lo, hi, degree):
+    """Chebyshev coefficients (components, panels, degree) of the integrand on each panel."""
+    points = nodes(lo, hi, degree)
+    values = numpy.atleast_2d(integrand(points.reshape(-1)))
+    return _from_values(values.reshape(values.shape[0], lo.size, degree), points)
+
+
+def _from_values(values, points):
+    degree = values.shape[2]
+    if not numpy.all(numpy.isfinite(values)):
+        bad = points.reshape(-1)[numpy.argmax(~numpy.all(numpy.isfinite(values.reshape(values.shape[0], -1)), axis=0))]
+        raise FloatingPointError(f"the integrand is not finite at s = {bad:.17g}")
+    return values @ rule(degree)[1]
+
+
+def _tails(coefficients, lo, hi):
+    width = hi - lo
+    size = numpy.abs(coefficients)
+    tail = size[:, :, -TAIL:].max(axis=(0, 2)) * width
+    floor = ROUNDING_FLOOR * size.max(axis=(0, 2)) * width
+    return tail, floor
+
+
+def _assemble(coefficients, lo, hi, tails, start, evaluations, converged, note=""):
+    """Antiderivative from per-panel integrand coefficients (panels sorted by lo)."""
+    series = coefficients @ rule(coefficients.shape[2])[2].T  # zero at each panel's left end
+    series *= ((hi - lo) / 2)[None, :, None]
+    increments = series.sum(axis=2)
+    components = coefficients.shape[0]
+    first = numpy.zeros(components) if start is None else numpy.asarray(start, dtype=float)
+    # many panels: the running sum in extended precision, else its rounding would dominate
+    summation, summation_eps = (numpy.longdouble, LONG_EPS) if lo.size > 64 else (float, EPS)
+    partial = numpy.cumsum(increments, axis=1, dtype=summation)
+    partial += first[:, None]
+    running = numpy.empty_like(increments)
+    running[:, 0], running[:, 1:] = first, partial[:, :-1]
+    series[:, :, 0] += running
+    magnitude = float(numpy.abs(partial).max())
+    # truncation (the tails), the float64 rounding of each value, and the extended-precision sum
+    error = float(tails.sum()) + 2 * EPS * magnitude + lo.size * summation_eps * magnitude
+    return Antiderivative(numpy.append(lo, hi[-1]), series, error, evaluations, converged, note)
+
+
+def fixed(integrand, length, panels, degree=DEGREE, start=None):
+    """Antiderivative on `panels` equal panels of `degree` points each (no adaptivity)."""
+    edges = numpy.linspace(0.0, length, panels + 1)
+    lo, hi = edges[:-1], edges[1:]
+    return _fixed(_coefficients(integrand, lo, hi, degree), lo, hi, start)
+
+
+def fixed_from_values(values, edges, start=None):
+    """Antiderivative from integrand values (components, panels, degree) at the panels' points."""
+    lo, hi = edges[:-1], edges[1:]
+    return _fixed(_from_values(values, nodes(lo, hi, values.shape[2])), lo, hi, start)
+
+
+def _fixed(coefficients, lo, hi, start):
+    tails, _ = _tails(coefficients, lo, hi)
+    return _assemble(coefficients, lo, hi, tails, start, coefficients.shape[1] * coefficients.shape[2], True)
+
+
+def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES, panel_length=8.0, degree=DEGREE):
+    """Adaptive antiderivative on [0, length] of a vectorised integrand returning (components, n).
+
+    Panels are bisected until each panel's tail, times its width, is below its share of
+    `tolerance` or at the rounding floor of its values. `converged` is False, with a `note`, when
+    the node budget ran out first or a panel could not reach its share above the rounding floor.
     """
     count = max(1, int(numpy.ceil(length / panel_length)))
-    pending = [(length * i / count, length * (i + 1) / count) for i in range(count)]
-    accepted, evaluations, converged = [], 0, True
-    while pending:
-        lo, hi = pending.pop()
-        half = (hi - lo) / 2
+    edges = numpy.linspace(0.0, length, count + 1)
+    lo, hi = edges[:-1], edges[1:]
+    done = []  # (lo, hi, coefficients, tails, met)
+    evaluations, note = 0, ""
+    while lo.size:
+        coefficients = _coefficients(integrand, lo, hi, degree)
+        evaluations += lo.size * degree
+        tails, floor = _tails(coefficients, lo, hi)
         share = tolerance * (hi - lo) / length
-        for degree in DEGREES:
-            values = numpy.atleast_2d(integrand(lo + half * (chebyshev_points(degree) + 1)))
-            evaluations += degree
-            coefficients = chebyshev_coefficients(values)
-            tail = float(numpy.max(numpy.abs(coefficients[:, -TAIL:]))) * 2 * half
-            if tail < share:
-                break
-        # at the rounding floor of this panel's values, bisecting cannot lower the tail any more
-        floor = ROUNDING_FLOOR * float(numpy.max(numpy.abs(coefficients))) * 2 * half
-        refinable = tail > floor and half > length * 1e-12
-        if tail >= share and refinable and len(accepted) + len(pending) + 2 <= max_panels:
-            pending += [(lo + half, hi), (lo, lo + half)]
-            continue
-        converged = converged and tail < share
-        accepted.append((lo, hi, coefficients, tail))
-    accepted.sort(key=lambda panel: panel[0])
-    components = accepted[0][2].shape[0]
-    running = numpy.zeros(components) if start is None else numpy.asarray(start, dtype=float)
-    edges, series, error = [accepted[0][0]], [], 0.0
-    for lo, hi, coefficients, tail in accepted:
-        integral = chebyshev.chebint(coefficients.T, lbnd=-1).T * (hi - lo) / 2  # zero at the left end
-        integral[:, 0] += running
-        running = chebyshev.chebval(1.0, integral.T)
-        series.append(integral)
-        edges.append(hi)
-        error += tail
-    return Antiderivative(numpy.array(edges), series, error, evaluations, converged)
+        refine = (tails > share) & (tails > floor) & ((hi - lo) > length * 1e-13)
+        panels_after = sum(d[0].size for d in done) + lo.size + int(refine.sum())
+        if refine.any() and panels_after * degree > max_nodes:
+            note = f"node budget {max_nodes} reached before the tolerance {tolerance:g}"
+            refine[:] = False
+        keep = ~refine
+        done.append((lo[keep], hi[keep], coefficients[:, keep], tails[keep], tails[keep] <= share[keep]))
+        middle = (lo[refine] + hi[refine]) / 2
+        lo, hi = numpy.concatenate([lo[refine], middle]), numpy.concatenate([middle, hi[refine]])
+    lo, hi = (numpy.concatenate([d[i] for d in done]) for i in (0, 1))
+    coefficients = numpy.concatenate([d[2] for d in done], axis=1)
+    tails = numpy.concatenate([d[3] for d in done])
+    met = numpy.concatenate([d[4] for d in done])
+    order = numpy.argsort(lo)
+    if not note and not met.all():
+        worst = order[numpy.argmax(~met[order])]
+        note = f"rounding floor reached before the tolerance {tolerance:g} near s = {lo[worst]:.6g}"
+    return _assemble(coefficients[:, order], lo[order], hi[order], tails[order], start, evaluations, met.all() and not note, note)

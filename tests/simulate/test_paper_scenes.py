@@ -70,10 +70,10 @@ def test_magnus_integrator_keeps_the_frame_orthonormal_and_matches_the_spectral_
     family = fields(scene)
     frame0 = numpy.column_stack([[0, math.sin(family.axis_angle), math.cos(family.axis_angle)], [-1, 0, 0],
                                  [0, -math.cos(family.axis_angle), math.sin(family.axis_angle)]])
-    frames, positions = magnus.integrate(family.curvature, family.torsion, scene.length, 4000, frame0,
-                                         [family.initial_radius, 0, 0])
+    path = magnus.integrate(family.curvature, family.torsion, scene.length, 4000, frame0, [family.initial_radius, 0, 0])
+    frames, positions = path.frames, path.positions
     drift = max(numpy.max(numpy.abs(Q.T @ Q - numpy.eye(3))) for Q in frames)
-    assert drift < 1e-12
+    assert drift < 1e-12 and path.orthonormality < 1e-12 and frames.shape == (4001, 3, 3)
     run(scene, tmp_path / "out")
     spectral = numpy.loadtxt(tmp_path / "out" / "fig2c" / "centerline.csv", delimiter=",", skiprows=1)[-1, 1:]
     assert numpy.max(numpy.abs(positions[-1] - spectral)) < 1e-8
