@@ -1,4 +1,4 @@
-"""`rods derive | check | scene | reproduce`: parse the arguments and call into the packages."""
+"""`rods derive | check | scene | bench | reproduce`: parse the arguments and call into the packages."""
 import argparse
 import sys
 import time
@@ -137,6 +137,15 @@ def _reproduce(args):
     return status
 
 
+def _bench(args):
+    try:
+        from bench.run import bench
+    except ImportError as error:
+        print(f"rods bench: {error.name} is missing; install the bench extra: pip install -e '.[bench]'", file=sys.stderr)
+        return 2
+    return bench(args.out, quick=args.quick, strict=args.strict)
+
+
 def parser():
     top = argparse.ArgumentParser(prog="rods", description="Derive, check and evaluate the equilibria of Kirchhoff rods with varying bending and twisting stiffness.")
     commands = top.add_subparsers(dest="command", required=True)
@@ -162,6 +171,12 @@ def parser():
     scene.add_argument("--plan", action="store_true", help="print the plan of each scene; compute nothing")
     scene.add_argument("--strict", action="store_true", help="exit 1 when a tolerance cannot be met")
     scene.set_defaults(run=_scene)
+
+    bench = commands.add_parser("bench", help="work-precision of the integrators against SciPy and mpmath; symbolic costs")
+    bench.add_argument("--quick", action="store_true", help="fewer settings (under a minute); still measures the headline")
+    bench.add_argument("--out", default="out/bench", metavar="DIR", help="output folder (default: out/bench/)")
+    bench.add_argument("--strict", action="store_true", help="exit 1 when a warning is raised (an unmet tolerance, a weak reference)")
+    bench.set_defaults(run=_bench)
 
     reproduce = commands.add_parser("reproduce", help="derivation check, rods check and every shipped scene")
     reproduce.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")

@@ -1,0 +1,1 @@
+"""Work-precision benchmarks and the costs of the symbolic phases: `rods bench`."""

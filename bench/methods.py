@@ -1,0 +1,102 @@
+"""The integrators under test: each takes a problem and one setting, returns (x(L), evaluations).
+
+Ours: the spectral quadrature on a fixed mesh (setting: panels of 32 points), the adaptive
+spectral quadrature the scenes use (setting: tolerance) and the Magnus integrator (setting:
+steps). The baselines: SciPy's solve_ivp on the same turning-angle system (setting: rtol), DOP853
+also on the 12 Frenet-Serret equations, and composite Gauss-Legendre in mpmath (setting: digits).
+"""
+import math
+
+import mpmath
+import numpy
+
+from simulate import magnus
+from simulate.centerline import fixed_curve, spectral_curve
+
+from .reference import graded_edges, end_point
+
+
+def spectral(problem, panels):
+    shape = fixed_curve(problem.turning_rate, problem.axis_angle, problem.initial_radius, problem.length, int(panels))
+    return shape.position.end, shape.evaluations
+
+
+def spectral_adaptive(problem, tolerance):
+    shape = spectral_curve(problem.turning_rate, problem.axis_angle, problem.initial_radius, problem.length, tolerance)
+    return shape.position.end, shape.evaluations
+
+
+def initial_frame(alpha):
+    """Columns t, n, b at s = 0 of the canonical frame (centerline.canonical_frame at theta = 0)."""
+    sa, ca = math.sin(alpha), math.cos(alpha)
+    return numpy.array([[0.0, -1.0, 0.0], [sa, 0.0, -ca], [ca, 0.0, sa]])
+
+
+def geometric(problem, steps):
+    path = magnus.integrate(problem.curvature, problem.torsion, problem.length, int(steps),
+                            initial_frame(problem.axis_angle), [problem.initial_radius, 0.0, 0.0], keep=False)
+    return path.positions[-1], path.evaluations
+
+
+def _turning_angle_system(problem):
+    sa, ca = math.sin(problem.axis_angle), math.cos(problem.axis_angle)
+    rate = problem.turning_rate
+
+    def rhs(s, y):
+        return [float(rate(numpy.array([s]))[0]), -sa * math.sin(y[0]), sa * math.cos(y[0]), ca]
+    return rhs, [0.0, problem.initial_radius, 0.0, 0.0]
+
+
+def _frenet_serret_system(problem):
+    curvature, torsion = problem.curvature, problem.torsion
+
+    def rhs(s, y):
+        k, tau = float(curvature(numpy.array([s]))[0]), float(torsion(numpy.array([s]))[0])
+        t, n, b = y[3:6], y[6:9], y[9:12]
+        return numpy.concatenate([t, k * n, -k * t + tau * b, -tau * n])
+    frame = initial_frame(problem.axis_angle)
+    return rhs, numpy.concatenate([[problem.initial_radius, 0.0, 0.0], frame[:, 0], frame[:, 1], frame[:, 2]])
+
+
+def scipy_solver(method, system=_turning_angle_system):
+    def solve(problem, rtol):
+        from scipy.integrate import solve_ivp
+
+        rhs, start = system(problem)
+        start = numpy.asarray(start, dtype=float)
+        # atol in the problem's units: radians for the angle, the helix radius for positions
+        scale = numpy.full(start.shape, max(problem.initial_radius, 1e-300))
+        if system is _turning_angle_system:
+            scale[0] = 1.0
+        solution = solve_ivp(rhs, (0.0, problem.length), start, method=method, rtol=rtol, atol=rtol * scale)
+        if solution.status != 0:
+            raise ArithmeticError(f"solve_ivp({method}) failed: {solution.message}")
+        position = solution.y[1:4, -1] if system is _turning_angle_system else solution.y[0:3, -1]
+        return position, int(solution.nfev)
+    return solve
+
+
+def gauss_legendre_points(digits):
+    """Points per panel for composite Gauss-Legendre at `digits` digits on the graded mesh."""
+    return int(math.ceil(0.8 * digits)) + 6
+
+
+def multiprecision(problem, digits):
+    digits = int(digits)
+    edges = graded_edges(problem)
+    points = gauss_legendre_points(digits)
+    with mpmath.workdps(digits):
+        x, _ = end_point(problem, edges, points)
+    return x, (len(edges) - 1) * points
+
+
+METHODS = {
+    "spectral": spectral,
+    "spectral-adaptive": spectral_adaptive,
+    "magnus": geometric,
+    "DOP853": scipy_solver("DOP853"),
+    "RK45": scipy_solver("RK45"),
+    "Radau": scipy_solver("Radau"),
+    "DOP853-frenet-serret": scipy_solver("DOP853", _frenet_serret_system),
+    "mpmath": multiprecision,
+}

@@ -1,0 +1,116 @@
+"""`rods bench`: the work-precision sweeps, the headline ratio and the symbolic costs, written to a folder."""
+import csv
+import io
+import json
+import os
+import platform
+import time
+from importlib import metadata
+from pathlib import Path
+
+from simulate.output import write_atomic
+
+from . import costs
+from .figure import work_precision_png
+from .work_precision import as_rows, cases, headline, sweep, table, unvouched
+
+GOAL = 100.0  # headline ratio the toolkit aims for
+BUDGET = {True: 5.0, False: 30.0}  # seconds one run may take before tighter settings are skipped
+PACKAGES = ("numpy", "scipy", "mpmath", "sympy", "matplotlib")
+
+
+def machine():
+    versions = {}
+    for name in PACKAGES:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = None
+    return {"cores": os.cpu_count(), "platform": platform.platform(), "processor": platform.machine(),
+            "python": platform.python_version(), "packages": versions}
+
+
+def _csv(records):
+    text = io.StringIO()
+    writer = csv.writer(text, lineterminator="\n")
+    writer.writerow(["scene", "method", "setting", "error", "seconds", "evaluations", "runs"])
+    writer.writerows(as_rows(records))
+    return text.getvalue()
+
+
+def _markdown(records, summary):
+    top = summary["headline"]
+    ratio = f"{top['ratio']:.0f}x" if top["ratio"] is not None else "not measured"
+    info = summary["machine"]
+    versions = ", ".join(f"{k} {v}" for k, v in info["packages"].items() if v)
+    lines = [
+        f"# Benchmark results ({'quick' if summary['quick'] else 'full'} run)", "",
+        f"Machine: {info['cores']} cores, {info['processor']}, {info['platform']}; Python {info['python']}; {versions}.", "",
+        f"Headline (the worse of {', '.join(r['scene'] for r in summary['headline_by_scene'])}): "
+        f"DOP853 to an end-point error of 1e-10 takes {ratio} the time the spectral quadrature takes to 1e-12 "
+        f"on {top['scene']} (goal {GOAL:g}x).", "",
+        "| scene | ours to 1e-12 (s) | DOP853 to 1e-10 (s) | DOP853 rtol | ratio |", "|---|---|---|---|---|",
+    ]
+    for row in summary["headline_by_scene"]:
+        cell = lambda v, f: f.format(v) if v is not None else "-"
+        lines.append(f"| {row['scene']} | {cell(row['ours_seconds'], '{:.3g}')} | {cell(row['dop853_seconds'], '{:.3g}')} | "
+                     f"{cell(row['dop853_rtol'], '{:g}')} | {cell(row['ratio'], '{:.0f}')} |")
+    lines += ["", "## Symbolic phases (fresh interpreter)", "", "| phase | seconds |", "|---|---|"]
+    lines += [f"| {k} | {v:.2f} |" for k, v in summary["phases"].items()]
+    lines += ["", "## Kernel throughput", "", "| kernel | implementation | points | points/s |", "|---|---|---|---|"]
+    lines += [f"| {r['kernel']} | {r['implementation']} | {r['points']} | {r['points_per_second']:.3g} |" for r in summary["throughput"]]
+    lines += ["", "## References", ""]
+    lines += [f"- {name}: {ref['method']}; estimated error {ref['error']:.2g}" for name, ref in summary["references"].items()]
+    if summary["notes"] or summary["warnings"]:
+        lines += ["", "## Notes", ""] + [f"- {n}" for n in summary["warnings"] + summary["notes"]]
+    lines += ["", "## Work-precision table", "", "error = max over components of |x(L) - x_ref(L)|; seconds = median "
+              "wall time of `runs` runs after a warm-up; evaluations = integrand (right-hand side) calls or points.", "",
+              "| scene | method | setting | error | seconds | evaluations | runs |", "|---|---|---|---|---|---|---|"]
+    lines += ["| " + " | ".join(row) + " |" for row in as_rows(records)]
+    return "\n".join(lines) + "\n"
+
+
+def bench(out, quick=False, strict=False, log=print):
+    """Run everything, write DIR/{work_precision.csv, work_precision.png, summary.json, RESULTS.md}; exit status."""
+    started = time.perf_counter()
+    out = Path(out)
+    records, references, notes = [], {}, []
+    log(f"work-precision ({'quick' if quick else 'full'}):")
+    for case in cases(quick):
+        found, exact, skipped = sweep(case, BUDGET[quick], log=log)
+        records += found
+        notes += skipped
+        references[case.name] = {"method": exact.method, "digits": exact.digits, "error": exact.error,
+                                  "closed_form_vs_quadrature": exact.check}
+    worse, by_scene = headline(records)
+    log("symbolic phases and kernel throughput:")
+    phases = costs.phase_seconds()
+    rates = costs.throughput(points=10 ** 5 if quick else 10 ** 6, mp_points=10 ** 3 if quick else 10 ** 5)
+    warnings = [f"{r.scene} spectral-adaptive asked for {r.setting:g} returned an error of {r.error:.3g}"
+                for r in unvouched(records)]
+    warnings += [f"reference for {name} is only good to {ref['error']:.2g}" for name, ref in references.items()
+                 if ref["error"] > 1e-30]
+    if worse["ratio"] is None:
+        warnings.append(f"headline not measured on {worse['scene']}: no run of one of the two methods reached its error")
+    summary = {"headline": worse, "headline_by_scene": by_scene, "goal": GOAL,
+               "goal_met": worse["ratio"] is not None and worse["ratio"] >= GOAL, "quick": quick,
+               "phases": phases, "throughput": rates, "references": references, "machine": machine(),
+               "warnings": warnings, "notes": notes, "seconds": round(time.perf_counter() - started, 3)}
+    write_atomic(out / "work_precision.csv", _csv(records))
+    write_atomic(out / "work_precision.png", work_precision_png(records))
+    write_atomic(out / "RESULTS.md", _markdown(records, summary))
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+
+    log(table(records))
+    log("")
+    for row in by_scene:
+        ratio = f"{row['ratio']:.0f}x" if row["ratio"] is not None else "not measured"
+        log(f"headline {row['scene']}: DOP853 to 1e-10 {row['dop853_seconds']} s / spectral to 1e-12 "
+            f"{row['ours_seconds']} s = {ratio}")
+    log(f"headline (worse scene, {worse['scene']}): "
+        + (f"{worse['ratio']:.0f}x, goal {GOAL:g}x {'met' if summary['goal_met'] else 'NOT met'}" if worse["ratio"] else "not measured"))
+    log("phases: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases.items()))
+    for warning in warnings:
+        log(f"warning: {warning}")
+    log(f"wrote {out}/work_precision.csv, work_precision.png, summary.json, RESULTS.md in {summary['seconds']:.1f} s")
+    return 1 if strict and warnings else 0
