@@ -22,7 +22,8 @@ def spectral(problem, panels):
 
 
 def spectral_adaptive(problem, tolerance):
-    shape = spectral_curve(problem.turning_rate, problem.axis_angle, problem.initial_radius, problem.length, tolerance)
+    shape = spectral_curve(problem.turning_rate, problem.axis_angle, problem.initial_radius, problem.length, tolerance,
+                           breaks=problem.breaks)
     return shape.position.end, shape.evaluations
 
 

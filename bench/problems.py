@@ -15,6 +15,7 @@ import mpmath
 from generated import mpmath_kernels as mp_kernels
 from simulate.expressions import linear_coefficients
 from simulate.families import fields as family_fields
+from simulate.features import breakpoints
 from simulate.scene import load
 
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
@@ -31,6 +32,7 @@ class Problem:
     initial_radius: float
     high_precision: Callable  # () -> (rate(s), alpha, x0, B(s, order)) at the current mpmath precision
     linear: bool = False  # B linear or constant: the end point has a closed form
+    breaks: tuple = ()  # initial panel edges around the dips of B (simulate.features)
 
 
 def _high_precision(scene, fields):
@@ -59,7 +61,7 @@ def problem(scene, name=None):
     fields = family_fields(scene)
     return Problem(name or scene.name, scene.length, fields.turning_rate, fields.curvature, fields.torsion,
                    fields.axis_angle, fields.initial_radius, _high_precision(scene, fields),
-                   linear_coefficients(scene.bending) is not None)
+                   linear_coefficients(scene.bending) is not None, tuple(breakpoints(scene.bending, scene.length)))
 
 
 def shipped(name, length=None, label=None):

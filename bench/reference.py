@@ -2,8 +2,8 @@
 
 On each panel the turning angle at the Gauss-Legendre points comes from the spectral
 integration matrix of the Legendre interpolant of theta'; x(L) is the Gauss-Legendre sum of the
-tangent. Panels are graded so that none is longer than four units or turns more than two
-radians. Run twice with different numbers of points, the difference estimates the error.
+tangent. Panels are graded so that none is longer than four units, turns more than two
+radians or sees log theta' change by more than one. Run twice with different numbers of points, the difference estimates the error.
 """
 from dataclasses import dataclass
 from functools import lru_cache
@@ -51,12 +51,16 @@ def legendre_rule(points, prec):
         return [+x for x in nodes], [+w for w in weights], [[+v for v in row] for row in S]
 
 
-def graded_edges(problem, max_width=4.0, max_turn=2.0):
-    """Panel edges on [0, L] with no panel longer than max_width or turning more than max_turn."""
-    theta = antiderivative(lambda s: numpy.abs(problem.turning_rate(s))[None, :], problem.length, 1e-6)
+def graded_edges(problem, max_width=4.0, max_turn=2.0, max_log_change=1.0):
+    """Panel edges on [0, L]: no panel longer than max_width, turning more than max_turn radians,
+    or over which log theta' changes by more than max_log_change (sharp spikes, fast oscillation)."""
+    theta = antiderivative(lambda s: numpy.abs(problem.turning_rate(s))[None, :], problem.length, 1e-6,
+                           breakpoints=problem.breaks)
     fine = numpy.unique(numpy.concatenate([
         numpy.linspace(lo, hi, 17) for lo, hi in zip(theta.edges[:-1], theta.edges[1:])]))
-    grading = fine / max_width + theta(fine)[0] / max_turn
+    log_rate = numpy.log(numpy.maximum(numpy.abs(problem.turning_rate(fine)), 1e-300))
+    variation = numpy.concatenate([[0.0], numpy.cumsum(numpy.abs(numpy.diff(log_rate)))])
+    grading = fine / max_width + theta(fine)[0] / max_turn + variation / max_log_change
     count = max(1, int(numpy.ceil(grading[-1])))
     edges = numpy.interp(numpy.linspace(0.0, grading[-1], count + 1), grading, fine)
     edges[0], edges[-1] = 0.0, problem.length

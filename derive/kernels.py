@@ -6,7 +6,8 @@ the caller passes B, B', B'', ... at its points.
 """
 from dataclasses import dataclass
 
-from sympy import Derivative, Symbol, expand, sin
+from sympy import Abs, Add, Derivative, Symbol, UnevaluatedExpr, expand, sin, sqrt
+from sympy.codegen.cfunctions import hypot
 from sympy.core.function import AppliedUndef
 
 from .model import A0, B, B0, C, C0, K, M3, beta, c, f3, kF, kappa0, s, tau, tau0
@@ -28,6 +29,11 @@ class Kernel:
     expr: object
     arguments: tuple  # Symbols, in call order
     degenerate: str = ""  # what happens where a denominator can vanish
+    evaluation: object = None  # an equal form the printers use instead of expr, chosen for rounding
+
+    @property
+    def printed(self):
+        return self.expr if self.evaluation is None else self.evaluation
 
 
 def plain(expr):
@@ -66,10 +72,28 @@ ORDER = (
 )
 
 
-def kernel(name, source, doc, expr, degenerate=""):
+def hypot_scaled(expr):
+    """N / (P^2 + Q^2) written as (N / h) / h with h = hypot(P, Q): neither square can overflow or underflow."""
+    numerator, denominator = expr.as_numer_denom()
+    squares = Add.make_args(expand(denominator))
+    if len(squares) != 2:
+        raise ValueError(f"not a quotient by a sum of two squares: {expr}")
+    legs = [sqrt(square).replace(Abs, lambda x: x) for square in squares]
+    if any(leg ** 2 != square for leg, square in zip(legs, squares)):
+        raise ValueError(f"not a sum of two squares: {denominator}")
+    h = hypot(*legs)
+    return UnevaluatedExpr(numerator / h) / h
+
+
+def without_hypot(expr):
+    """The evaluation form back in plain algebra (for checking it equals the derived expression)."""
+    return expr.doit().replace(hypot, lambda x, y: sqrt(x ** 2 + y ** 2))
+
+
+def kernel(name, source, doc, expr, degenerate="", stable=None):
     code = plain(expand(expr.doit()) if expr.has(Derivative) else expr)
     arguments = _arguments(code, ORDER)
-    return Kernel(name, source, doc, code, arguments, degenerate)
+    return Kernel(name, source, doc, code, arguments, degenerate, stable(code) if stable else None)
 
 
 def kernels():
@@ -93,10 +117,11 @@ def kernels():
                expand(helix_curvature / sin(axis_angle)), "B must be positive."),
         kernel("axis_angle", "helix_axis_angle", "alpha = atan(beta): angle between tangent and helix axis.",
                axis_angle),
-        kernel("initial_radius", "X0", "x(0) = k_F(0) B(0)^2 / (M3^2 + k_F(0)^2 B(0)^2).",
+        kernel("initial_radius", "X0", "x(0) = k_F(0) B(0)^2 / (M3^2 + k_F(0)^2 B(0)^2), "
+               "evaluated as (k_F(0) B(0)^2 / h) / h with h = hypot(M3, k_F(0) B(0)).",
                result("X0").rhs,
                "The denominator vanishes only when M3 = 0 and k_F(0) B(0) = 0 (a straight rod): "
-               "then the radius is undefined and the value is nan."),
+               "then the radius is undefined and the value is nan.", stable=hypot_scaled),
         kernel("lancret_ratio_of", "lan2", "beta = k_F / tau_F.",
                solve_linear(result("lan2").lhs - result("lan2").rhs, beta),
                "tau_F = 0 (a planar curve) gives an infinite ratio, +-inf by the sign of k_F."),

@@ -84,15 +84,15 @@ def axis_angle(lancret_ratio):
 
 
 def initial_radius(bending_at_0, curvature_at_0, torsional_moment):
-    """x(0) = k_F(0) B(0)^2 / (M3^2 + k_F(0)^2 B(0)^2).
+    """x(0) = k_F(0) B(0)^2 / (M3^2 + k_F(0)^2 B(0)^2), evaluated as (k_F(0) B(0)^2 / h) / h with h = hypot(M3, k_F(0) B(0)).
 
     From (X0). The denominator vanishes only when M3 = 0 and k_F(0) B(0) = 0 (a straight rod): then the radius is undefined and the value is nan.
     """
     bending_at_0 = mpmath.mpmathify(bending_at_0)
     curvature_at_0 = mpmath.mpmathify(curvature_at_0)
     torsional_moment = mpmath.mpmathify(torsional_moment)
-    common_0 = bending_at_0**2
-    return common_0*curvature_at_0/(common_0*curvature_at_0**2 + torsional_moment**2)
+    common_0 = 1/mpmath.hypot(torsional_moment, bending_at_0*curvature_at_0)
+    return common_0*(bending_at_0**2*common_0*curvature_at_0)
 
 
 def lancret_ratio_of(curvature, torsion):

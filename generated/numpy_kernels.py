@@ -101,7 +101,7 @@ def axis_angle(lancret_ratio):
 
 
 def initial_radius(bending_at_0, curvature_at_0, torsional_moment):
-    """x(0) = k_F(0) B(0)^2 / (M3^2 + k_F(0)^2 B(0)^2).
+    """x(0) = k_F(0) B(0)^2 / (M3^2 + k_F(0)^2 B(0)^2), evaluated as (k_F(0) B(0)^2 / h) / h with h = hypot(M3, k_F(0) B(0)).
 
     From (X0). The denominator vanishes only when M3 = 0 and k_F(0) B(0) = 0 (a straight rod): then the radius is undefined and the value is nan.
     """
@@ -109,8 +109,8 @@ def initial_radius(bending_at_0, curvature_at_0, torsional_moment):
     curvature_at_0 = numpy.asarray(curvature_at_0, dtype=numpy.float64)
     torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
     with numpy.errstate(divide='ignore', invalid='ignore'):
-        common_0 = bending_at_0**2
-        value = common_0*curvature_at_0/(common_0*curvature_at_0**2 + torsional_moment**2)
+        common_0 = numpy.hypot(torsional_moment, bending_at_0*curvature_at_0)**(-1.0)
+        value = common_0*(bending_at_0**2*common_0*curvature_at_0)
     return _shaped(value, bending_at_0, curvature_at_0, torsional_moment)
 
 

@@ -13,6 +13,7 @@ import numpy
 
 from .expressions import linear_coefficients
 from .errors import SceneError
+from .features import breakpoints
 from .spectral import DEGREE, MAX_NODES, antiderivative, fixed, fixed_from_values
 
 ROUNDING = 4 * numpy.finfo(float).eps
@@ -82,7 +83,7 @@ def curve(scene, fields):
                      ROUNDING * length * (1 + abs(a) * math.log1p(abs(b1) * length / b0)), 1)
     try:
         return spectral_curve(fields.turning_rate, alpha, x0, length, scene.tolerance,
-                              scene.max_nodes)
+                              scene.max_nodes, breakpoints(scene.bending, length))
     except FloatingPointError as error:
         raise SceneError(f"scene {scene.path.name}: centerline", str(error)) from None
 
@@ -91,11 +92,17 @@ def _position_integrand(angle, alpha):
     return lambda s: canonical_tangent(angle(s), alpha)
 
 
-def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NODES):
-    """Adaptive spectral centerline: theta to tolerance / (2 L), then x to tolerance / 2."""
-    theta = antiderivative(lambda s: turning_rate(s)[None, :], length, tolerance / (2 * length), max_nodes=max_nodes)
+def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NODES, breaks=()):
+    """Adaptive spectral centerline: theta to tolerance / (2 L), then x to tolerance / 2.
+
+    `breaks`: initial panel edges where the rate spikes (see features.breakpoints).
+    """
+    theta = antiderivative(lambda s: turning_rate(s)[None, :], length, tolerance / (2 * length), max_nodes=max_nodes,
+                           breakpoints=breaks)
     angle = lambda s: theta(numpy.asarray(s, dtype=float))[0]
-    x = antiderivative(_position_integrand(angle, alpha), length, tolerance / 2, start=(x0, 0.0, 0.0), max_nodes=max_nodes)
+    # the tangent turns fastest where theta' peaks: start x on theta's mesh
+    x = antiderivative(_position_integrand(angle, alpha), length, tolerance / 2, start=(x0, 0.0, 0.0), max_nodes=max_nodes,
+                       breakpoints=theta.edges[1:-1] if len(breaks) else ())
     error = x.error + math.sin(alpha) * length * theta.error  # |dt/dtheta| = sin(alpha)
     notes = "; ".join(f"{name}: {a.note}" for name, a in (("turning angle", theta), ("position", x)) if a.note)
     return Curve(angle, x, "spectral (adaptive piecewise Chebyshev, turning angle then position)", error,

@@ -8,6 +8,7 @@ import numpy
 from generated import numpy_kernels as kernels
 
 from .errors import SceneError
+from .features import breakpoints
 from .spectral import antiderivative
 
 
@@ -60,7 +61,8 @@ def planar(scene):
     B, M3 = scene.bending, scene.torsional_moment
     settings = scene.settings
     if settings.get("closed"):
-        compliance = antiderivative(lambda x: 1.0 / B(x)[None, :], scene.length, 1e-14)
+        compliance = antiderivative(lambda x: 1.0 / B(x)[None, :], scene.length, 1e-14,
+                                    breakpoints=breakpoints(B, scene.length))
         constant = 2 * math.pi / float(compliance(numpy.array([scene.length]))[0, 0])
     elif "moment_constant" in settings:
         constant = settings["moment_constant"]

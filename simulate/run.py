@@ -8,6 +8,7 @@ from generated import numpy_kernels as kernels
 
 from .centerline import canonical_frame, curve, placement
 from .families import fields as family_fields
+from .features import breakpoints
 from .output import write_atomic, write_csv, write_json
 from .plan import plan
 from .spectral import antiderivative
@@ -91,7 +92,8 @@ def run(scene, out_dir, strict=False):
             record(quantity, "generated kernels (k3), twist_rate", time.perf_counter() - tick, 0.0, s.size)
         elif quantity == "twist-angle":
             rate = lambda x: kernels.twist_rate(scene.twisting(x), fields.torsion(x), scene.torsional_moment)[None, :]
-            xi = antiderivative(rate, scene.length, scene.tolerance, max_nodes=scene.max_nodes)
+            spikes = breakpoints(scene.bending, scene.length) + breakpoints(scene.twisting, scene.length)
+            xi = antiderivative(rate, scene.length, scene.tolerance, max_nodes=scene.max_nodes, breakpoints=spikes)
             values["xi"] = xi(s)[0]
             record(quantity, "spectral (adaptive piecewise Chebyshev)", time.perf_counter() - tick, xi.error, xi.evaluations)
         elif quantity == "material-frame":

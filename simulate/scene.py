@@ -131,7 +131,7 @@ def load(path):
     twisting = None
     if twisting_text is not None:
         twisting = Profile(parse(twisting_text, parameters, f"{label}: [rod] twisting"), str(twisting_text),
-                           f"{label}: [rod] twisting", orders=1)
+                           f"{label}: [rod] twisting", orders=2)
     moment = float(_number(f"{label}: [rod] torsional_moment", rod.get("torsional_moment", 0.0)))
 
     settings = {}

@@ -17,6 +17,7 @@ EPS = numpy.finfo(float).eps
 ROUNDING_FLOOR = 64 * EPS  # a tail below this, relative to the panel's values, is rounding noise
 MAX_NODES = 2 ** 21
 LONG_EPS = float(numpy.finfo(numpy.longdouble).eps)
+NOISE = 1e-8  # relative tails below this may be noise rather than truncation
 
 
 @lru_cache(maxsize=None)
@@ -139,16 +140,19 @@ def _fixed(coefficients, lo, hi, start):
     return _assemble(coefficients, lo, hi, tails, start, coefficients.shape[1] * coefficients.shape[2], True)
 
 
-def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES, panel_length=8.0, degree=DEGREE):
+def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES, panel_length=8.0, degree=DEGREE,
+                   breakpoints=()):
     """Adaptive antiderivative on [0, length] of a vectorised integrand returning (components, n).
 
     Panels are bisected until each panel's tail, times its width, is below its share of
     `tolerance` or at the rounding floor of its values. `converged` is False, with a `note`, when
-    the node budget ran out first or a panel could not reach its share above the rounding floor.
+    the node budget ran out first or the total error estimate is still above `tolerance`.
+    `breakpoints` are extra initial edges, where the integrand is known to change fast.
     """
     count = max(1, int(numpy.ceil(length / panel_length)))
-    edges = numpy.linspace(0.0, length, count + 1)
+    edges = numpy.union1d(numpy.linspace(0.0, length, count + 1), [b for b in breakpoints if 0.0 < b < length])
     lo, hi = edges[:-1], edges[1:]
+    parent = numpy.full(lo.size, numpy.inf)  # relative tail of the panel each one was cut from
     done = []  # (lo, hi, coefficients, tails, met)
     evaluations, note = 0, ""
     while lo.size:
@@ -156,7 +160,11 @@ def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES
         evaluations += lo.size * degree
         tails, floor = _tails(coefficients, lo, hi)
         share = tolerance * (hi - lo) / length
-        refine = (tails > share) & (tails > floor) & ((hi - lo) > length * 1e-13)
+        relative = tails / numpy.maximum(floor / ROUNDING_FLOOR, numpy.finfo(float).tiny)
+        # halving a resolved panel shrinks its tail by orders of magnitude; a small tail that
+        # halving leaves alike is noise (rounding of the integrand's own arguments): stop there
+        noise = (relative < NOISE) & (relative > parent / 4)
+        refine = (tails > share) & (tails > floor) & ~noise & ((hi - lo) > length * 1e-13)
         panels_after = sum(d[0].size for d in done) + lo.size + int(refine.sum())
         if refine.any() and panels_after * degree > max_nodes:
             note = f"node budget {max_nodes} reached before the tolerance {tolerance:g}"
@@ -164,13 +172,17 @@ def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES
         keep = ~refine
         done.append((lo[keep], hi[keep], coefficients[:, keep], tails[keep], tails[keep] <= share[keep]))
         middle = (lo[refine] + hi[refine]) / 2
+        parent = numpy.tile(relative[refine], 2)
         lo, hi = numpy.concatenate([lo[refine], middle]), numpy.concatenate([middle, hi[refine]])
     lo, hi = (numpy.concatenate([d[i] for d in done]) for i in (0, 1))
     coefficients = numpy.concatenate([d[2] for d in done], axis=1)
     tails = numpy.concatenate([d[3] for d in done])
     met = numpy.concatenate([d[4] for d in done])
     order = numpy.argsort(lo)
-    if not note and not met.all():
-        worst = order[numpy.argmax(~met[order])]
-        note = f"rounding floor reached before the tolerance {tolerance:g} near s = {lo[worst]:.6g}"
-    return _assemble(coefficients[:, order], lo[order], hi[order], tails[order], start, evaluations, met.all() and not note, note)
+    result = _assemble(coefficients[:, order], lo[order], hi[order], tails[order], start, evaluations, False)
+    # each panel's share is how refinement is steered; what is vouched for is the total estimate
+    if not note and result.error > tolerance:
+        worst = lo[order][numpy.argmax(~met[order])] if not met.all() else lo[order][0]
+        note = f"rounding floor reached before the tolerance {tolerance:g} (estimate {result.error:.3g}) near s = {worst:.6g}"
+    result.converged, result.note = not note, note
+    return result

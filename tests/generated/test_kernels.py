@@ -105,3 +105,14 @@ def test_kernel_tables_list_every_kernel_with_its_arguments():
         assert set(module.ARGUMENTS) == set(KERNELS)
         for name, arguments in module.ARGUMENTS.items():
             assert arguments == tuple(str(a) for a in KERNELS[name].arguments)
+
+
+def test_evaluation_forms_equal_the_derived_expressions():
+    from sympy import cancel
+
+    from derive.kernels import without_hypot
+
+    rewritten = [k for k in kernels() if k.evaluation is not None]
+    assert rewritten, "no kernel uses a rounding-safe evaluation form"
+    for kernel in rewritten:
+        assert cancel(without_hypot(kernel.evaluation) - kernel.expr) == 0, kernel.name
