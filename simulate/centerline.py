@@ -66,7 +66,9 @@ def curve(scene, fields):
         def position(s):
             s = numpy.asarray(s, dtype=float)
             return numpy.stack([x0 - sa * (1 - numpy.cos(rate * s)) / rate, sa * numpy.sin(rate * s) / rate, ca * s])
-        return Curve(angle, position, "closed form (constant turning rate)", ROUNDING * length * (1 + abs(rate) * length), 1)
+        # theta = rate s carries its relative rounding into x through |dx/dtheta| = sin(a) / rate: eps s
+        return Curve(angle, position, "closed form (constant turning rate)",
+                     ROUNDING * (abs(x0) + 2 * length + 2 / abs(rate)) if rate else ROUNDING * length, 1)
     if kind == "linear":
         b0, b1 = line
         strength = float(fields.turning_rate(numpy.array([0.0]))[0]) * b0  # theta' = strength / B
@@ -79,8 +81,10 @@ def curve(scene, fields):
             sine_integral = scale * (u * (numpy.sin(theta) - a * numpy.cos(theta)) + a)
             cosine_integral = scale * (u * (numpy.cos(theta) + a * numpy.sin(theta)) - 1)
             return numpy.stack([x0 - sa * sine_integral, sa * cosine_integral, ca * s])
+        # theta's relative rounding reaches x through |dx/dtheta| = sin(a) B / strength
+        largest = max(b0, b0 + b1 * length)
         return Curve(angle, position, "closed form (B linear: logarithmic turning angle)",
-                     ROUNDING * length * (1 + abs(a) * math.log1p(abs(b1) * length / b0)), 1)
+                     ROUNDING * (abs(x0) + 2 * length + abs(float(angle(length))) * largest / abs(strength)), 1)
     try:
         return spectral_curve(fields.turning_rate, alpha, x0, length, scene.tolerance,
                               scene.max_nodes, breakpoints(scene.bending, length))
@@ -103,10 +107,27 @@ def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NOD
     # the tangent turns fastest where theta' peaks: start x on theta's mesh
     x = antiderivative(_position_integrand(angle, alpha), length, tolerance / 2, start=(x0, 0.0, 0.0), max_nodes=max_nodes,
                        breakpoints=theta.edges[1:-1] if len(breaks) else ())
-    error = x.error + math.sin(alpha) * length * theta.error  # |dt/dtheta| = sin(alpha)
-    notes = "; ".join(f"{name}: {a.note}" for name, a in (("turning angle", theta), ("position", x)) if a.note)
+    error = x.error + propagated(theta, x, alpha, length)
+    if theta.exhausted or x.exhausted:
+        note = "; ".join(f"{name}: {a.note}" for name, a in (("turning angle", theta), ("position", x)) if a.exhausted)
+    elif error > tolerance:
+        note = (f"error estimate {error:.3g} above the tolerance {tolerance:g} (turning angle: truncation "
+                f"{theta.truncation:.2g}, rounding {theta.rounding:.2g}; position: {x.error:.2g})")
+    else:
+        note = ""
     return Curve(angle, x, "spectral (adaptive piecewise Chebyshev, turning angle then position)", error,
-                 theta.evaluations + x.evaluations, theta.converged and x.converged, notes)
+                 theta.evaluations + x.evaluations, not note, note)
+
+
+def propagated(theta, x, alpha, length):
+    """Error that theta's error carries into x(L) = int t(theta): |dt/dtheta| = sin(alpha).
+
+    Truncation accumulates along s and is bounded by L sin(alpha) max|d theta|; the pointwise
+    rounding of theta's values is uncorrelated from node to node, so the quadrature of x averages
+    it: its contribution is estimated as sin(alpha) rounding L / sqrt(nodes), the probabilistic
+    rounding model, rather than the worst case L sin(alpha) rounding.
+    """
+    return math.sin(alpha) * length * (theta.truncation + theta.rounding / math.sqrt(max(1, x.nodes)))
 
 
 def fixed_curve(turning_rate, alpha, x0, length, panels, degree=DEGREE):
@@ -115,8 +136,7 @@ def fixed_curve(turning_rate, alpha, x0, length, panels, degree=DEGREE):
     angle = lambda s: theta(numpy.asarray(s, dtype=float))[0]
     tangents = canonical_tangent(theta.at_nodes()[0], alpha)  # the same mesh: no interpolation
     x = fixed_from_values(tangents, theta.edges, start=(x0, 0.0, 0.0))
-    return Curve(angle, x, f"spectral ({panels} panels of {degree} points)",
-                 x.error + math.sin(alpha) * length * theta.error,
+    return Curve(angle, x, f"spectral ({panels} panels of {degree} points)", x.error + propagated(theta, x, alpha, length),
                  theta.evaluations + x.evaluations)
 
 

@@ -96,6 +96,8 @@ def run(scene, out_dir, strict=False):
             xi = antiderivative(rate, scene.length, scene.tolerance, max_nodes=scene.max_nodes, breakpoints=spikes)
             values["xi"] = xi(s)[0]
             record(quantity, "spectral (adaptive piecewise Chebyshev)", time.perf_counter() - tick, xi.error, xi.evaluations)
+            if not xi.converged:
+                warnings.append(f"twist-angle: tolerance {scene.tolerance:g} not met (error estimate {xi.error:.3g}): {xi.note}")
         elif quantity == "material-frame":
             tangent, normal, binormal = values["frame"]
             c, si = numpy.cos(values["xi"]), numpy.sin(values["xi"])

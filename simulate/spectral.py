@@ -44,13 +44,28 @@ def chebyshev_points(degree):
 
 @dataclass
 class Antiderivative:
-    """F(s) = F(0) + int_0^s f, piecewise Chebyshev; `error` estimates max |F - exact|."""
+    """F(s) = F(0) + int_0^s f, piecewise Chebyshev; `error` estimates max |F - exact|.
+
+    error = truncation + rounding: `truncation` (the coefficient tails and the rounding of the
+    running sum) accumulates along s; `rounding` (float64 values, 2 eps |F|) is pointwise.
+    Where the tails are at the noise level they are summed in quadrature, as independent errors.
+    """
     edges: numpy.ndarray  # (panels + 1,)
     coefficients: numpy.ndarray  # (components, panels, degree + 1), on each panel mapped to [-1, 1]
-    error: float
+    truncation: float
+    rounding: float
     evaluations: int
     converged: bool
     note: str = ""
+    exhausted: bool = False  # the node budget ran out
+
+    @property
+    def error(self):
+        return self.truncation + self.rounding
+
+    @property
+    def nodes(self):
+        return self.coefficients.shape[1] * (self.coefficients.shape[2] - 1)
 
     def __call__(self, points):
         points = numpy.asarray(points, dtype=float)
@@ -102,8 +117,12 @@ def _tails(coefficients, lo, hi):
     return tail, floor
 
 
-def _assemble(coefficients, lo, hi, tails, start, evaluations, converged, note=""):
-    """Antiderivative from per-panel integrand coefficients (panels sorted by lo)."""
+def _assemble(coefficients, lo, hi, tails, noisy, start, evaluations, converged, note=""):
+    """Antiderivative from per-panel integrand coefficients (panels sorted by lo).
+
+    Tails above the noise add up linearly (truncation); tails at the noise level and the rounding
+    of the running sum add up like independent errors, in quadrature (probabilistic rounding model).
+    """
     series = coefficients @ rule(coefficients.shape[2])[2].T  # zero at each panel's left end
     series *= ((hi - lo) / 2)[None, :, None]
     increments = series.sum(axis=2)
@@ -118,8 +137,9 @@ def _assemble(coefficients, lo, hi, tails, start, evaluations, converged, note="
     series[:, :, 0] += running
     magnitude = float(numpy.abs(partial).max())
     # truncation (the tails), the float64 rounding of each value, and the extended-precision sum
-    error = float(tails.sum()) + 2 * EPS * magnitude + lo.size * summation_eps * magnitude
-    return Antiderivative(numpy.append(lo, hi[-1]), series, error, evaluations, converged, note)
+    truncation = (float(tails[~noisy].sum()) + float(numpy.sqrt(numpy.sum(tails[noisy] ** 2)))
+                  + numpy.sqrt(lo.size) * summation_eps * magnitude)
+    return Antiderivative(numpy.append(lo, hi[-1]), series, truncation, 2 * EPS * magnitude, evaluations, converged, note)
 
 
 def fixed(integrand, length, panels, degree=DEGREE, start=None):
@@ -136,8 +156,8 @@ def fixed_from_values(values, edges, start=None):
 
 
 def _fixed(coefficients, lo, hi, start):
-    tails, _ = _tails(coefficients, lo, hi)
-    return _assemble(coefficients, lo, hi, tails, start, coefficients.shape[1] * coefficients.shape[2], True)
+    tails, floor = _tails(coefficients, lo, hi)
+    return _assemble(coefficients, lo, hi, tails, tails <= floor, start, coefficients.shape[1] * coefficients.shape[2], True)
 
 
 def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES, panel_length=8.0, degree=DEGREE,
@@ -153,7 +173,7 @@ def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES
     edges = numpy.union1d(numpy.linspace(0.0, length, count + 1), [b for b in breakpoints if 0.0 < b < length])
     lo, hi = edges[:-1], edges[1:]
     parent = numpy.full(lo.size, numpy.inf)  # relative tail of the panel each one was cut from
-    done = []  # (lo, hi, coefficients, tails, met)
+    done = []  # (lo, hi, coefficients, tails, met, noisy)
     evaluations, note = 0, ""
     while lo.size:
         coefficients = _coefficients(integrand, lo, hi, degree)
@@ -170,7 +190,8 @@ def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES
             note = f"node budget {max_nodes} reached before the tolerance {tolerance:g}"
             refine[:] = False
         keep = ~refine
-        done.append((lo[keep], hi[keep], coefficients[:, keep], tails[keep], tails[keep] <= share[keep]))
+        done.append((lo[keep], hi[keep], coefficients[:, keep], tails[keep], tails[keep] <= share[keep],
+                     (noise | (tails <= floor))[keep]))
         middle = (lo[refine] + hi[refine]) / 2
         parent = numpy.tile(relative[refine], 2)
         lo, hi = numpy.concatenate([lo[refine], middle]), numpy.concatenate([middle, hi[refine]])
@@ -178,11 +199,12 @@ def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES
     coefficients = numpy.concatenate([d[2] for d in done], axis=1)
     tails = numpy.concatenate([d[3] for d in done])
     met = numpy.concatenate([d[4] for d in done])
+    noisy = numpy.concatenate([d[5] for d in done])
     order = numpy.argsort(lo)
-    result = _assemble(coefficients[:, order], lo[order], hi[order], tails[order], start, evaluations, False)
+    result = _assemble(coefficients[:, order], lo[order], hi[order], tails[order], noisy[order], start, evaluations, False)
     # each panel's share is how refinement is steered; what is vouched for is the total estimate
     if not note and result.error > tolerance:
         worst = lo[order][numpy.argmax(~met[order])] if not met.all() else lo[order][0]
         note = f"rounding floor reached before the tolerance {tolerance:g} (estimate {result.error:.3g}) near s = {worst:.6g}"
-    result.converged, result.note = not note, note
+    result.converged, result.note, result.exhausted = not note, note, note.startswith("node budget")
     return result
