@@ -1,0 +1,104 @@
+"""The bench's parts: references, methods, the headline rule and the outputs (no timing is asserted)."""
+import csv
+import json
+
+import mpmath
+import numpy
+import pytest
+
+from bench.methods import METHODS
+from bench.problems import shipped
+from bench.reference import end_point, graded_edges, reference
+from bench.work_precision import Record, cases, cheapest, headline, unvouched
+
+
+@pytest.fixture(scope="module")
+def fig2c():
+    return shipped("fig2c"), reference(shipped("fig2c"))
+
+
+def test_the_quadrature_reference_reproduces_the_closed_form_for_b_linear():
+    problem = shipped("fig2b")
+    exact = reference(problem)
+    assert exact.method.startswith("closed form") and exact.check < 1e-45
+
+
+def test_the_quadrature_reference_estimates_its_own_error(fig2c):
+    problem, exact = fig2c
+    assert exact.error < 1e-50
+    with mpmath.workdps(40):
+        coarse, _ = end_point(problem, graded_edges(problem), 8)
+    assert 1e-50 < max(abs(a - b) for a, b in zip(coarse, exact.point)) < 1e-3  # fewer points: visibly worse
+
+
+@pytest.mark.parametrize("method, setting, bound", [
+    ("spectral", 2, 1e-12), ("spectral-adaptive", 1e-10, 1e-10), ("magnus", 4000, 1e-10), ("DOP853", 1e-9, 1e-8),
+    ("RK45", 1e-6, 1e-4), ("DOP853-frenet-serret", 1e-8, 1e-5)])
+def test_each_float64_method_reaches_the_error_its_setting_promises(fig2c, method, setting, bound):
+    problem, exact = fig2c
+    point, evaluations = METHODS[method](problem, setting)
+    assert evaluations > 0
+    assert numpy.max(numpy.abs(point - numpy.array([float(v) for v in exact.point]))) < bound
+
+
+def test_the_mpmath_method_gains_digits_with_precision():
+    problem = shipped("fig1")
+    exact = reference(problem)
+    errors = []
+    for digits in (15, 30):
+        point, _ = METHODS["mpmath"](problem, digits)
+        with mpmath.workdps(70):
+            errors.append(max(abs(mpmath.mpf(a) - b) for a, b in zip(point, exact.point)))
+    assert errors[0] < 1e-13 and errors[1] < 1e-27
+
+
+def _record(scene, method, error, seconds):
+    return Record(scene, method, 1.0, error, seconds, 10, 5)
+
+
+def test_the_headline_divides_the_cheapest_runs_that_reach_each_error_and_keeps_the_worse_scene():
+    records = [_record("fig2b", "spectral", 1e-13, 0.002), _record("fig2b", "spectral", 1e-9, 0.001),
+               _record("fig2b", "DOP853", 1e-11, 0.4), _record("fig2b", "DOP853", 1e-9, 0.1),
+               _record("fig2c", "spectral", 1e-14, 0.001), _record("fig2c", "DOP853", 5e-11, 0.3)]
+    worse, rows = headline(records)
+    assert [row["ratio"] for row in rows] == pytest.approx([200.0, 300.0])
+    assert worse["scene"] == "fig2b" and worse["ratio"] == pytest.approx(200.0)
+    assert cheapest(records, "fig2b", "DOP853", 1e-12) is None
+
+
+def test_a_headline_that_cannot_be_measured_says_so():
+    worse, _ = headline([_record("fig2b", "spectral", 1e-13, 0.002), _record("fig2c", "spectral", 1e-13, 0.002)])
+    assert worse["ratio"] is None
+
+
+def test_an_adaptive_run_above_its_tolerance_is_flagged():
+    records = [Record("x", "spectral-adaptive", 1e-10, 3e-10, 0.1, 10, 5), Record("x", "spectral-adaptive", 1e-6, 1e-12, 0.1, 10, 5)]
+    assert [r.setting for r in unvouched(records)] == [1e-10]
+
+
+def test_quick_and_full_sweeps_can_measure_the_headline():
+    for quick in (True, False):
+        chosen = {case.name: case for case in cases(quick)}
+        for scene in ("fig2b", "fig2c"):
+            sweeps = chosen[scene].sweeps
+            assert min(sweeps["DOP853"]) <= 1e-10 and "spectral" in sweeps
+
+
+def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
+    from bench import run as bench_run
+
+    tiny = [c for c in cases(True) if c.name == "fig1"]
+    for case in tiny:
+        case.sweeps = {"spectral": [4, 8], "DOP853": [1e-8]}
+    monkeypatch.setattr(bench_run, "cases", lambda quick: tiny)
+    monkeypatch.setattr(bench_run.costs, "phase_seconds", lambda: {"derive": 1.0, "check": 2.0, "emit": 0.5})
+    monkeypatch.setattr(bench_run.costs, "throughput", lambda **_: [])
+    status = bench_run.bench(tmp_path, quick=True, log=lambda *_: None)
+    assert status == 0
+    rows = list(csv.reader((tmp_path / "work_precision.csv").open()))
+    assert rows[0] == ["scene", "method", "setting", "error", "seconds", "evaluations", "runs"] and len(rows) == 4
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert set(summary["headline"]) >= {"scene", "ours_seconds", "dop853_seconds", "ratio"}
+    assert summary["headline"]["ratio"] is None and summary["warnings"]  # fig2b and fig2c were not run
+    assert (tmp_path / "work_precision.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert bench_run.bench(tmp_path / "strict", quick=True, strict=True, log=lambda *_: None) == 1
