@@ -111,10 +111,11 @@ class Reference:
     check: float = None  # closed form vs quadrature, when both exist
 
 
-def reference(problem, digits=50, points=48, check=True):
+def reference(problem, digits=50, points=48, check=True, **grading):
     """x(L) to about `digits` digits, with an error estimate from two independent evaluations.
 
     For B linear the closed form is the reference; `check` then also compares it with the quadrature.
+    `grading` goes to graded_edges.
     """
     with mpmath.workdps(digits + GUARD):
         if problem.linear:
@@ -122,10 +123,10 @@ def reference(problem, digits=50, points=48, check=True):
             rounding = mpmath.mpf(10) ** (-digits - GUARD + 2) * max(1, max(abs(v) for v in exact))
             difference = None
             if check:
-                quadrature, _ = end_point(problem, graded_edges(problem), points + 16)
+                quadrature, _ = end_point(problem, graded_edges(problem, **grading), points + 16)
                 difference = float(max(abs(a - b) for a, b in zip(exact, quadrature)))
             return Reference([+v for v in exact], digits, float(rounding), "closed form (B linear)", difference)
-        edges = graded_edges(problem)
+        edges = graded_edges(problem, **grading)
         first, _ = end_point(problem, edges, points)
         second, _ = end_point(problem, edges, points + 16)
         spread = max(abs(a - b) for a, b in zip(first, second))

@@ -2,7 +2,6 @@
 from dataclasses import dataclass
 
 import mpmath
-import numpy
 
 from .methods import METHODS
 from .problems import shipped

@@ -1,0 +1,58 @@
+"""The spectral antiderivative, the stiffness-dip finder and their error reports."""
+import numpy
+import pytest
+
+from simulate.expressions import Profile, parse
+from simulate.features import breakpoints, dips
+from simulate.spectral import antiderivative, fixed
+
+
+def _profile(text):
+    return Profile(parse(text, {}, "test"), text, "test")
+
+
+def test_a_fixed_mesh_integrates_a_polynomial_of_lower_degree_exactly():
+    poly = numpy.polynomial.Polynomial([1.0, -2.0, 0.5, 0.25])
+    result = fixed(lambda s: poly(s)[None, :], 3.0, panels=2, degree=8)
+    exact = poly.integ()
+    points = numpy.linspace(0, 3, 7)
+    assert numpy.max(numpy.abs(result(points)[0] - (exact(points) - exact(0)))) < 1e-14
+    assert result.error < 1e-12
+
+
+def test_the_adaptive_antiderivative_meets_its_tolerance_and_reports_it():
+    result = antiderivative(lambda s: numpy.cos(3 * s)[None, :], 20.0, 1e-12)
+    assert result.converged and result.note == "" and result.error <= 1e-12
+    assert abs(result.end[0] - numpy.sin(60.0) / 3) < 1e-13
+
+
+def test_a_budget_too_small_is_reported_not_hidden():
+    result = antiderivative(lambda s: numpy.cos(40 * s)[None, :], 100.0, 1e-12, max_nodes=256)
+    assert not result.converged and result.exhausted and "node budget 256" in result.note
+
+
+def test_noise_in_the_integrand_stops_refinement_instead_of_exhausting_the_budget():
+    rng = numpy.random.default_rng(0)
+    noisy = lambda s: (numpy.exp(-s) * (1 + 1e-13 * rng.standard_normal(s.shape)))[None, :]
+    result = antiderivative(noisy, 10.0, 1e-16)
+    assert not result.exhausted and result.evaluations < 10 ** 5
+    assert abs(result.end[0] - (1 - numpy.exp(-10.0))) < 1e-11
+
+
+def test_a_non_finite_integrand_names_the_point():
+    with pytest.raises(FloatingPointError, match="not finite at s = "), numpy.errstate(divide="ignore"):
+        antiderivative(lambda s: (1 / (s - 2.0))[None, :], 4.0, 1e-8, panel_length=0.5)
+
+
+def test_a_narrow_dip_is_found_with_its_width_and_graded_breakpoints():
+    profile = _profile("1e-6 + (1 - 1e-6)*tanh((s - 3)/0.01)**2")
+    (where, width), = dips(profile, 10.0)
+    assert where == pytest.approx(3.0, abs=1e-12)
+    assert width == pytest.approx(numpy.sqrt(2e-6 / (2 * (1 - 1e-6) / 1e-4)), rel=1e-6)
+    edges = numpy.array(breakpoints(profile, 10.0))
+    near = numpy.sort(numpy.abs(edges - 3.0))
+    assert near[0] == 0 and near[1] == pytest.approx(width) and numpy.all(numpy.diff(near[1::2]) > 0)
+
+
+def test_a_gentle_profile_has_no_dip_to_seed():
+    assert dips(_profile("1 + 0.1*sin(0.04*s + 2)"), 130.0) == []
