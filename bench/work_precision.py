@@ -1,4 +1,5 @@
 """Work-precision sweeps: end-point error against a 50-digit reference, wall time and evaluations."""
+import time
 from dataclasses import dataclass
 
 import mpmath
@@ -70,6 +71,7 @@ def sweep(case, budget, log=print):
     records, notes = [], []
     for method, settings in case.sweeps.items():
         solve = METHODS[method]
+        started = time.perf_counter()
         for setting in settings:
             timing = measure(lambda: solve(problem, setting), budget=budget)
             point, evaluations = timing.result
@@ -80,6 +82,9 @@ def sweep(case, budget, log=print):
                 break
             records.append(Record(case.name, method, setting, _error(point, exact.point), timing.seconds,
                                   int(evaluations), timing.runs))
+        done = [r for r in records if r.method == method]
+        log(f"    {method}: {len(done)} settings in {time.perf_counter() - started:.1f} s"
+            + (f", best error {min(r.error for r in done):.2g}" if done else ""))
     return records, exact, notes
 
 

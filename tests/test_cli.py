@@ -34,3 +34,12 @@ def test_reproduce_runs_everything_and_fits_on_one_screen(tmp_path, capsys):
     assert len(lines) <= 30 and lines[-1] == "reproduce: ok"
     assert (tmp_path / "check.json").exists() and (tmp_path / "fig2b" / "centerline.csv").exists()
     assert (tmp_path / "fig2c" / "figure.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_bench_is_a_subcommand_with_its_options(capsys):
+    import pytest
+
+    with pytest.raises(SystemExit) as stop:
+        main(["bench", "--help"])
+    out = capsys.readouterr().out
+    assert stop.value.code == 0 and "--quick" in out and "--out" in out and "--strict" in out
