@@ -1,9 +1,11 @@
 """The integrators under test: each takes a problem and one setting, returns (x(L), evaluations).
 
-Ours: the spectral quadrature on a fixed mesh (setting: panels of 32 points), the adaptive
+Ours: the spectral quadrature on a fixed mesh, end point only (setting: panels of 32 points), the adaptive
 spectral quadrature the scenes use (setting: tolerance) and the Magnus integrator (setting:
-steps). The baselines: SciPy's solve_ivp on the same turning-angle system (setting: rtol), DOP853
-also on the 12 Frenet-Serret equations, and composite Gauss-Legendre in mpmath (setting: digits).
+steps). The baselines: SciPy's solve_ivp on the same turning-angle system with the generated
+kernels in the right-hand side (setting: rtol), DOP853 also with a hand-written scalar right-hand
+side (math on floats: what a user would write, and faster) and on the 12 Frenet-Serret equations,
+and composite Gauss-Legendre in mpmath (setting: digits).
 """
 import math
 
@@ -11,14 +13,13 @@ import mpmath
 import numpy
 
 from simulate import magnus
-from simulate.centerline import fixed_curve, spectral_curve
+from simulate.centerline import fixed_end_point, spectral_curve
 
 from .reference import graded_edges, end_point
 
 
 def spectral(problem, panels):
-    shape = fixed_curve(problem.turning_rate, problem.axis_angle, problem.initial_radius, problem.length, int(panels))
-    return shape.position.end, shape.evaluations
+    return fixed_end_point(problem.turning_rate, problem.axis_angle, problem.initial_radius, problem.length, int(panels))
 
 
 def spectral_adaptive(problem, tolerance):
@@ -48,6 +49,22 @@ def _turning_angle_system(problem):
     return rhs, [0.0, problem.initial_radius, 0.0, 0.0]
 
 
+def _scalar_system(problem):
+    """The turning-angle system as a user would write it by hand: math on floats, theta' = strength / B."""
+    from sympy import lambdify
+
+    from simulate.expressions import S
+
+    bending = lambdify(S, problem.bending.expr, "math")
+    strength = float(problem.turning_rate(numpy.array([0.0]))[0]) * bending(0.0)
+    sa, ca = math.sin(problem.axis_angle), math.cos(problem.axis_angle)
+    sin, cos = math.sin, math.cos
+
+    def rhs(s, y):
+        return [strength / bending(s), -sa * sin(y[0]), sa * cos(y[0]), ca]
+    return rhs, [0.0, problem.initial_radius, 0.0, 0.0]
+
+
 def _frenet_serret_system(problem):
     curvature, torsion = problem.curvature, problem.torsion
 
@@ -67,12 +84,12 @@ def scipy_solver(method, system=_turning_angle_system):
         start = numpy.asarray(start, dtype=float)
         # atol in the problem's units: radians for the angle, the helix radius for positions
         scale = numpy.full(start.shape, max(problem.initial_radius, 1e-300))
-        if system is _turning_angle_system:
+        if system is not _frenet_serret_system:
             scale[0] = 1.0
         solution = solve_ivp(rhs, (0.0, problem.length), start, method=method, rtol=rtol, atol=rtol * scale)
         if solution.status != 0:
             raise ArithmeticError(f"solve_ivp({method}) failed: {solution.message}")
-        position = solution.y[1:4, -1] if system is _turning_angle_system else solution.y[0:3, -1]
+        position = solution.y[0:3, -1] if system is _frenet_serret_system else solution.y[1:4, -1]
         return position, int(solution.nfev)
     return solve
 
@@ -98,6 +115,7 @@ METHODS = {
     "DOP853": scipy_solver("DOP853"),
     "RK45": scipy_solver("RK45"),
     "Radau": scipy_solver("Radau"),
+    "DOP853-scalar-rhs": scipy_solver("DOP853", _scalar_system),
     "DOP853-frenet-serret": scipy_solver("DOP853", _frenet_serret_system),
     "mpmath": multiprecision,
 }

@@ -33,6 +33,7 @@ class Problem:
     high_precision: Callable  # () -> (rate(s), alpha, x0, B(s, order)) at the current mpmath precision
     linear: bool = False  # B linear or constant: the end point has a closed form
     breaks: tuple = ()  # initial panel edges around the dips of B (simulate.features)
+    bending: object = None  # the scene's Profile (its SymPy expression is `bending.expr`)
 
 
 def _high_precision(scene, fields):
@@ -61,7 +62,8 @@ def problem(scene, name=None):
     fields = family_fields(scene)
     return Problem(name or scene.name, scene.length, fields.turning_rate, fields.curvature, fields.torsion,
                    fields.axis_angle, fields.initial_radius, _high_precision(scene, fields),
-                   linear_coefficients(scene.bending) is not None, tuple(breakpoints(scene.bending, scene.length)))
+                   linear_coefficients(scene.bending) is not None, tuple(breakpoints(scene.bending, scene.length)),
+                   scene.bending)
 
 
 def shipped(name, length=None, label=None):

@@ -47,8 +47,10 @@ def _markdown(records, summary):
         f"# Benchmark results ({'quick' if summary['quick'] else 'full'} run)", "",
         f"Machine: {info['cores']} cores, {info['processor']}, {info['platform']}; Python {info['python']}; {versions}.", "",
         f"Headline (the worse of {', '.join(r['scene'] for r in summary['headline_by_scene'])}): "
-        f"DOP853 to an end-point error of 1e-10 takes {ratio} the time the spectral quadrature takes to 1e-12 "
-        f"on {top['scene']} (goal {GOAL:g}x).", "",
+        f"DOP853 (hand-written scalar right-hand side) to an end-point error of 1e-10 takes {ratio} the time the "
+        f"spectral quadrature takes to 1e-12 on {top['scene']} (goal {GOAL:g}x)."
+        + (f" With the generated kernels in DOP853's right-hand side the worse ratio is {summary['headline_kernel_rhs']['ratio']:.0f}x."
+           if summary["headline_kernel_rhs"]["ratio"] is not None else ""), "",
         "| scene | ours to 1e-12 (s) | DOP853 to 1e-10 (s) | DOP853 rtol | ratio |", "|---|---|---|---|---|",
     ]
     for row in summary["headline_by_scene"]:
@@ -83,6 +85,7 @@ def bench(out, quick=False, strict=False, log=print):
         references[case.name] = {"method": exact.method, "digits": exact.digits, "error": exact.error,
                                   "closed_form_vs_quadrature": exact.check}
     worse, by_scene = headline(records)
+    kernel_rhs = headline(records, baseline="DOP853")[0]
     log("symbolic phases and kernel throughput:")
     phases = costs.phase_seconds()
     rates = costs.throughput(points=10 ** 5 if quick else 10 ** 6, mp_points=10 ** 3 if quick else 10 ** 5)
@@ -92,7 +95,7 @@ def bench(out, quick=False, strict=False, log=print):
                  if ref["error"] > 1e-30]
     if worse["ratio"] is None:
         warnings.append(f"headline not measured on {worse['scene']}: no run of one of the two methods reached its error")
-    summary = {"headline": worse, "headline_by_scene": by_scene, "goal": GOAL,
+    summary = {"headline": worse, "headline_by_scene": by_scene, "headline_kernel_rhs": kernel_rhs, "goal": GOAL,
                "goal_met": worse["ratio"] is not None and worse["ratio"] >= GOAL, "quick": quick,
                "phases": phases, "throughput": rates, "references": references, "machine": machine(),
                "warnings": warnings, "notes": notes, "seconds": round(time.perf_counter() - started, 3)}
@@ -107,6 +110,8 @@ def bench(out, quick=False, strict=False, log=print):
         ratio = f"{row['ratio']:.0f}x" if row["ratio"] is not None else "not measured"
         log(f"headline {row['scene']}: DOP853 to 1e-10 {row['dop853_seconds']} s / spectral to 1e-12 "
             f"{row['ours_seconds']} s = {ratio}")
+    if kernel_rhs["ratio"] is not None:
+        log(f"with the generated kernels in DOP853's right-hand side instead: {kernel_rhs['ratio']:.0f}x on {kernel_rhs['scene']}")
     log(f"headline (worse scene, {worse['scene']}): "
         + (f"{worse['ratio']:.0f}x, goal {GOAL:g}x {'met' if summary['goal_met'] else 'NOT met'}" if worse["ratio"] else "not measured"))
     log("phases: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases.items()))

@@ -10,6 +10,7 @@ from .reference import reference
 from .timing import measure
 
 TOLERANCES = [10.0 ** -k for k in range(3, 14)]  # rtol for SciPy
+FINE_TOLERANCES = [10.0 ** (-k / 2) for k in range(6, 27)]  # DOP853: half decades, so its cheapest run to 1e-10 is not overstated
 
 
 @dataclass
@@ -39,19 +40,21 @@ def _scaled(values, factor):
 def cases(quick):
     long_factor = 1e4 / 130
     if quick:
+        near = FINE_TOLERANCES[12:16]  # 1e-9 ... 10^-10.5: where DOP853 crosses 1e-10
         short = {"spectral": [1, 2, 4, 8], "spectral-adaptive": [1e-6, 1e-12], "magnus": [1000, 4000],
-                 "DOP853": [1e-8, 1e-9, 1e-10, 1e-11], "RK45": [1e-6], "Radau": [1e-6],
+                 "DOP853": near, "DOP853-scalar-rhs": near, "RK45": [1e-6], "Radau": [1e-6],
                  "DOP853-frenet-serret": [1e-8], "mpmath": [15, 30]}
         return [Case("fig2b", lambda: shipped("fig2b"), short, check_reference=False),
                 Case("fig2c", lambda: shipped("fig2c"), short),
-                Case("fig1", lambda: shipped("fig1"), {k: short[k] for k in ("spectral", "magnus", "DOP853")})]
+                Case("fig1", lambda: shipped("fig1"), {k: short[k] for k in ("spectral", "magnus", "DOP853-scalar-rhs")})]
     short = {"spectral": [1, 2, 3, 4, 6, 8, 12, 16, 24, 32], "spectral-adaptive": [1e-4, 1e-6, 1e-8, 1e-10, 1e-12],
              "magnus": [250, 500, 1000, 2000, 4000, 8000, 16000, 32000],
-             "DOP853": TOLERANCES, "RK45": TOLERANCES, "Radau": TOLERANCES, "DOP853-frenet-serret": TOLERANCES,
-             "mpmath": [15, 20, 30, 50]}
+             "DOP853": FINE_TOLERANCES, "DOP853-scalar-rhs": FINE_TOLERANCES, "RK45": TOLERANCES, "Radau": TOLERANCES,
+             "DOP853-frenet-serret": TOLERANCES, "mpmath": [15, 20, 30, 50]}
     long = {"spectral": _scaled([2, 4, 8, 16, 32], long_factor), "spectral-adaptive": [1e-4, 1e-6, 1e-8, 1e-10],
             "magnus": _scaled([1000, 4000, 16000, 64000], long_factor),
-            "DOP853": TOLERANCES, "RK45": TOLERANCES[:4], "Radau": TOLERANCES[:3], "mpmath": [15]}
+            "DOP853": TOLERANCES, "DOP853-scalar-rhs": TOLERANCES, "RK45": TOLERANCES[:4], "Radau": TOLERANCES[:3],
+            "mpmath": [15]}
     return [Case("fig2b", lambda: shipped("fig2b"), short), Case("fig2c", lambda: shipped("fig2c"), short),
             Case("fig1", lambda: shipped("fig1"), short),
             Case("fig2b_long", lambda: shipped("fig2b", length=1e4, label="fig2b_long"), long, check_reference=False)]
@@ -94,12 +97,16 @@ def cheapest(records, scene, method, threshold):
     return min(good, key=lambda r: r.seconds) if good else None
 
 
-def headline(records, scenes=("fig2b", "fig2c"), ours="spectral", baseline="DOP853", ours_error=1e-12, baseline_error=1e-10):
-    """time(DOP853 to baseline_error) / time(ours to ours_error) on each scene, and the worse of them."""
+def headline(records, scenes=("fig2b", "fig2c"), ours="spectral", baseline="DOP853-scalar-rhs", ours_error=1e-12,
+             baseline_error=1e-10):
+    """time(DOP853 to baseline_error) / time(ours to ours_error) on each scene, and the worse of them.
+
+    The baseline is DOP853 with the hand-written scalar right-hand side, the faster of its two.
+    """
     rows = []
     for scene in scenes:
         mine, theirs = cheapest(records, scene, ours, ours_error), cheapest(records, scene, baseline, baseline_error)
-        row = {"scene": scene, "ours_method": ours, "ours_error": ours_error, "dop853_error": baseline_error,
+        row = {"scene": scene, "ours_method": ours, "dop853_method": baseline, "ours_error": ours_error, "dop853_error": baseline_error,
                "ours_seconds": mine.seconds if mine else None, "ours_setting": mine.setting if mine else None,
                "dop853_seconds": theirs.seconds if theirs else None, "dop853_rtol": theirs.setting if theirs else None}
         row["ratio"] = theirs.seconds / mine.seconds if mine and theirs else None

@@ -24,9 +24,12 @@ NUMPY_PREAMBLE = [
     "",
     "",
     "def _shaped(value, *inputs):",
-    '    """value as a float64 array of the broadcast shape of the inputs."""',
+    '    """value as a new float64 array of the broadcast shape of the inputs (never one of the inputs)."""',
+    "    value = numpy.asarray(value, dtype=numpy.float64)",
     "    shape = numpy.broadcast_shapes(*(numpy.shape(x) for x in inputs))",
-    "    return numpy.broadcast_to(numpy.asarray(value, dtype=numpy.float64), shape).copy()",
+    "    if value.shape == shape and not any(value is x for x in inputs):",
+    "        return value",
+    "    return numpy.broadcast_to(value, shape).copy()",
     "",
 ]
 MPMATH_PREAMBLE = [

@@ -4,9 +4,12 @@ import numpy
 
 
 def _shaped(value, *inputs):
-    """value as a float64 array of the broadcast shape of the inputs."""
+    """value as a new float64 array of the broadcast shape of the inputs (never one of the inputs)."""
+    value = numpy.asarray(value, dtype=numpy.float64)
     shape = numpy.broadcast_shapes(*(numpy.shape(x) for x in inputs))
-    return numpy.broadcast_to(numpy.asarray(value, dtype=numpy.float64), shape).copy()
+    if value.shape == shape and not any(value is x for x in inputs):
+        return value
+    return numpy.broadcast_to(value, shape).copy()
 
 
 def generalized_helix_curvature(bending, torsional_moment, lancret_ratio):

@@ -7,6 +7,7 @@ are adaptive piecewise-Chebyshev antiderivatives.
 """
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Callable
 
 import numpy
@@ -14,7 +15,7 @@ import numpy
 from .expressions import linear_coefficients
 from .errors import SceneError
 from .features import breakpoints
-from .spectral import DEGREE, MAX_NODES, antiderivative, fixed, fixed_from_values
+from .spectral import DEGREE, MAX_NODES, antiderivative, fixed, fixed_from_values, node_integration, nodes
 
 ROUNDING = 4 * numpy.finfo(float).eps
 
@@ -128,6 +129,33 @@ def propagated(theta, x, alpha, length):
     rounding model, rather than the worst case L sin(alpha) rounding.
     """
     return math.sin(alpha) * length * (theta.truncation + theta.rounding / math.sqrt(max(1, x.nodes)))
+
+
+@lru_cache(maxsize=64)
+def _mesh(length, panels, degree):
+    """The Chebyshev points of `panels` equal panels on [0, length], flat and read-only."""
+    lo = numpy.linspace(0.0, length, panels + 1)[:-1]
+    points = nodes(lo, lo + length / panels, degree).reshape(-1)
+    points.flags.writeable = False
+    return points
+
+
+def fixed_end_point(turning_rate, alpha, x0, length, panels, degree=DEGREE):
+    """x(L) alone on a fixed mesh: theta at the points by the integration matrix, x(L) by Fejer's rule.
+
+    The same quadrature as fixed_curve with nothing built that the end point does not need.
+    """
+    half = length / (2 * panels)
+    integrate, weights = node_integration(degree)
+    rates = turning_rate(_mesh(float(length), panels, degree)).reshape(panels, degree)
+    increments = half * (rates @ weights)
+    summation = numpy.longdouble if panels > 64 else float
+    offsets = (numpy.cumsum(increments, dtype=summation) - increments).astype(float)
+    theta = half * (rates @ integrate) + offsets[:, None]
+    sa = math.sin(alpha)
+    x = x0 - sa * half * float(numpy.sum(numpy.sin(theta) @ weights, dtype=summation))
+    y = sa * half * float(numpy.sum(numpy.cos(theta) @ weights, dtype=summation))
+    return numpy.array([x, y, math.cos(alpha) * length]), panels * degree
 
 
 def fixed_curve(turning_rate, alpha, x0, length, panels, degree=DEGREE):

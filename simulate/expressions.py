@@ -90,6 +90,8 @@ class Profile:
         points = numpy.asarray(points, dtype=float)
         with numpy.errstate(all="ignore"):
             values = numpy.asarray(self._functions[order](points), dtype=float)
+        if values.shape == points.shape and values is not points:
+            return values
         return numpy.broadcast_to(values, points.shape).copy()
 
     def high_precision(self, point, order=0):

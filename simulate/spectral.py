@@ -38,6 +38,15 @@ def node_basis(degree):
     return numpy.cos(numpy.arange(degree + 1)[:, None] * numpy.arccos(points)[None, :])
 
 
+@lru_cache(maxsize=None)
+def node_integration(degree):
+    """(M, w): values at the points -> integral of the interpolant from -1 to each point (f @ M),
+    and to 1 (f @ w: Fejer's first rule). Both are products of the matrices of `rule`."""
+    _, to_coefficients, integrate = rule(degree)
+    antiderivative_of = to_coefficients @ integrate.T  # [node, antiderivative coefficient]
+    return antiderivative_of @ node_basis(degree), antiderivative_of.sum(axis=1)
+
+
 def chebyshev_points(degree):
     return rule(degree)[0]
 

@@ -33,6 +33,7 @@ def test_the_quadrature_reference_estimates_its_own_error(fig2c):
 
 @pytest.mark.parametrize("method, setting, bound", [
     ("spectral", 2, 1e-12), ("spectral-adaptive", 1e-10, 1e-10), ("magnus", 4000, 1e-10), ("DOP853", 1e-9, 1e-8),
+    ("DOP853-scalar-rhs", 1e-9, 1e-8),
     ("RK45", 1e-6, 1e-4), ("DOP853-frenet-serret", 1e-8, 1e-5)])
 def test_each_float64_method_reaches_the_error_its_setting_promises(fig2c, method, setting, bound):
     problem, exact = fig2c
@@ -57,13 +58,15 @@ def _record(scene, method, error, seconds):
 
 
 def test_the_headline_divides_the_cheapest_runs_that_reach_each_error_and_keeps_the_worse_scene():
+    dop = "DOP853-scalar-rhs"
     records = [_record("fig2b", "spectral", 1e-13, 0.002), _record("fig2b", "spectral", 1e-9, 0.001),
-               _record("fig2b", "DOP853", 1e-11, 0.4), _record("fig2b", "DOP853", 1e-9, 0.1),
-               _record("fig2c", "spectral", 1e-14, 0.001), _record("fig2c", "DOP853", 5e-11, 0.3)]
+               _record("fig2b", dop, 1e-11, 0.4), _record("fig2b", dop, 1e-9, 0.1), _record("fig2b", "DOP853", 1e-11, 0.8),
+               _record("fig2c", "spectral", 1e-14, 0.001), _record("fig2c", dop, 5e-11, 0.3), _record("fig2c", "DOP853", 5e-11, 0.9)]
     worse, rows = headline(records)
     assert [row["ratio"] for row in rows] == pytest.approx([200.0, 300.0])
     assert worse["scene"] == "fig2b" and worse["ratio"] == pytest.approx(200.0)
-    assert cheapest(records, "fig2b", "DOP853", 1e-12) is None
+    assert headline(records, baseline="DOP853")[0]["ratio"] == pytest.approx(400.0)
+    assert cheapest(records, "fig2b", dop, 1e-12) is None
 
 
 def test_a_headline_that_cannot_be_measured_says_so():
@@ -81,7 +84,7 @@ def test_quick_and_full_sweeps_can_measure_the_headline():
         chosen = {case.name: case for case in cases(quick)}
         for scene in ("fig2b", "fig2c"):
             sweeps = chosen[scene].sweeps
-            assert min(sweeps["DOP853"]) <= 1e-10 and "spectral" in sweeps
+            assert min(sweeps["DOP853-scalar-rhs"]) <= 1e-10 and min(sweeps["DOP853"]) <= 1e-10 and "spectral" in sweeps
 
 
 def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
@@ -89,7 +92,7 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
 
     tiny = [c for c in cases(True) if c.name == "fig1"]
     for case in tiny:
-        case.sweeps = {"spectral": [4, 8], "DOP853": [1e-8]}
+        case.sweeps = {"spectral": [4, 8], "DOP853-scalar-rhs": [1e-8]}
     monkeypatch.setattr(bench_run, "cases", lambda quick: tiny)
     monkeypatch.setattr(bench_run.costs, "phase_seconds", lambda: {"derive": 1.0, "check": 2.0, "emit": 0.5})
     monkeypatch.setattr(bench_run.costs, "throughput", lambda **_: [])

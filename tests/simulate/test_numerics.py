@@ -56,3 +56,14 @@ def test_a_narrow_dip_is_found_with_its_width_and_graded_breakpoints():
 
 def test_a_gentle_profile_has_no_dip_to_seed():
     assert dips(_profile("1 + 0.1*sin(0.04*s + 2)"), 130.0) == []
+
+
+def test_the_end_point_alone_is_the_fixed_mesh_centerline_at_l():
+    from bench.problems import shipped
+    from simulate.centerline import fixed_curve, fixed_end_point
+
+    rod = shipped("fig2c")
+    for panels in (2, 100):
+        whole = fixed_curve(rod.turning_rate, rod.axis_angle, rod.initial_radius, rod.length, panels).position.end
+        alone, evaluations = fixed_end_point(rod.turning_rate, rod.axis_angle, rod.initial_radius, rod.length, panels)
+        assert numpy.max(numpy.abs(whole - alone)) < 1e-12 and evaluations == 32 * panels
