@@ -139,6 +139,9 @@ def _reproduce(args):
 
 def _bench(args):
     try:
+        import matplotlib  # noqa: F401  (the figure)
+        import scipy.integrate  # noqa: F401  (the baselines)
+
         from bench.run import bench
     except ImportError as error:
         print(f"rods bench: {error.name} is missing; install the bench extra: pip install -e '.[bench]'", file=sys.stderr)
