@@ -149,13 +149,14 @@ def fixed_end_point(turning_rate, alpha, x0, length, panels, degree=DEGREE):
     integrate, weights = node_integration(degree)
     rates = turning_rate(_mesh(float(length), panels, degree)).reshape(panels, degree)
     increments = half * (rates @ weights)
-    summation = numpy.longdouble if panels > 64 else float
-    offsets = (numpy.cumsum(increments, dtype=summation) - increments).astype(float)
+    long = panels > 64  # many panels: sum in extended precision
+    offsets = (numpy.cumsum(increments, dtype=numpy.longdouble).astype(float) if long else numpy.cumsum(increments)) - increments
     theta = half * (rates @ integrate) + offsets[:, None]
+    sines, cosines = numpy.sin(theta) @ weights, numpy.cos(theta) @ weights
+    if long:
+        sines, cosines = sines.astype(numpy.longdouble), cosines.astype(numpy.longdouble)
     sa = math.sin(alpha)
-    x = x0 - sa * half * float(numpy.sum(numpy.sin(theta) @ weights, dtype=summation))
-    y = sa * half * float(numpy.sum(numpy.cos(theta) @ weights, dtype=summation))
-    return numpy.array([x, y, math.cos(alpha) * length]), panels * degree
+    return numpy.array([x0 - sa * half * float(sines.sum()), sa * half * float(cosines.sum()), math.cos(alpha) * length]), panels * degree
 
 
 def fixed_curve(turning_rate, alpha, x0, length, panels, degree=DEGREE):
