@@ -18,6 +18,7 @@ ROUNDING_FLOOR = 64 * EPS  # a tail below this, relative to the panel's values, 
 MAX_NODES = 2 ** 21
 LONG_EPS = float(numpy.finfo(numpy.longdouble).eps)
 NOISE = 1e-8  # relative tails below this may be noise rather than truncation
+CHUNK = 1 << 15  # points evaluated at once
 
 
 @lru_cache(maxsize=None)
@@ -79,14 +80,19 @@ class Antiderivative:
     def __call__(self, points):
         points = numpy.asarray(points, dtype=float)
         flat = points.reshape(-1)
+        values = numpy.empty((self.coefficients.shape[0], flat.size))
+        for first in range(0, flat.size, CHUNK):  # bounded memory however many points
+            values[:, first:first + CHUNK] = self._evaluate(flat[first:first + CHUNK])
+        return values.reshape((values.shape[0],) + points.shape)
+
+    def _evaluate(self, flat):
         panel = numpy.clip(numpy.searchsorted(self.edges, flat, side="right") - 1, 0, self.edges.size - 2)
         lo, hi = self.edges[panel], self.edges[panel + 1]
         x = (2 * flat - lo - hi) / (hi - lo)
         c = self.coefficients[:, panel, :]  # (components, points, degree + 1)
         # T_k(x) = cos(k arccos x): one vectorised step instead of a recurrence over k
         basis = numpy.cos(numpy.arccos(numpy.clip(x, -1.0, 1.0))[:, None] * numpy.arange(c.shape[2]))
-        values = numpy.einsum("cpk,pk->cp", c, basis)
-        return values.reshape((c.shape[0],) + points.shape)
+        return numpy.einsum("cpk,pk->cp", c, basis)
 
     @property
     def end(self):

@@ -67,3 +67,14 @@ def test_the_end_point_alone_is_the_fixed_mesh_centerline_at_l():
         whole = fixed_curve(rod.turning_rate, rod.axis_angle, rod.initial_radius, rod.length, panels).position.end
         alone, evaluations = fixed_end_point(rod.turning_rate, rod.axis_angle, rod.initial_radius, rod.length, panels)
         assert numpy.max(numpy.abs(whole - alone)) < 1e-12 and evaluations == 32 * panels
+
+
+def test_evaluation_in_chunks_matches_evaluation_point_by_point_block():
+    from simulate.spectral import CHUNK
+
+    result = antiderivative(lambda s: numpy.vstack([numpy.cos(s), numpy.sin(s)]), 50.0, 1e-12)
+    points = numpy.linspace(0, 50, 2 * CHUNK + 17).reshape(-1, 1)
+    together = result(points)
+    assert together.shape == (2, points.shape[0], 1)
+    assert numpy.max(numpy.abs(together[:, -17:, 0] - result(points[-17:, 0]))) < 1e-15
+    assert numpy.max(numpy.abs(together[0, :, 0] - numpy.sin(points[:, 0]))) < 1e-12
