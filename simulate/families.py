@@ -61,8 +61,12 @@ def planar(scene):
     B, M3 = scene.bending, scene.torsional_moment
     settings = scene.settings
     if settings.get("closed"):
-        compliance = antiderivative(lambda x: 1.0 / B(x)[None, :], scene.length, 1e-14,
-                                    breakpoints=breakpoints(B, scene.length))
+        # int 1/B ~ L / B: asked to 1e-13 relative, and refused when that cannot be vouched for
+        compliance = antiderivative(lambda x: 1.0 / B(x)[None, :], scene.length, 1e-13 * scene.length,
+                                    breakpoints=breakpoints(B, scene.length), max_nodes=scene.max_nodes)
+        if not compliance.converged:
+            raise SceneError(f"scene {scene.path.name}: [solution] closed",
+                             f"the compliance int_0^L ds/B needed for c = 2 pi / int 1/B is not resolved: {compliance.note}")
         constant = 2 * math.pi / float(compliance(numpy.array([scene.length]))[0, 0])
     elif "moment_constant" in settings:
         constant = settings["moment_constant"]

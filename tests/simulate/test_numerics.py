@@ -78,3 +78,15 @@ def test_evaluation_in_chunks_matches_evaluation_point_by_point_block():
     assert together.shape == (2, points.shape[0], 1)
     assert numpy.max(numpy.abs(together[:, -17:, 0] - result(points[-17:, 0]))) < 1e-15
     assert numpy.max(numpy.abs(together[0, :, 0] - numpy.sin(points[:, 0]))) < 1e-12
+
+
+def test_a_closed_planar_scene_whose_compliance_cannot_be_resolved_is_refused(tmp_path):
+    from simulate.errors import SceneError
+    from simulate.families import fields
+    from simulate.scene import load
+    from tests.simulate.scenes import variant
+
+    scene = load(variant(tmp_path, "dna_ring", "dna_ring_budget", {("output", "max_nodes"): 64,
+                                                                   ("rod", "bending"): "1 + 0.5*sin(40*s)"}))
+    with pytest.raises(SceneError, match=r"\[solution\] closed.*node budget 64"):
+        fields(scene)
