@@ -15,7 +15,7 @@ import numpy
 from .expressions import linear_coefficients
 from .errors import SceneError
 from .features import breakpoints
-from .spectral import DEGREE, MAX_NODES, antiderivative, fixed, fixed_from_values, node_integration, nodes
+from .spectral import DEGREE, MAX_NODES, antiderivative, node_integration, nodes
 
 ROUNDING = 4 * numpy.finfo(float).eps
 
@@ -143,7 +143,8 @@ def _mesh(length, panels, degree):
 def fixed_end_point(turning_rate, alpha, x0, length, panels, degree=DEGREE):
     """x(L) alone on a fixed mesh: theta at the points by the integration matrix, x(L) by Fejer's rule.
 
-    The same quadrature as fixed_curve with nothing built that the end point does not need.
+    The fixed-mesh spectral quadrature (spectral.fixed for theta, then for x) with nothing built
+    that the end point does not need.
     """
     half = length / (2 * panels)
     integrate, weights = node_integration(degree)
@@ -157,16 +158,6 @@ def fixed_end_point(turning_rate, alpha, x0, length, panels, degree=DEGREE):
         sines, cosines = sines.astype(numpy.longdouble), cosines.astype(numpy.longdouble)
     sa = math.sin(alpha)
     return numpy.array([x0 - sa * half * float(sines.sum()), sa * half * float(cosines.sum()), math.cos(alpha) * length]), panels * degree
-
-
-def fixed_curve(turning_rate, alpha, x0, length, panels, degree=DEGREE):
-    """Spectral centerline on a fixed mesh: `panels` equal panels of `degree` points for both integrals."""
-    theta = fixed(lambda s: turning_rate(s)[None, :], length, panels, degree)
-    angle = lambda s: theta(numpy.asarray(s, dtype=float))[0]
-    tangents = canonical_tangent(theta.at_nodes()[0], alpha)  # the same mesh: no interpolation
-    x = fixed_from_values(tangents, theta.edges, start=(x0, 0.0, 0.0))
-    return Curve(angle, x, f"spectral ({panels} panels of {degree} points)", x.error + propagated(theta, x, alpha, length),
-                 theta.evaluations + x.evaluations)
 
 
 def placement(scene, fields):

@@ -48,10 +48,6 @@ def node_integration(degree):
     return antiderivative_of @ node_basis(degree), antiderivative_of.sum(axis=1)
 
 
-def chebyshev_points(degree):
-    return rule(degree)[0]
-
-
 @dataclass
 class Antiderivative:
     """F(s) = F(0) + int_0^s f, piecewise Chebyshev; `error` estimates max |F - exact|.
@@ -98,10 +94,6 @@ class Antiderivative:
     def end(self):
         return self.coefficients[:, -1, :].sum(axis=1)
 
-    def at_nodes(self):
-        """Values (components, panels, degree) at each panel's own Chebyshev points."""
-        degree = self.coefficients.shape[2] - 1
-        return self.coefficients @ node_basis(degree)
 
 
 def nodes(lo, hi, degree):
@@ -113,11 +105,7 @@ def _coefficients(integrand, lo, hi, degree):
     """Chebyshev coefficients (components, panels, degree) of the integrand on each panel."""
     points = nodes(lo, hi, degree)
     values = numpy.atleast_2d(integrand(points.reshape(-1)))
-    return _from_values(values.reshape(values.shape[0], lo.size, degree), points)
-
-
-def _from_values(values, points):
-    degree = values.shape[2]
+    values = values.reshape(values.shape[0], lo.size, degree)
     if not numpy.all(numpy.isfinite(values)):
         bad = points.reshape(-1)[numpy.argmax(~numpy.all(numpy.isfinite(values.reshape(values.shape[0], -1)), axis=0))]
         raise FloatingPointError(f"the integrand is not finite at s = {bad:.17g}")
@@ -161,16 +149,7 @@ def fixed(integrand, length, panels, degree=DEGREE, start=None):
     """Antiderivative on `panels` equal panels of `degree` points each (no adaptivity)."""
     edges = numpy.linspace(0.0, length, panels + 1)
     lo, hi = edges[:-1], edges[1:]
-    return _fixed(_coefficients(integrand, lo, hi, degree), lo, hi, start)
-
-
-def fixed_from_values(values, edges, start=None):
-    """Antiderivative from integrand values (components, panels, degree) at the panels' points."""
-    lo, hi = edges[:-1], edges[1:]
-    return _fixed(_from_values(values, nodes(lo, hi, values.shape[2])), lo, hi, start)
-
-
-def _fixed(coefficients, lo, hi, start):
+    coefficients = _coefficients(integrand, lo, hi, degree)
     tails, floor = _tails(coefficients, lo, hi)
     return _assemble(coefficients, lo, hi, tails, tails <= floor, start, coefficients.shape[1] * coefficients.shape[2], True)
 

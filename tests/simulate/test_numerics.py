@@ -60,11 +60,13 @@ def test_a_gentle_profile_has_no_dip_to_seed():
 
 def test_the_end_point_alone_is_the_fixed_mesh_centerline_at_l():
     from bench.problems import shipped
-    from simulate.centerline import fixed_curve, fixed_end_point
+    from simulate.centerline import canonical_tangent, fixed_end_point
 
     rod = shipped("fig2c")
     for panels in (2, 100):
-        whole = fixed_curve(rod.turning_rate, rod.axis_angle, rod.initial_radius, rod.length, panels).position.end
+        theta = fixed(lambda s: rod.turning_rate(s)[None, :], rod.length, panels)
+        whole = fixed(lambda s: canonical_tangent(theta(s)[0], rod.axis_angle), rod.length, panels,
+                      start=(rod.initial_radius, 0.0, 0.0)).end
         alone, evaluations = fixed_end_point(rod.turning_rate, rod.axis_angle, rod.initial_radius, rod.length, panels)
         assert numpy.max(numpy.abs(whole - alone)) < 1e-12 and evaluations == 32 * panels
 
