@@ -13,7 +13,7 @@ import mpmath
 import numpy
 
 from simulate import magnus
-from simulate.centerline import fixed_end_point, spectral_curve
+from simulate.centerline import canonical_frame, fixed_end_point, spectral_curve
 
 from .reference import graded_edges, end_point
 
@@ -29,9 +29,8 @@ def spectral_adaptive(problem, tolerance):
 
 
 def initial_frame(alpha):
-    """Columns t, n, b at s = 0 of the canonical frame (centerline.canonical_frame at theta = 0)."""
-    sa, ca = math.sin(alpha), math.cos(alpha)
-    return numpy.array([[0.0, -1.0, 0.0], [sa, 0.0, -ca], [ca, 0.0, sa]])
+    """Columns t, n, b of the canonical frame at s = 0."""
+    return numpy.column_stack([v[:, 0] for v in canonical_frame(numpy.zeros(1), alpha)])
 
 
 def geometric(problem, steps):

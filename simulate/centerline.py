@@ -34,7 +34,7 @@ class Curve:
 def canonical_frame(theta, alpha):
     """t, n, b (each shape (3, n)) for turning angles theta and axis angle alpha."""
     sa, ca = math.sin(alpha), math.cos(alpha)
-    tangent = numpy.stack([-sa * numpy.sin(theta), sa * numpy.cos(theta), numpy.full_like(theta, ca)])
+    tangent = canonical_tangent(theta, alpha)
     normal = numpy.stack([-numpy.cos(theta), -numpy.sin(theta), numpy.zeros_like(theta)])
     binormal = numpy.stack([ca * numpy.sin(theta), -ca * numpy.cos(theta), numpy.full_like(theta, sa)])
     return tangent, normal, binormal
