@@ -113,11 +113,11 @@ def _coefficients(integrand, lo, hi, degree):
 
 
 def _tails(coefficients, lo, hi):
-    width = hi - lo
+    """Per panel: the tail (truncation estimate) and the tail relative to the panel's largest coefficient."""
     size = numpy.abs(coefficients)
-    tail = size[:, :, -TAIL:].max(axis=(0, 2)) * width
-    floor = ROUNDING_FLOOR * size.max(axis=(0, 2)) * width
-    return tail, floor
+    tail = size[:, :, -TAIL:].max(axis=(0, 2))
+    relative = tail / numpy.maximum(size.max(axis=(0, 2)), numpy.finfo(float).tiny)
+    return tail * (hi - lo), relative
 
 
 def _assemble(coefficients, lo, hi, tails, noisy, start, evaluations, converged, note=""):
@@ -150,8 +150,8 @@ def fixed(integrand, length, panels, degree=DEGREE, start=None):
     edges = numpy.linspace(0.0, length, panels + 1)
     lo, hi = edges[:-1], edges[1:]
     coefficients = _coefficients(integrand, lo, hi, degree)
-    tails, floor = _tails(coefficients, lo, hi)
-    return _assemble(coefficients, lo, hi, tails, tails <= floor, start, coefficients.shape[1] * coefficients.shape[2], True)
+    tails, relative = _tails(coefficients, lo, hi)
+    return _assemble(coefficients, lo, hi, tails, relative <= ROUNDING_FLOOR, start, coefficients.shape[1] * coefficients.shape[2], True)
 
 
 def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES, panel_length=8.0, degree=DEGREE,
@@ -172,20 +172,20 @@ def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES
     while lo.size:
         coefficients = _coefficients(integrand, lo, hi, degree)
         evaluations += lo.size * degree
-        tails, floor = _tails(coefficients, lo, hi)
+        tails, relative = _tails(coefficients, lo, hi)
         share = tolerance * (hi - lo) / length
-        relative = tails / numpy.maximum(floor / ROUNDING_FLOOR, numpy.finfo(float).tiny)
+        at_floor = relative <= ROUNDING_FLOOR
         # halving a resolved panel shrinks its tail by orders of magnitude; a small tail that
         # halving leaves alike is noise (rounding of the integrand's own arguments): stop there
         noise = (relative < NOISE) & (relative > parent / 4)
-        refine = (tails > share) & (tails > floor) & ~noise & ((hi - lo) > length * 1e-13)
+        refine = (tails > share) & ~at_floor & ~noise & ((hi - lo) > length * 1e-13)
         panels_after = sum(d[0].size for d in done) + lo.size + int(refine.sum())
         if refine.any() and panels_after * degree > max_nodes:
             note = f"node budget {max_nodes} reached before the tolerance {tolerance:g}"
             refine[:] = False
         keep = ~refine
         done.append((lo[keep], hi[keep], coefficients[:, keep], tails[keep], tails[keep] <= share[keep],
-                     (noise | (tails <= floor))[keep]))
+                     (noise | at_floor)[keep]))
         middle = (lo[refine] + hi[refine]) / 2
         parent = numpy.tile(relative[refine], 2)
         lo, hi = numpy.concatenate([lo[refine], middle]), numpy.concatenate([middle, hi[refine]])
