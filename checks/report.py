@@ -24,9 +24,13 @@ def equation_table(verdicts):
 
 
 def verdict_table(verdicts):
-    rows = [(v["name"], v["status"], v["method"], "-" if v["max_residual"] is None else v["max_residual"], v["detail"])
-            for v in verdicts]
+    rows = [(v["name"], v["status"], v["method"], scientific(v["max_residual"]), v["detail"]) for v in verdicts]
     return table(rows, ("name", "status", "method", "max residual", "detail"), (38, 10, 50, 12, 40))
+
+
+def scientific(value):
+    """A residual for a table: with its exponent (6.16e-33), never a clipped long decimal."""
+    return "-" if value is None else f"{float(value):.2e}"
 
 
 def counts(statuses):

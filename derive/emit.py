@@ -45,21 +45,57 @@ def manifest(files):
 
 
 def write(files, directory=GENERATED):
-    """Write every file atomically; the manifest last, so it never lists a file not yet written."""
+    """Write the files whose bytes differ, atomically, the manifest last; returns the names written.
+
+    Unchanged files are not touched, so a read-only checkout that is up to date needs no write.
+    """
     directory = Path(directory)
+    written = []
     for name in sorted(files, key=lambda n: n == MANIFEST):
-        write_atomic(directory / name, files[name])
+        path = directory / name
+        payload = files[name].encode("utf-8")
+        if path.is_file() and path.read_bytes() == payload:
+            continue
+        write_atomic(path, payload)
+        written.append(name)
+    return written
+
+
+def strays(files, directory=GENERATED):
+    """Files in the folder that the derivation does not produce (caches excepted)."""
+    directory = Path(directory)
+    if not directory.is_dir():
+        return []
+    return sorted(p.name for p in directory.iterdir() if p.name not in files and p.name != "__pycache__")
 
 
 def differences(files, directory=GENERATED):
-    """Unified diff between `files` and the folder's contents ('' when identical)."""
+    """Unified diff between `files` and the folder's bytes ('' when identical), plus files that do not
+    belong and files whose bytes do not match the SHA-256 that the folder's MANIFEST.json records."""
     directory = Path(directory)
     chunks = []
     for name, text in sorted(files.items()):
         path = directory / name
-        current = path.read_text() if path.exists() else ""
-        if current != text:
+        current = path.read_bytes() if path.is_file() else b""
+        if current != text.encode("utf-8"):
+            shown = current.decode("utf-8", errors="replace").replace("\r", "\\r")
             chunks.extend(difflib.unified_diff(
-                current.splitlines(keepends=True), text.splitlines(keepends=True),
+                shown.splitlines(keepends=True), text.splitlines(keepends=True),
                 fromfile=f"generated/{name} (on disk)", tofile=f"generated/{name} (from the derivation)"))
+            if current.replace(b"\r\n", b"\n") == text.encode("utf-8"):
+                chunks.append(f"generated/{name}: differs only in line endings (CRLF on disk)\n")
+    for name in strays(files, directory):
+        chunks.append(f"generated/{name}: not produced by the derivation (remove it)\n")
+    recorded = directory / MANIFEST
+    if recorded.is_file():
+        try:
+            digests = json.loads(recorded.read_text()).get("files", {})
+        except (ValueError, UnicodeDecodeError):
+            digests = None
+            chunks.append(f"generated/{MANIFEST}: not valid JSON\n")
+        for name, digest in sorted((digests or {}).items()):
+            path = directory / name
+            actual = hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else "missing"
+            if actual != digest:
+                chunks.append(f"generated/{name}: bytes do not match {MANIFEST} (sha256 {actual[:12]}, recorded {digest[:12]})\n")
     return "".join(chunks)

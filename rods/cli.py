@@ -12,8 +12,12 @@ def _derive(args):
         try:
             steps = lineage(args.explain)
         except KeyError:
-            known = ", ".join(derivation())
-            print(f"rods derive: no step labelled {args.explain!r}; known labels: {known}", file=sys.stderr)
+            import difflib
+
+            near = difflib.get_close_matches(args.explain, list(derivation()), n=3, cutoff=0.5)
+            hint = f"; did you mean {', '.join(near)}?" if near else ""
+            print(f"rods derive: no step labelled {args.explain!r}{hint} (`rods derive --explain` takes any of: "
+                  f"{', '.join(derivation())})", file=sys.stderr)
             return 2
         for step in steps:
             inputs = ", ".join(f"({name})" for name in step.inputs) or "-"
@@ -38,8 +42,16 @@ def _derive(args):
             return 1
         print(f"{target}: up to date")
         return 0
-    emit.write(files, target)
-    print(f"wrote {len(files)} files to {target}")
+    try:
+        written = emit.write(files, target)
+    except OSError as error:
+        print(f"rods derive: {target} is out of date and cannot be written ({error.strerror or error}: "
+              f"{getattr(error, 'filename', '')})", file=sys.stderr)
+        return 2
+    stray = emit.strays(files, target)
+    print(f"wrote {len(written)} of {len(files)} files to {target}" + ("" if written else " (all up to date)"))
+    if stray:
+        print(f"rods derive: {target} holds files the derivation does not produce: {', '.join(stray)}", file=sys.stderr)
     return 0
 
 
@@ -82,22 +94,55 @@ def _check(args):
     return status
 
 
+def _output_problem(out):
+    """Why `out` cannot take scene folders, or None: checked before any work."""
+    import os
+    from pathlib import Path
+
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        return f"--out {out}: exists and is not a folder"
+    existing = out
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        return f"--out {out}: {existing} is not a folder"
+    if not os.access(existing, os.W_OK | os.X_OK):
+        return f"--out {out}: {existing} is not writable"
+    return None
+
+
 def _scene(args):
     from simulate.errors import SceneError
+
+    problem = _output_problem(args.out)
+    if problem:
+        print(f"rods scene: {problem}", file=sys.stderr)
+        return 3
+    from simulate.compute import validate
     from simulate.plan import describe
     from simulate.run import run
     from simulate.scene import load
 
-    status = 0
+    status, stems = 0, {}
     for path in args.files:
         try:
             scene = load(path)
+            if scene.name in stems:
+                raise SceneError(f"scene {path}", f"has the stem {scene.name!r} of {stems[scene.name]}, given earlier in this "
+                                                  "call; both would write one folder (rename one)")
+            stems[scene.name] = str(path)
             if args.plan:
+                validate(scene)
                 print(describe(scene))
                 continue
             code, summary = run(scene, args.out, strict=args.strict)
         except SceneError as error:
             print(f"rods scene: {error}", file=sys.stderr)
+            status = max(status, 3)
+            continue
+        except OSError as error:
+            print(f"rods scene: {path}: cannot write its folder under {args.out}: {error.strerror or error}", file=sys.stderr)
             status = max(status, 3)
             continue
         print(_scene_line(summary, code, args.out))
@@ -112,13 +157,18 @@ def _scene_line(summary, code, out):
     expected = "" if verdict == "equilibrium" else f" (expected {summary['expected']})"
     extra = ""
     if "centerline" in summary["computed"]:
-        extra = f", centerline error <= {summary['computed']['centerline']['error_estimate']:.2g}"
+        extra = f", centerline error <= {_number(summary['computed']['centerline']['error_estimate'])}"
     if "equilibrium_residual_max" in summary:
-        extra += f", max |residual| = {summary['equilibrium_residual_max']:.3g}"
+        extra += f", max |residual| = {_number(summary['equilibrium_residual_max'])}"
     if "closure_gap" in summary:
-        extra += f", closure gap {summary['closure_gap']:.2g}"
-    mark = "ok" if code == 0 else "FAILED"
+        extra += f", closure gap {_number(summary['closure_gap'])}"
+    mark = "FAILED" if code else "WARN" if summary["warnings"] else "ok"
     return f"  {mark:6s} {summary['scene']:32s} {verdict}{expected}{extra}  -> {out}/{summary['scene']}/"
+
+
+def _number(value):
+    """A number for a console table: always with its exponent, three significant digits."""
+    return "-" if value is None else f"{value:.3g}" if value == 0 else f"{value:.2e}"
 
 
 def _reproduce(args):
@@ -149,8 +199,18 @@ def _bench(args):
     return bench(args.out, quick=args.quick, strict=args.strict)
 
 
+def _version():
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("inhomogeneous-rods")
+    except PackageNotFoundError:
+        return "unknown (not installed)"
+
+
 def parser():
     top = argparse.ArgumentParser(prog="rods", description="Derive, check and evaluate the equilibria of Kirchhoff rods with varying bending and twisting stiffness.")
+    top.add_argument("--version", action="version", version=f"rods {_version()}")
     commands = top.add_subparsers(dest="command", required=True)
 
     derive = commands.add_parser("derive", help="run the symbolic derivation and emit generated/")

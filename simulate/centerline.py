@@ -46,7 +46,7 @@ def canonical_tangent(theta, alpha):
     return numpy.stack([-sa * numpy.sin(theta), sa * numpy.cos(theta), numpy.full_like(theta, math.cos(alpha))])
 
 
-def _rate_kind(scene):
+def rate_kind(scene):
     if scene.family in ("ring", "circular-helix"):
         return "constant", None
     if scene.family in ("planar", "generalized-helix"):
@@ -60,7 +60,7 @@ def curve(scene, fields):
     """The turning angle and canonical centerline of the scene, with method and error estimate."""
     alpha, x0, length = fields.axis_angle, fields.initial_radius, scene.length
     sa, ca = math.sin(alpha), math.cos(alpha)
-    kind, line = _rate_kind(scene)
+    kind, line = rate_kind(scene)
     if kind == "constant":
         rate = float(fields.turning_rate(numpy.array([0.0]))[0])
         angle = lambda s: rate * numpy.asarray(s, dtype=float)
@@ -128,7 +128,7 @@ def propagated(theta, x, alpha, length):
     it: its contribution is estimated as sin(alpha) rounding L / sqrt(nodes), the probabilistic
     rounding model, rather than the worst case L sin(alpha) rounding.
     """
-    return math.sin(alpha) * length * (theta.truncation + theta.rounding / math.sqrt(max(1, x.nodes)))
+    return abs(math.sin(alpha)) * length * (theta.truncation + theta.rounding / math.sqrt(max(1, x.nodes)))
 
 
 @lru_cache(maxsize=64)

@@ -17,8 +17,8 @@ def _equal_3d(axes, points):
     axes.set_box_aspect((1, 1, 1))
 
 
-def figure_png(scene, s, centerline, curvature):
-    """PNG bytes of the scene's centerline."""
+def figure_png(scene, s, centerline, curvature, axis=None):
+    """PNG bytes of the scene's centerline; `axis` = (a point on the helix axis, its direction) for helices."""
     planar = numpy.ptp(centerline[:, 2]) < 1e-9 * max(1.0, numpy.ptp(centerline[:, :2]))
     fig = plt.figure(figsize=(6, 6), dpi=100)
     if planar:
@@ -34,8 +34,12 @@ def figure_png(scene, s, centerline, curvature):
     else:
         axes = fig.add_subplot(projection="3d")
         axes.plot(*centerline.T, linewidth=1.2, label="centerline")
-        z = centerline[:, 2]
-        axes.plot([0, 0], [0, 0], [z.min(), z.max()], "k--", linewidth=1, label="helix axis")
+        if axis is not None:
+            point, direction = (numpy.asarray(v, dtype=float) for v in axis)
+            direction = direction / numpy.linalg.norm(direction)
+            along = (centerline - point) @ direction
+            ends = point + numpy.outer([along.min(), along.max()], direction)
+            axes.plot(*ends.T, "k--", linewidth=1, label="helix axis")
         axes.set_xlabel("x")
         axes.set_ylabel("y")
         axes.set_zlabel("z")

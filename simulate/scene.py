@@ -27,6 +27,7 @@ TABLES = {
     "output": {"want", "samples", "tolerance", "max_nodes"},
 }
 EXPECTATIONS = ("equilibrium", "not-an-equilibrium")
+MAX_FILE_BYTES = 1 << 20
 
 
 @dataclass
@@ -77,6 +78,21 @@ def _number(where, value, positive=False, integer=False, nonnegative=False):
     return value
 
 
+def _kind(value):
+    """How a TOML value reads to a user: 'a table', 'a list', 'the number 3', ..."""
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, bool):
+        return f"the boolean {str(value).lower()}"
+    if isinstance(value, (int, float)):
+        return f"the number {value!r}"
+    if isinstance(value, str):
+        return f"the string {value!r}"
+    return f"a {type(value).__name__}"
+
+
 def _vector(where, value):
     if not isinstance(value, list) or len(value) != 3:
         raise SceneError(where, f"expected a list of three numbers, got {value!r}")
@@ -87,18 +103,43 @@ def load(path):
     """Read and validate a scene file; every problem raises SceneError naming file, table and key."""
     path = Path(path)
     label = f"scene {path.name}"
+    return loads(_read(path, label), path)
+
+
+def _read(path, label):
     try:
-        data = tomllib.loads(path.read_text())
+        size = path.stat().st_size
+        if path.is_dir():
+            raise SceneError(label, "is a folder, not a scene file")
+        if size > MAX_FILE_BYTES:
+            raise SceneError(label, f"{size} bytes: larger than a scene file can be ({MAX_FILE_BYTES} bytes)")
+        return path.read_bytes().decode("utf-8")
     except FileNotFoundError:
-        raise SceneError(label, "file not found")
+        raise SceneError(label, "file not found") from None
+    except PermissionError:
+        raise SceneError(label, "cannot be read (permission denied)") from None
+    except UnicodeDecodeError as error:
+        raise SceneError(label, f"not UTF-8 text (byte {error.start})") from None
+    except OSError as error:
+        raise SceneError(label, f"cannot be read ({error.strerror})") from None
+
+
+def loads(text, path="scene.toml"):
+    """Validate scene text (TOML); `path` names it in messages and gives the output folder's name."""
+    path = Path(path)
+    label = f"scene {path.name}"
+    if not isinstance(text, str):
+        raise SceneError(label, f"expected the text of a scene file, got {type(text).__name__}")
+    try:
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
-        raise SceneError(label, f"not valid TOML ({error})")
+        raise SceneError(label, f"not valid TOML ({error})") from None
     _check_keys(label, data, TABLES)
-    for name in ("rod", "solution", "output"):
-        if name not in data:
+    for name in ("rod", "solution", "output", "parameters"):
+        if name not in data and name != "parameters":
             raise SceneError(label, f"missing table [{name}]")
-        if not isinstance(data[name], dict):
-            raise SceneError(label, f"[{name}] must be a table")
+        if name in data and not isinstance(data[name], dict):
+            raise SceneError(label, f"[{name}] must be a table, got {_kind(data[name])}")
 
     parameters = {}
     for key, value in data.get("parameters", {}).items():
@@ -113,6 +154,8 @@ def load(path):
     if "family" not in solution:
         raise SceneError(f"{label}: [solution]", f"missing key 'family'; one of: {', '.join(FAMILIES)}")
     family = solution["family"]
+    if not isinstance(family, str):
+        raise SceneError(f"{label}: [solution] family", f"expected a name, got {_kind(family)}; one of: {', '.join(FAMILIES)}")
     if family not in FAMILIES:
         raise SceneError(f"{label}: [solution] family", f"unknown family {family!r}{_nearest(str(family), FAMILIES)}; "
                                                          f"one of: {', '.join(FAMILIES)}")
@@ -131,7 +174,7 @@ def load(path):
     twisting = None
     if twisting_text is not None:
         twisting = Profile(parse(twisting_text, parameters, f"{label}: [rod] twisting"), str(twisting_text),
-                           f"{label}: [rod] twisting", orders=2)
+                           f"{label}: [rod] twisting", orders=2, symbol="C")
     moment = float(_number(f"{label}: [rod] torsional_moment", rod.get("torsional_moment", 0.0)))
 
     settings = {}
@@ -140,7 +183,7 @@ def load(path):
             value = solution[key]
             settings[key] = value if key == "closed" else float(_number(f"{label}: [solution] {key}", value))
     expect = solution.get("expect", "equilibrium")
-    if expect not in EXPECTATIONS:
+    if not isinstance(expect, str) or expect not in EXPECTATIONS:
         raise SceneError(f"{label}: [solution] expect", f"must be one of {', '.join(EXPECTATIONS)}, got {expect!r}")
     frame = None
     if "initial_frame" in solution:
@@ -152,6 +195,14 @@ def load(path):
         if set(table) != {"tangent", "normal"}:
             raise SceneError(where, "needs both tangent and normal")
         frame = (_vector(f"{where}.tangent", table["tangent"]), _vector(f"{where}.normal", table["normal"]))
+        tangent, normal = frame
+        size = math.sqrt(sum(x * x for x in tangent))
+        if not size > 0 or not math.isfinite(size):
+            raise SceneError(f"{where}.tangent", f"must be a nonzero finite vector, got {list(tangent)}")
+        along = sum(a * b for a, b in zip(tangent, normal)) / size
+        rest = math.sqrt(max(0.0, sum(x * x for x in normal) - along * along))
+        if not rest > 1e-12 * max(1.0, math.sqrt(sum(x * x for x in normal))) or not math.isfinite(rest):
+            raise SceneError(f"{where}.normal", f"must not be parallel to the tangent, got {list(normal)}")
     position = _vector(f"{label}: [solution] initial_position", solution["initial_position"]) if "initial_position" in solution else None
 
     if "want" not in output:
@@ -160,7 +211,7 @@ def load(path):
     if not isinstance(want, list) or not want:
         raise SceneError(f"{label}: [output] want", f"expected a non-empty list, got {want!r}")
     for item in want:
-        if item not in WANTS:
+        if not isinstance(item, str) or item not in WANTS:
             raise SceneError(f"{label}: [output] want", f"unknown quantity {item!r}{_nearest(str(item), WANTS)}; any of: {', '.join(WANTS)}")
     samples = int(_number(f"{label}: [output] samples", output.get("samples", 1001), integer=True))
     if samples < 2 or samples > 10**7:

@@ -121,3 +121,55 @@ def test_equations_fragment_labels_every_derived_paper_equation():
     for needed in ("a", "f", "k3", "hel_k1", "dif_1", "dif3r", "ring", "solk_F", "eq_B2", "kf_1", "X0", "sf3"):
         assert needed in labels
     assert "% Misprint in the paper (dif3r)" in text
+
+
+def _copy_of_generated(tmp_path):
+    target = tmp_path / "gen"
+    shutil.copytree(emit.GENERATED, target, ignore=shutil.ignore_patterns("__pycache__"))
+    return target
+
+
+def test_derive_on_an_up_to_date_read_only_folder_writes_nothing(tmp_path, capsys):
+    target = _copy_of_generated(tmp_path)
+    before = {p.name: p.stat().st_mtime_ns for p in target.iterdir()}
+    for path in [target, *target.iterdir()]:
+        path.chmod(0o555 if path.is_dir() else 0o444)
+    try:
+        assert main(["derive", "--out", str(target)]) == 0
+        assert "wrote 0 of" in capsys.readouterr().out
+        assert {p.name: p.stat().st_mtime_ns for p in target.iterdir()} == before
+    finally:
+        for path in [target, *target.iterdir()]:
+            path.chmod(0o755 if path.is_dir() else 0o644)
+
+
+def test_derive_that_must_write_and_cannot_says_so(tmp_path, capsys, monkeypatch):
+    target = _copy_of_generated(tmp_path)
+    (target / "equations.tex").write_text("stale\n")
+
+    def refuse(path, data):
+        raise PermissionError(13, "Permission denied", str(path))
+
+    monkeypatch.setattr(emit, "write_atomic", refuse)
+    assert main(["derive", "--out", str(target)]) == 2
+    assert "cannot be written" in capsys.readouterr().err
+
+
+def test_check_notices_line_endings_strays_and_manifest_mismatches(tmp_path, capsys):
+    target = _copy_of_generated(tmp_path)
+    assert main(["derive", "--check", "--out", str(target)]) == 0
+    path = target / "equations.tex"
+    original = path.read_bytes()
+    path.write_bytes(original.replace(b"\n", b"\r\n"))
+    assert main(["derive", "--check", "--out", str(target)]) == 1
+    assert "line endings" in capsys.readouterr().out
+    path.write_bytes(original)
+    (target / "extra.py").write_text("x = 1\n")
+    assert main(["derive", "--check", "--out", str(target)]) == 1
+    assert "extra.py: not produced by the derivation" in capsys.readouterr().out
+    (target / "extra.py").unlink()
+    manifest = json.loads((target / "MANIFEST.json").read_text())
+    manifest["files"]["equations.tex"] = "0" * 64
+    (target / "MANIFEST.json").write_text(json.dumps(manifest, indent=2) + "\n")
+    assert main(["derive", "--check", "--out", str(target)]) == 1
+    assert "equations.tex: bytes do not match MANIFEST.json" in capsys.readouterr().out

@@ -12,6 +12,8 @@ def _toml_value(value):
         return repr(value).replace("'", '"') if '"' not in value else f"'{value}'"
     if isinstance(value, list):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + "}"
     return repr(value)
 
 

@@ -51,8 +51,8 @@ def test_nan_and_infinite_parameters_are_refused(tmp_path):
 
 def test_a_stiffness_that_is_not_positive_says_where(tmp_path):
     message = _error(variant(tmp_path, "fig2b", "soft", {("rod", "bending"): "1 - s"}))
-    assert message.startswith("scene soft.toml: [rod] bending: '1 - s': not positive on [0, 130]")
-    assert "first at s = 1" in message
+    assert message.startswith("scene soft.toml: [rod] bending: '1 - s': B is not positive on [0, 130]")
+    assert "first at s = 1," in message
 
 
 def test_twist_outputs_without_twisting_stiffness_are_refused(tmp_path):

@@ -1,0 +1,318 @@
+"""Compute what a scene asks for, in memory: one small function per quantity of the plan's graph.
+
+`validate(scene)` refuses, before any work, everything a run would refuse (positivity and
+finiteness proved on [0, L], the work budget); `compute(scene)` then runs the plan and returns a
+`Result`. Nothing here touches the disk (simulate.run writes the folder).
+"""
+import dataclasses
+import math
+import time
+
+import numpy
+
+from generated import numpy_kernels as kernels
+
+from .centerline import canonical_frame, curve, placement, rate_kind
+from .errors import SceneError
+from .expressions import Profile, parse
+from .families import fields as family_fields
+from .features import breakpoints
+from .plan import GRAPH, plan
+from .scene import WANTS
+from .spectral import DEGREE, antiderivative
+
+EQUILIBRIUM, NOT_EQUILIBRIUM = "equilibrium", "not-an-equilibrium"
+PANEL_LENGTH = 8.0  # the adaptive integrals' first mesh: one panel per 8 units of length
+MAX_SAMPLE_VALUES = 10**8  # samples x columns held in memory at once
+
+
+class State:
+    """What the quantity functions share: the scene, its fields, the samples and what is computed."""
+
+    def __init__(self, scene, fields):
+        self.scene, self.fields = scene, fields
+        self.s = numpy.linspace(0.0, scene.length, scene.samples)
+        self.values, self.tables, self.computed, self.warnings = {}, {}, {}, []
+        self.verdict = EQUILIBRIUM
+
+    def record(self, name, method, started, error=None, evaluations=None):
+        if error is not None:
+            error = abs(float(error))  # an error estimate is a magnitude
+        self.computed[name] = {"method": method, "error_estimate": error,
+                               "seconds": round(time.perf_counter() - started, 6), "evaluations": evaluations}
+
+    def table(self, name, header, columns):
+        """Keep a table (s first), refusing values that are not finite rather than writing them."""
+        stacked = numpy.stack([numpy.broadcast_to(numpy.asarray(c, dtype=float), self.s.shape) for c in columns])
+        bad = ~numpy.isfinite(stacked)
+        if bad.any():
+            column, sample = numpy.argwhere(bad)[0]
+            raise SceneError(f"scene {self.scene.name}: {name}",
+                             f"{header[column]} is not finite at s = {self.s[sample]:.9g} ({stacked[column, sample]})")
+        self.tables[name] = (header, stacked)
+
+
+def _vectors(*arrays):
+    return [a for array in arrays for a in array]
+
+
+def equilibrium(state):
+    scene, fields = state.scene, state.fields
+    dense = numpy.linspace(0.0, scene.length, max(scene.samples, 4001))
+    residual = numpy.abs(fields.equilibrium_residual(dense))
+    if not numpy.all(numpy.isfinite(residual)):
+        at = dense[numpy.argmax(~numpy.isfinite(residual))]
+        raise SceneError(f"scene {scene.name}: equilibrium", f"{fields.equilibrium_source} is not finite at s = {at:.9g}")
+    scale = max(1.0, float(numpy.max(numpy.abs(fields.bending(dense)))))
+    worst = float(residual.max())
+    if worst > 1e-12 * scale:
+        state.verdict = NOT_EQUILIBRIUM
+    state.values["equilibrium_residual_max"] = worst
+    state.values["equilibrium_residual_at"] = float(dense[residual.argmax()])
+    return f"max over {dense.size} points of {fields.equilibrium_source}", None, None
+
+
+def curvature(state):
+    state.values["curvature"] = state.fields.curvature(state.s)
+    state.table("curvature", ["s", "curvature"], [state.s, state.values["curvature"]])
+    return f"generated kernel ({state.scene.family})", 0.0, state.s.size
+
+
+def torsion(state):
+    state.values["torsion"] = state.fields.torsion(state.s)
+    state.table("torsion", ["s", "torsion"], [state.s, state.values["torsion"]])
+    return f"generated kernel ({state.scene.family})", 0.0, state.s.size
+
+
+def turning_angle(state):
+    shape = curve(state.scene, state.fields)
+    state.values["curve"] = shape
+    state.values["theta"] = shape.angle(state.s)
+    return shape.method, None, shape.evaluations
+
+
+def frenet_frame(state):
+    rotation, offset = placement(state.scene, state.fields)
+    frame = [rotation @ v for v in canonical_frame(state.values["theta"], state.fields.axis_angle)]
+    state.values["frame"], state.values["placement"] = frame, (rotation, offset)
+    stacked = numpy.stack(frame)  # (vector, component, sample)
+    gram = numpy.einsum("ack,bck->kab", stacked, stacked)
+    orthonormality = float(numpy.max(numpy.abs(gram - numpy.eye(3))))
+    state.table("frenet-frame", ["s"] + [f"{v}_{c}" for v in "tnb" for c in "xyz"], [state.s] + _vectors(*frame))
+    return "closed form in the turning angle", orthonormality, None
+
+
+def centerline(state):
+    scene = state.scene
+    rotation, offset = state.values["placement"]
+    shape = state.values["curve"]
+    points = rotation @ shape.position(state.s) + offset[:, None]
+    state.values["centerline"] = points
+    state.table("centerline", ["s", "x", "y", "z"], [state.s, *points])
+    error = abs(shape.error)
+    if not shape.converged or not error <= scene.tolerance:
+        reason = f": {shape.note}" if shape.note else ""
+        state.warnings.append(f"centerline: tolerance {scene.tolerance:g} not met (error estimate {error:.3g}){reason}")
+    return shape.method, error, shape.evaluations
+
+
+def twist_density(state):
+    scene, fields, s = state.scene, state.fields, state.s
+    state.values["twist_density"] = kernels.twist_density(scene.twisting(s), scene.torsional_moment)
+    state.values["twist_rate"] = kernels.twist_rate(scene.twisting(s), fields.torsion(s), scene.torsional_moment)
+    state.table("twist-density", ["s", "k3", "xi_rate"], [s, state.values["twist_density"], state.values["twist_rate"]])
+    return "generated kernels (k3), twist_rate", 0.0, s.size
+
+
+def twist_angle(state):
+    scene, fields = state.scene, state.fields
+    rate = lambda x: kernels.twist_rate(scene.twisting(x), fields.torsion(x), scene.torsional_moment)[None, :]
+    spikes = breakpoints(scene.bending, scene.length) + breakpoints(scene.twisting, scene.length)
+    xi = antiderivative(rate, scene.length, scene.tolerance, max_nodes=scene.max_nodes, breakpoints=spikes)
+    state.values["xi"] = xi(state.s)[0]
+    if not xi.converged:
+        state.warnings.append(f"twist-angle: tolerance {scene.tolerance:g} not met (error estimate {xi.error:.3g}): {xi.note}")
+    return "spectral (adaptive piecewise Chebyshev)", xi.error, xi.evaluations
+
+
+def material_frame(state):
+    tangent, normal, binormal = state.values["frame"]
+    c, si = numpy.cos(state.values["xi"]), numpy.sin(state.values["xi"])
+    directors = [c * normal + si * binormal, -si * normal + c * binormal, tangent]  # (def_xi)
+    state.table("material-frame", ["s"] + [f"d{i}_{x}" for i in (1, 2, 3) for x in "xyz"], [state.s] + _vectors(*directors))
+    return "(def_xi) from the Frenet frame and xi", None, None
+
+
+def force(state):
+    fields, s, B = state.fields, state.s, state.fields.bending
+    kF, dkF, tau = fields.curvature(s), fields.curvature_d1(s), fields.torsion(s)
+    components = [kernels.force_normal(B(s), B(s, 1), kF, dkF),
+                  kernels.force_binormal(B(s), kF, tau, state.scene.torsional_moment), fields.tension(s)]
+    state.table("force", ["s", "F_n", "F_b", "F_t"], [s, *components])
+    state.values["force"] = components
+    state.values["force_max"] = float(numpy.max(numpy.linalg.norm(numpy.stack(components), axis=0)))
+    return "generated kernels (F2)", None, s.size
+
+
+def moment(state):
+    tangent, _, binormal = state.values["frame"]
+    vector = state.fields.bending(state.s) * state.values["curvature"] * binormal + state.scene.torsional_moment * tangent
+    state.table("moment", ["s", "M_x", "M_y", "M_z"], [state.s, *vector])
+    return "M = B k_F b + M3 t", None, None
+
+
+def residual(state):
+    fields, s, B, M3 = state.fields, state.s, state.fields.bending, state.scene.torsional_moment
+    kF, dkF, ddkF = fields.curvature(s), fields.curvature_d1(s), fields.curvature_d2(s)
+    tau, dtau = fields.torsion(s), fields.torsion_d1(s)
+    residuals = [kernels.residual_dif_1(B(s), B(s, 1), kF, dkF, tau, dtau, M3),
+                 kernels.residual_dif_2(B(s), B(s, 1), B(s, 2), kF, dkF, ddkF, tau, fields.tension(s), M3),
+                 kernels.residual_dif_3(B(s), B(s, 1), kF, dkF, fields.tension_d1(s))]
+    state.table("residual", ["s", "dif_1", "dif_2", "dif_3"], [s, *residuals])
+    state.values["residual_max"] = float(max(numpy.max(numpy.abs(r)) for r in residuals))
+    return "generated kernels (dif_1)-(dif_3)", None, s.size
+
+
+def figure(state):
+    try:
+        from .figures import figure_png
+    except ImportError as error:
+        raise SceneError(f"scene {state.scene.name}: [output] want",
+                         f"'figure' needs matplotlib ({error.name} is missing): pip install -e '.[figures]'") from None
+    points = state.values["centerline"]
+    axis = None
+    if state.scene.family in ("generalized-helix", "circular-helix"):
+        rotation, offset = state.values["placement"]
+        axis = (offset, rotation[:, 2])  # the canonical axis is the z axis through the origin
+    state.values["figure"] = figure_png(state.scene, state.s, points.T, state.values["curvature"], axis)
+    return "matplotlib", None, None
+
+
+QUANTITIES = {"equilibrium": equilibrium, "curvature": curvature, "torsion": torsion, "turning-angle": turning_angle,
+              "frenet-frame": frenet_frame, "centerline": centerline, "twist-density": twist_density,
+              "twist-angle": twist_angle, "material-frame": material_frame, "force": force, "moment": moment,
+              "residual": residual, "figure": figure}
+assert set(QUANTITIES) == set(GRAPH)
+
+
+def ring_profile(scene):
+    """B of (ring) as a profile, so that its positivity is proved like any other."""
+    settings = scene.settings
+    K = settings["curvature"]
+    a0, b0, c0 = settings.get("a0", 0.0), settings.get("b0", 0.0), settings.get("c0", K * K)
+    text = f"{a0!r}*cos({K!r}*s) + {b0!r}*sin({K!r}*s) + {c0!r}/{K!r}**2"
+    where = f"scene {scene.path.name}: [solution] (ring stiffness)"
+    return Profile(parse(text, {}, where), text, where)
+
+
+def validate(scene):
+    """Refuse before any work what the run would refuse; returns the plan."""
+    quantities = plan(scene)
+    label = f"scene {scene.path.name}"
+    first_mesh = math.ceil(scene.length / PANEL_LENGTH) * DEGREE
+    integrates = ("twist-angle" in quantities or scene.settings.get("closed") is True
+                  or ("turning-angle" in quantities and rate_kind(scene)[0] == "general"))
+    if integrates and first_mesh > scene.max_nodes:
+        raise SceneError(f"{label}: [rod] length", f"{scene.length:g} needs {first_mesh} nodes for the first mesh of its "
+                                                   f"integrals, above the node budget [output] max_nodes = {scene.max_nodes}")
+    columns = sum(len(_COLUMNS.get(q, ())) for q in quantities)
+    if scene.samples * max(columns, 1) > MAX_SAMPLE_VALUES:
+        raise SceneError(f"{label}: [output] samples", f"{scene.samples} samples x {columns} columns exceed the memory budget "
+                                                       f"of {MAX_SAMPLE_VALUES:.0e} values")
+    bending = ring_profile(scene) if scene.family == "ring" else scene.bending
+    bending.check_positive(scene.length)
+    for quantity in quantities:
+        for item in GRAPH[quantity][1]:
+            if item == "C":
+                scene.twisting.check_positive(scene.length)
+            elif item != "B":
+                bending.check_finite(scene.length, item.count("'"), purpose=quantity)
+    return quantities
+
+
+_COLUMNS = {"curvature": "k", "torsion": "t", "frenet-frame": "t" * 9, "centerline": "xyz", "twist-density": "kx",
+            "material-frame": "d" * 9, "force": "ntb", "moment": "xyz", "residual": "123"}
+
+
+@dataclasses.dataclass
+class Result:
+    """What `compute` returns: the samples `s`, `result[name]` for every computed table, `summary`."""
+    s: numpy.ndarray
+    tables: dict
+    summary: dict
+    figure: bytes = None
+
+    def __getitem__(self, name):
+        """The table `name` without its s column: (n,) for one column, else (n, columns)."""
+        if name == "figure" and self.figure is not None:
+            return self.figure
+        if name not in self.tables:
+            available = ", ".join(list(self.tables) + (["figure"] if self.figure else []))
+            raise KeyError(f"{name!r} was not computed; computed: {available or 'nothing'}")
+        columns = self.tables[name][1][1:]
+        return columns[0].copy() if len(columns) == 1 else columns.T.copy()
+
+    def __contains__(self, name):
+        return name in self.tables or (name == "figure" and self.figure is not None)
+
+    def header(self, name):
+        return list(self.tables[name][0])
+
+
+def with_want(scene, want):
+    """A copy of the scene asking for `want` instead."""
+    want = [want] if isinstance(want, str) else list(want)
+    for item in want:
+        if item not in WANTS:
+            raise SceneError(f"scene {scene.path.name}: want", f"unknown quantity {item!r}; any of: {', '.join(WANTS)}")
+    if not want:
+        raise SceneError(f"scene {scene.path.name}: want", "asks for nothing")
+    return dataclasses.replace(scene, want=tuple(dict.fromkeys(want)))
+
+
+def compute(scene, want=None):
+    """Compute the scene's plan in memory (want: override the scene's [output] want)."""
+    if want is not None:
+        scene = with_want(scene, want)
+    started = time.perf_counter()
+    quantities = validate(scene)
+    state = State(scene, family_fields(scene))
+    for quantity in quantities:
+        tick = time.perf_counter()
+        method, error, evaluations = QUANTITIES[quantity](state)
+        state.record(quantity, method, tick, error, evaluations)
+        if state.verdict == NOT_EQUILIBRIUM:
+            break
+    if "centerline" in state.computed:
+        state.computed["centerline"]["seconds"] = round(state.computed["centerline"]["seconds"]
+                                                        + state.computed["turning-angle"]["seconds"], 6)
+    wanted = {name: table for name, table in state.tables.items() if name in scene.want}
+    summary = _summary(state, quantities, time.perf_counter() - started)
+    return Result(state.s, wanted, summary, state.values.get("figure"))
+
+
+def _summary(state, quantities, seconds):
+    scene, fields, values = state.scene, state.fields, state.values
+    summary = {
+        "scene": scene.name, "family": scene.family, "verdict": state.verdict, "expected": scene.expect,
+        "length": scene.length, "samples": scene.samples, "tolerance": scene.tolerance,
+        "constants": {k: float(v) for k, v in fields.constants.items()},
+        "axis_angle": fields.axis_angle, "initial_radius": fields.initial_radius,
+        "computed": state.computed, "warnings": state.warnings,
+        "seconds": round(seconds, 6),
+    }
+    if scene.family in ("generalized-helix", "circular-helix") and "placement" in values:
+        rotation, offset = values["placement"]
+        summary["helix_axis"] = {"point": [float(x) for x in offset], "direction": [float(x) for x in rotation[:, 2]]}
+    if scene.settings.get("closed") and "centerline" in values:
+        points = values["centerline"]
+        summary["closure_gap"] = float(numpy.linalg.norm(points[:, -1] - points[:, 0]))
+        summary["total_turning"] = float(values["theta"][-1] - values["theta"][0])
+    for key in ("equilibrium_residual_max", "equilibrium_residual_at", "force_max", "residual_max"):
+        if key in values:
+            summary[key] = values[key]
+    if state.verdict == NOT_EQUILIBRIUM:
+        summary["not_computed"] = [q for q in quantities if q not in state.computed]
+        summary["note"] = (f"not an equilibrium: {fields.equilibrium_source} reaches {values['equilibrium_residual_max']:.6g} "
+                           f"at s = {values['equilibrium_residual_at']:.6g}; nothing else was computed")
+    return summary

@@ -1,0 +1,290 @@
+"""Bad input ends in a clear refusal (exit 3, file/table/key named), never in "ok" with a wrong number."""
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy
+import pytest
+
+from rods.cli import main
+from simulate.compute import compute
+from simulate.errors import SceneError
+from simulate.scene import load, loads
+from tests.simulate.scenes import SHIPPED, variant
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _refusal(path, capsys, *extra):
+    code = main(["scene", str(path), "--out", str(Path(path).parent / "out"), *extra])
+    err = capsys.readouterr().err
+    assert code == 3, err
+    assert "Traceback" not in err
+    return err
+
+
+def strict_json(text):
+    def refuse(constant):
+        raise ValueError(f"{constant} in JSON")
+    return json.loads(text, parse_constant=refuse)
+
+
+# 1. positivity proved on [0, L], not sampled
+
+@pytest.mark.parametrize("bending, same, where", [
+    # a negative dip between any 4001 samples
+    ("1 - 1.5*exp(-((s - 50.0005)/1e-4)**2)", lambda s: 1 - 1.5 * numpy.exp(-((s - 50.0005) / 1e-4) ** 2), 50.0004),
+    # touches zero (a squared factor: 1 + cos = 2 cos^2)
+    ("0.5*(1 + cos(0.1*s))", lambda s: 0.5 * (1 + numpy.cos(0.1 * s)), 31.4159),
+])
+def test_a_stiffness_that_fails_between_samples_is_refused_where_it_fails(tmp_path, capsys, bending, same, where):
+    assert same(numpy.linspace(0, 130, 4001)).min() > 0  # a sampled check would have passed it
+    err = _refusal(variant(tmp_path, "fig2c", "dip", {("rod", "bending"): bending}), capsys)
+    assert "[rod] bending" in err
+    assert "B is not positive on [0, 130]" in err or "B could not be proved positive on [0, 130]" in err
+    located = err.split("first at s = " if "first at" in err else "near s = ")[1].split()[0].rstrip(",")
+    assert abs(float(located) - where) < 1e-3
+
+
+def test_a_twisting_stiffness_that_dips_below_zero_is_refused_when_it_is_used(tmp_path, capsys):
+    dip = "1 - 2*exp(-((s - 3.00002)/1e-5)**2)"
+    used = variant(tmp_path, "straight_twisted", "twist", {("rod", "twisting"): dip, ("output", "want"): ["twist-density"]})
+    err = _refusal(used, capsys)
+    assert "[rod] twisting" in err and "C is not positive" in err
+    unused = variant(tmp_path, "straight_twisted", "unused", {("rod", "twisting"): dip, ("output", "want"): ["centerline"]})
+    assert main(["scene", str(unused), "--out", str(tmp_path / "out")]) == 0
+
+
+# 2. error estimates are magnitudes: a mirror image has the same estimate and warnings
+
+@pytest.mark.parametrize("tolerance", [1e-10, 1e-15])
+def test_a_left_handed_helix_is_the_mirror_image_with_the_same_estimate(tmp_path, tolerance):
+    right = load(variant(tmp_path, "fig2c", "right", {("output", "tolerance"): tolerance}))
+    left = load(variant(tmp_path, "fig2c", "left", {("rod", "torsional_moment"): -0.05, ("output", "tolerance"): tolerance}))
+    a, b = compute(right, want=["centerline"]), compute(left, want=["centerline"])
+    mirrored = a["centerline"] * numpy.array([1, -1, 1])
+    assert numpy.max(numpy.abs(b["centerline"] - mirrored)) < 1e-9
+    ea, eb = (r.summary["computed"]["centerline"]["error_estimate"] for r in (a, b))
+    assert ea > 0 and eb > 0 and math.isclose(ea, eb, rel_tol=1e-6)
+    assert len(a.summary["warnings"]) == len(b.summary["warnings"]) == (1 if tolerance < 1e-12 else 0)
+    strict = [main(["scene", str(p), "--strict", "--out", str(tmp_path / "o")]) for p in (right.path, left.path)]
+    assert strict == ([1, 1] if tolerance < 1e-12 else [0, 0])
+
+
+# 3. profiles not smooth enough for what is asked
+
+@pytest.mark.parametrize("bending, length, want, named", [
+    ("1 + 0.1*abs(s - 5)", 130, "force", r"B' (is not|could not be proved) finite on \[0, 130\] \((first at|near) s = 5\b"),
+    ("1 + sqrt(s)", 130, "residual", r"B' is not finite on \[0, 130\] \(first at s = 0\b"),
+    ("exp(s/10)", 10000, "residual", r"B is not positive on \[0, 10000\] \(first at s = 69\d\d"),
+    ("1 + 0.1*tan(s/50)", 130, "curvature", r"B is not positive on \[0, 130\] \(first at s = 78.5"),
+])
+def test_a_profile_not_smooth_enough_is_refused_naming_the_quantity_and_point(tmp_path, capsys, bending, length, want, named):
+    path = variant(tmp_path, "fig2c", "rough", {("rod", "bending"): bending, ("rod", "length"): length,
+                                                ("output", "want"): [want]})
+    assert re.search(named, _refusal(path, capsys))
+
+
+def test_a_kink_is_fine_where_only_the_centerline_is_asked(tmp_path):
+    path = variant(tmp_path, "fig2c", "kink", {("rod", "bending"): "1 + 0.1*abs(s - 5)", ("output", "want"): ["centerline"],
+                                               ("output", "tolerance"): 1e-8})
+    assert main(["scene", str(path), "--out", str(tmp_path / "out")]) in (0, 1)
+    strict_json((tmp_path / "out" / "kink" / "summary.json").read_text())
+
+
+def test_every_shipped_summary_is_strict_json(tmp_path):
+    for path in sorted(SHIPPED.glob("*.toml")):
+        scene = load(path)
+        if "figure" in scene.want:
+            scene = type(scene)(**{**scene.__dict__, "want": tuple(w for w in scene.want if w != "figure")})
+        from simulate.run import run
+
+        run(scene, tmp_path)
+        strict_json((tmp_path / scene.name / "summary.json").read_text())
+
+
+# 4. every user mistake is exit 3 naming file, table and key
+
+@pytest.mark.parametrize("text, named", [
+    ('[rod]\nlength = 1\nbending = "1"\n[solution]\nfamily = ["planar"]\n[output]\nwant = ["curvature"]', "[solution] family"),
+    ('[rod]\nlength = 1\nbending = "1"\n[solution]\nfamily = {a = 1}\n[output]\nwant = ["curvature"]', "[solution] family"),
+    ('parameters = 3\n[rod]\nlength = 1\n[solution]\nfamily = "planar"\n[output]\nwant = ["curvature"]', "[parameters] must be a table"),
+    ('[rod]\nlength = 1\nbending = "1"\n[solution]\nfamily = "planar"\nexpect = [1]\n[output]\nwant = ["curvature"]', "[solution] expect"),
+    ('[rod]\nlength = 1\nbending = "1"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n[output]\nwant = [["x"]]', "[output] want"),
+    ('[rod]\nlength = 1\nbending = ["1"]\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n[output]\nwant = ["curvature"]', "[rod] bending"),
+    ('[rod]\nlength = 1\nbending = "1"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
+     'initial_frame = {tangent = [0, 0, 0], normal = [1, 0, 0]}\n[output]\nwant = ["centerline"]', "initial_frame.tangent"),
+    ('[rod]\nlength = 1\nbending = "1"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
+     'initial_frame = {tangent = [1, 0, 0], normal = [2, 0, 0]}\n[output]\nwant = ["centerline"]', "initial_frame.normal"),
+    ('[rod]\nlength = 1\nbending = "' + "+".join(["1"] * 600) + '"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
+     '[output]\nwant = ["curvature"]', "nested more than"),
+    ('[rod]\nlength = 1\nbending = "((10**64)**64)**64"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
+     '[output]\nwant = ["curvature"]', "overflows"),
+    ('[rod]\nlength = 1\nbending = "1 + exp(exp(exp(exp(s + 10))))"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
+     '[output]\nwant = ["curvature"]', "B is not positive"),
+    ('[rod]\nlength = 1e9\nbending = "1 + 0.1*sin(s)"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
+     '[output]\nwant = ["centerline"]', "node budget [output] max_nodes"),
+    ('[rod]\nlength = 10\nbending = "1"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
+     '[output]\nwant = ["frenet-frame", "centerline", "force"]\nsamples = 9000000', "memory budget"),
+])
+def test_a_wrong_value_anywhere_is_exit_3_naming_file_table_and_key(tmp_path, capsys, text, named):
+    path = tmp_path / "wrong.toml"
+    path.write_text(text)
+    started = time.perf_counter()
+    err = _refusal(path, capsys)
+    assert err.startswith("rods scene: scene wrong.toml") and named in err
+    assert time.perf_counter() - started < 30
+
+
+def test_a_file_that_is_not_utf8_or_is_a_folder_is_named(tmp_path, capsys):
+    binary = tmp_path / "binary.toml"
+    binary.write_bytes(b"[rod]\nlength = 1\n\xff\xfe")
+    assert "not UTF-8" in _refusal(binary, capsys)
+    folder = tmp_path / "folder.toml"
+    folder.mkdir()
+    assert "is a folder" in _refusal(folder, capsys)
+
+
+def test_one_bad_file_among_several_is_reported_and_the_others_run(tmp_path, capsys):
+    bad = variant(tmp_path, "fig2b", "bad", {("rod", "length"): -1})
+    good = variant(tmp_path, "fig2b", "good", {("output", "want"): ["curvature"]})
+    assert main(["scene", str(bad), str(good), "--out", str(tmp_path / "out")]) == 3
+    assert (tmp_path / "out" / "good" / "curvature.csv").exists()
+    assert "scene bad.toml" in capsys.readouterr().err
+
+
+def test_loads_takes_text_and_refuses_what_is_not_text():
+    scene = loads((SHIPPED / "fig2b.toml").read_text(), "mine.toml")
+    assert scene.name == "mine"
+    with pytest.raises(SceneError, match="expected the text"):
+        loads(b"[rod]")
+
+
+# 5. the output folder is one run
+
+def test_out_is_checked_before_any_work(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["scene", str(SHIPPED / "fig2b.toml"), "--out", str(blocker)]) == 3
+    assert "--out" in capsys.readouterr().err and blocker.read_text() == "x"
+    assert main(["scene", str(SHIPPED / "fig2b.toml"), "--out", str(blocker / "below")]) == 3
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes anywhere")
+def test_an_unwritable_out_is_named(tmp_path, capsys):
+    locked = tmp_path / "locked"
+    locked.mkdir(mode=0o500)
+    assert main(["scene", str(SHIPPED / "fig2b.toml"), "--out", str(locked)]) == 3
+
+
+def test_a_rerun_replaces_the_folder_as_a_whole(tmp_path):
+    wide = variant(tmp_path, "fig2b", "same", {("output", "want"): ["curvature", "torsion", "centerline"]})
+    assert main(["scene", str(wide), "--out", str(tmp_path / "out")]) == 0
+    narrow = variant(tmp_path, "fig2b", "same", {("output", "want"): ["curvature"]})
+    assert main(["scene", str(narrow), "--out", str(tmp_path / "out")]) == 0
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["same"]
+    assert sorted(p.name for p in (tmp_path / "out" / "same").iterdir()) == ["curvature.csv", "summary.json"]
+
+
+def test_two_scenes_with_one_stem_in_one_call_are_refused(tmp_path, capsys):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    first = variant(tmp_path / "a", "fig2b", "twin", {("output", "want"): ["curvature"]})
+    second = variant(tmp_path / "b", "fig2b", "twin", {("output", "want"): ["torsion"]})
+    assert main(["scene", str(first), str(second), "--out", str(tmp_path / "out")]) == 3
+    assert "stem 'twin'" in capsys.readouterr().err
+    assert sorted(p.name for p in (tmp_path / "out" / "twin").iterdir()) == ["curvature.csv", "summary.json"]
+
+
+def _run_in_background(scene, out):
+    return subprocess.Popen([sys.executable, "-m", "rods", "scene", str(scene), "--out", str(out)], cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+
+
+def test_concurrent_runs_on_one_folder_leave_one_whole_run(tmp_path):
+    wants = (["curvature", "torsion"], ["centerline"])
+    scenes = []
+    for number, want in enumerate(wants):
+        (tmp_path / str(number)).mkdir()
+        scenes.append(variant(tmp_path / str(number), "fig2c", "shared", {("output", "want"): want}))
+    processes = [_run_in_background(scene, tmp_path / "out") for scene in scenes * 2]
+    for process in processes:
+        assert process.wait(timeout=120) == 0, process.stderr.read().decode()
+    folder = sorted(p.name for p in (tmp_path / "out" / "shared").iterdir())
+    assert folder in (["curvature.csv", "summary.json", "torsion.csv"], ["centerline.csv", "summary.json"])
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["shared"]
+
+
+def test_a_terminated_run_leaves_no_temporary_files_and_a_dead_runs_staging_is_cleared(tmp_path):
+    slow = variant(tmp_path, "fig2c", "slow", {("output", "samples"): 2000000, ("output", "want"): ["frenet-frame", "curvature"]})
+    out = tmp_path / "out"
+    out.mkdir()
+    dead = out / ".slow.partial-999999999-x"
+    dead.mkdir()
+    (dead / "curvature.csv").write_text("half")
+    process = _run_in_background(slow, out)
+    staged = lambda: [p for p in out.iterdir() if p.name.startswith(f".slow.partial-{process.pid}-")]
+    deadline = time.monotonic() + 120
+    while not staged() and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert staged(), "the run never staged its folder"
+    process.terminate()
+    assert process.wait(timeout=60) != 0  # stopped while writing
+    assert not staged() and not (out / "slow").exists()
+    quick = variant(tmp_path, "fig2c", "slow", {("output", "want"): ["curvature"]})
+    assert main(["scene", str(quick), "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["slow"]
+
+
+# 7. what a user reads
+
+def test_version_and_a_misspelt_label_get_answers(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["--version"])
+    assert stop.value.code == 0 and capsys.readouterr().out.startswith("rods ")
+    assert main(["derive", "--explain", "dif1"]) == 2
+    assert "did you mean dif_1" in capsys.readouterr().err
+
+
+def test_a_missed_tolerance_is_not_reported_ok(tmp_path, capsys):
+    path = variant(tmp_path, "fig2c", "tight", {("output", "tolerance"): 1e-16, ("output", "want"): ["centerline"]})
+    assert main(["scene", str(path), "--out", str(tmp_path / "out")]) == 0
+    line = capsys.readouterr().out.splitlines()[0]
+    assert line.split()[0] == "WARN" and "e-" in line
+
+
+def test_plan_refuses_what_the_run_refuses(tmp_path, capsys):
+    path = variant(tmp_path, "fig2c", "planned", {("rod", "bending"): "1 - 1.5*exp(-((s - 50.0005)/1e-4)**2)"})
+    assert main(["scene", str(path), "--plan", "--out", str(tmp_path / "out")]) == 3
+    assert "B is not positive" in capsys.readouterr().err
+
+
+def test_a_figure_without_matplotlib_names_the_extra(tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    monkeypatch.delitem(sys.modules, "simulate.figures", raising=False)
+    with pytest.raises(SceneError, match=r"figures\]"):
+        compute(load(SHIPPED / "fig2b.toml"), want=["figure"])
+
+
+def test_the_helix_axis_is_where_the_placed_helix_is(tmp_path):
+    path = variant(tmp_path, "fig2a", "placed", {("solution", "initial_position"): [10.0, -4.0, 2.0],
+                                                 ("solution", "initial_frame"): {"tangent": [1, 0, 0], "normal": [0, 0, 1]}})
+    result = compute(load(path), want=["centerline"])
+    point, direction = (numpy.array(v) for v in (result.summary["helix_axis"]["point"], result.summary["helix_axis"]["direction"]))
+    offsets = result["centerline"] - point
+    distance = numpy.linalg.norm(offsets - numpy.outer(offsets @ direction, direction), axis=1)
+    assert numpy.ptp(distance) < 1e-9 and abs(distance[0] - result.summary["initial_radius"]) < 1e-9
+    planar = compute(load(SHIPPED / "fig1.toml"), want=["centerline"])
+    assert "helix_axis" not in planar.summary
+
+
+def test_console_residuals_carry_their_exponent():
+    from checks.report import verdict_table
+
+    row = {"name": "x", "status": "verified", "method": "m", "max_residual": 6.162975822039155e-33, "detail": ""}
+    assert "6.16e-33" in verdict_table([row])
