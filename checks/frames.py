@@ -6,8 +6,7 @@ every derivative can be evaluated symbolically, independently of the director-ba
 """
 from sympy import Derivative, Matrix, atan, cos, sin
 
-from derive.helical import lancret_frame
-from derive.model import C, M3, alpha, s, theta, xi
+from derive.model import C, M3, s, theta, xi
 
 LAB_Z = Matrix([0, 0, 1])
 
@@ -20,9 +19,16 @@ def planar_frame():
 
 
 def helix_frame(lancret_ratio):
-    """t, n, b of a Lancret helix about z (axis angle alpha = atan(beta))."""
-    frame = lancret_frame().subs(alpha, atan(lancret_ratio))
-    return frame[:, 0], frame[:, 1], frame[:, 2]
+    """t, n, b of a Lancret helix about z, built here from the tangent alone (not the derivation's frame).
+
+    The tangent keeps the angle alpha = atan(beta) with z and has turned by theta about it; the
+    normal is the Frenet construction n = t' / k_F = (dt/dtheta) / sin(alpha), since the turning
+    rate is theta' = k_F / sin(alpha) (see `rates`), and b = t x n.
+    """
+    angle = atan(lancret_ratio)
+    tangent = Matrix([-sin(angle) * sin(theta(s)), sin(angle) * cos(theta(s)), cos(angle)])
+    normal = tangent.diff(theta(s)) / sin(angle)
+    return tangent, normal, tangent.cross(normal)
 
 
 def rates(curvature, torsion, kind, lancret_ratio=None):

@@ -40,5 +40,30 @@ def counts(statuses):
     return ", ".join(f"{n} {status}" for status, n in tally.items())
 
 
+def baseline(sections):
+    """section -> {row name or label: status}: what a baseline records of a report."""
+    return {name: {row.get("label", row.get("name")): row["status"] for row in rows} for name, rows in sections.items()}
+
+
+def compare_baseline(current, path):
+    """Every verdict that differs from the baseline at `path`, appeared or disappeared, as a sentence."""
+    try:
+        with open(path, encoding="utf-8") as stream:
+            recorded = json.load(stream)
+    except (OSError, ValueError) as error:
+        return [f"the baseline {path} cannot be read ({error})"]
+    changes = []
+    for section, rows in current.items():
+        before = recorded.get(section)
+        if before is None:
+            changes.append(f"{section}: not in the baseline")
+            continue
+        for name in sorted(set(before) | set(rows)):
+            old, new = before.get(name, "absent"), rows.get(name, "absent")
+            if old != new:
+                changes.append(f"{section} {name}: {old} -> {new}")
+    return changes
+
+
 def write_json(path, report):
     write_atomic(path, json.dumps(report, indent=2, sort_keys=False) + "\n")

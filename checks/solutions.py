@@ -30,6 +30,7 @@ class Solution:
     lancret_ratio: object = None
     force_free: bool = False
     axial_moment: bool = False
+    twist_rate: object = None  # xi' of the directors; None: M3 / C - tau_F, as (f) requires
 
 
 def paper_solutions():
@@ -68,8 +69,10 @@ def _fields(solution):
 def _angle_rates(solution):
     curvature = solution.curvature.subs(B(s), solution.stiffness) if solution.stiffness is not None else solution.curvature
     torsion = solution.torsion.subs(B(s), solution.stiffness) if solution.stiffness is not None else solution.torsion
-    return {angle: rate.subs(M3, solution.moment) for angle, rate in
-            rates(curvature, torsion, solution.kind, solution.lancret_ratio).items()}
+    angle_rates = rates(curvature, torsion, solution.kind, solution.lancret_ratio)
+    if solution.twist_rate is not None:
+        angle_rates[xi] = solution.twist_rate
+    return {angle: rate.subs(M3, solution.moment) for angle, rate in angle_rates.items()}
 
 
 @lru_cache(maxsize=64)

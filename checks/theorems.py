@@ -1,8 +1,12 @@
-"""The paper's theorems, each stated and proved by computation on the derived equations."""
+"""The paper's theorems, each stated and proved by computation on the derived equations.
+
+Each theorem takes `result` (label -> derived object), the derivation's by default, so that the
+tests can hand it a planted fault and see the step that must notice it say NO.
+"""
 from sympy import Derivative, Eq, Symbol, dsolve, expand, factor, solve
 
 from derive.model import B, K, M3, f3, kF, kappa0, s, tau, tau0
-from derive.registry import result
+from derive.registry import result as derived
 from derive.rewrite import solve_linear
 
 from .solutions import FAILED, UNDECIDED, VERIFIED, Solution, component_residuals
@@ -22,7 +26,7 @@ def _identity(expr):
     return all_zero([expr]).zero
 
 
-def t1_ring_exists_iff():
+def t1_ring_exists_iff(result=derived):
     """T1: for M3 != 0 a planar ring exists iff B''' + K^2 B' = 0."""
     ring = {kF(s): K, tau(s): 0}
     tension = solve_linear(result("dif_2").subs(ring).doit(), f3(s))
@@ -44,7 +48,7 @@ def t1_ring_exists_iff():
                 checks, "symbolic")
 
 
-def t2_ring_only_planar():
+def t2_ring_only_planar(result=derived):
     """T2: for M3 != 0 the ring is the only planar solution."""
     planar_1 = result("p1")
     solution = dsolve(expand(planar_1 / M3), kF(s))
@@ -56,7 +60,7 @@ def t2_ring_only_planar():
                 checks, "symbolic")
 
 
-def t3_circular_helix():
+def t3_circular_helix(result=derived, counterexample=1 + s / 10):
     """T3: a circular helix is an equilibrium iff B' = 0; its (dif_1) residual is -2 k_F tau_F B'."""
     helix = {kF(s): kappa0, tau(s): tau0}
     residual = result("dif_1").subs(helix).doit()
@@ -64,8 +68,10 @@ def t3_circular_helix():
     homogeneous = {B(s): constant_stiffness}
     tension = solve_linear(result("dif_2").subs(helix).subs(homogeneous).doit(), f3(s))
     dif_3 = result("dif_3").subs(helix).subs(homogeneous).subs(f3(s), tension).doit()
-    on_inhomogeneous = Solution("circular helix on B = 1 + s/10", "", "helix", kappa0, tau0, tension, M3,
-                                1 + s / 10, kappa0 / tau0)
+    # f3 from (dif_2) on the counterexample's own B: the only freedom left to make the helix hold
+    counter_tension = solve_linear(result("dif_2").subs(helix).subs(B(s), counterexample).doit(), f3(s))
+    on_inhomogeneous = Solution(f"circular helix on B = {counterexample}", "", "helix", kappa0, tau0, counter_tension, M3,
+                                counterexample, kappa0 / tau0)
     failing = all_zero(component_residuals(on_inhomogeneous)).zero is False
     homogeneous_helix = Solution("circular helix, homogeneous", "", "helix", kappa0, tau0, tension, M3,
                                  constant_stiffness, kappa0 / tau0)
@@ -77,21 +83,21 @@ def t3_circular_helix():
         ("B constant: (dif_1), (dif_3) hold with f3 = tau_F (M3 - B tau_F) from (dif_2)",
          _identity(residual.subs(homogeneous).doit()) is True and _identity(dif_3) is True),
         ("B constant: the full (a)-(f) hold (sufficiency)", homogeneous_ok),
-        ("B = 1 + s/10: the full (a)-(f) fail", failing),
+        (f"B = {counterexample}: the full (a)-(f) fail", failing),
     ]
     return _row("T3 circular helix iff B' = 0",
                 "k_F, tau_F constant and nonzero is an equilibrium iff B' = 0; (dif_1) leaves -2 k_F tau_F B'.",
                 checks, "symbolic; numeric (50 digits) for the counterexample")
 
 
-def t4_free_standing():
+def t4_free_standing(result=derived):
     """T4: the helices of (sol1) are free standing."""
     checks = [("(F2) on (tf_1), (kf_1), (f3Zero) is the zero vector", all(x == 0 for x in result("F2_on_helix")))]
     return _row("T4 (sol1) helices are free", "On tau_F = M3/B, k_F = beta M3/B the force F vanishes "
                 "(also checked as F = 0 in the lab frame among the solutions).", checks, "symbolic")
 
 
-def t5_homogeneous_lancret():
+def t5_homogeneous_lancret(result=derived):
     """T5: on a homogeneous rod every Lancret helix of (eq_B1) is circular."""
     constant_stiffness = Symbol("B_c", positive=True)
     reduced = factor(result("eq_B1").subs(B(s), constant_stiffness).doit())

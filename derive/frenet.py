@@ -1,8 +1,8 @@
 """The Frenet frame, the twist angle xi and the twist vector in Frenet terms (def_xi, sf1-sf3, hel_k1-hel_k3)."""
-from sympy import Eq, Matrix, cos, sin
+from sympy import Derivative, Eq, Matrix, cos, sin
 
 from .model import TANGENT, kF, k1, k2, k3, moving_derivative, s, tau, vector, xi
-from .rewrite import pythagoras
+from .rewrite import pythagoras, solve_linear
 
 NORMAL = vector(1, 0, 0)
 BINORMAL = vector(0, 1, 0)
@@ -53,3 +53,9 @@ def hel_k3(directors, rotation):
     """k3 = d1' . d2 = xi' + tau_F (hel_k3)."""
     value = _director_derivative(directors, rotation, 0).dot(directors[:, 1])
     return Eq(k3(s), pythagoras(value, xi(s)))
+
+
+def twist_rate(twist_law, director_twist):
+    """xi' = M3 / C - tau_F: (hel_k3) solved for xi', with k3 from (k3)."""
+    rate = Derivative(xi(s), s)
+    return Eq(rate, solve_linear(director_twist.rhs - twist_law.rhs, rate))

@@ -31,6 +31,7 @@ CHAIN = (
     ("hel_k1", ("def_xi", "frenet_rotation"), "k1 = d2' . d3", frenet.hel_k1),
     ("hel_k2", ("def_xi", "frenet_rotation"), "k2 = d3' . d1", frenet.hel_k2),
     ("hel_k3", ("def_xi", "frenet_rotation"), "k3 = d1' . d2", frenet.hel_k3),
+    ("twist_rate", ("k3", "hel_k3"), "solve (hel_k3) for xi', k3 from (k3)", frenet.twist_rate),
     # Appendix A
     ("ar", ("a", "hel_k1", "hel_k2", "hel_k3"), "substitute (hel_k1)-(hel_k3)", appendix.ar),
     ("br", ("b", "hel_k1", "hel_k2", "hel_k3"), "substitute (hel_k1)-(hel_k3)", appendix.br),

@@ -144,7 +144,7 @@ def twist_density(twisting, torsional_moment):
 def twist_rate(twisting, torsion, torsional_moment):
     """xi' = M3 / C - tau_F: turning of the directors against the Frenet frame.
 
-    From (fr). C must be positive.
+    From (twist_rate). C must be positive.
     """
     twisting = numpy.asarray(twisting, dtype=numpy.float64)
     torsion = numpy.asarray(torsion, dtype=numpy.float64)
@@ -462,7 +462,7 @@ SOURCES = {
     'initial_radius': 'X0',
     'lancret_ratio_of': 'lan2',
     'twist_density': 'k3',
-    'twist_rate': 'fr',
+    'twist_rate': 'twist_rate',
     'planar_curvature': 'solk_F',
     'planar_curvature_d1': 'solk_F',
     'planar_curvature_d2': 'solk_F',

@@ -91,6 +91,15 @@ def _check(args):
     if args.json:
         report.write_json(args.json, sections)
         print(f"wrote {args.json}")
+    if getattr(args, "write_baseline", None):
+        report.write_json(args.write_baseline, report.baseline(sections))
+        print(f"wrote the baseline {args.write_baseline}")
+    if getattr(args, "baseline", None):
+        changes = report.compare_baseline(report.baseline(sections), args.baseline)
+        for change in changes:
+            print(f"  changed: {change}")
+        print(f"baseline {args.baseline}: " + (f"{len(changes)} verdicts changed" if changes else "no verdict changed"))
+        status = max(status, 1 if changes else 0)
     return status
 
 
@@ -226,6 +235,9 @@ def parser():
     check.add_argument("--solutions", action="store_true", help="closed-form solutions in the full equations")
     check.add_argument("--theorems", action="store_true", help="the paper's theorems, proved by computation")
     check.add_argument("--json", metavar="FILE", help="also write the verdicts as JSON")
+    check.add_argument("--quiet", action="store_true", help="print the counts only, not the tables")
+    check.add_argument("--baseline", metavar="FILE", help="compare every verdict with a recorded baseline; exit 1 on any change")
+    check.add_argument("--write-baseline", metavar="FILE", help="record the verdicts as a baseline")
     check.set_defaults(run=_check)
 
     scene = commands.add_parser("scene", help="compute what scene files ask for")

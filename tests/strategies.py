@@ -1,7 +1,8 @@
 """Hypothesis strategies: positive stiffness profiles built directly as SymPy expressions.
 
 Every parameter is a bounded rational (integers over 100), so there are no NaNs, infinities or
-subnormals, and each family is bounded below by 0.2 on [0, LENGTH].
+subnormals, and each family is bounded below by 0.2 on [0, LENGTH] (tests/test_strategies.py proves
+it for every draw by interval arithmetic).
 """
 from hypothesis import strategies as st
 from sympy import Rational, cos, exp, sin
@@ -28,10 +29,13 @@ fourier_series = st.tuples(st.integers(1, 3).flatmap(lambda n: _bounded_coeffici
     lambda args: 1 + sum(args[0][2 * k] * cos((k + 1) * args[1] * s) + args[0][2 * k + 1] * sin((k + 1) * args[1] * s)
                          for k in range(len(args[0]) // 2)))
 
+# the depths add up to at most 0.8, so B >= 0.2 even where spots overlap
 soft_spots = st.lists(st.tuples(_rationals(0.05, 0.4), _rationals(0, LENGTH), _rationals(0.3, 2)), min_size=1, max_size=3).map(
-    lambda spots: 1 - sum(depth * exp(-((s - centre) / width) ** 2) for depth, centre, width in spots))
+    lambda spots: 1 - sum(depth * Rational(8, 10) / max(Rational(8, 10), sum(d for d, _, _ in spots))
+                          * exp(-((s - centre) / width) ** 2) for depth, centre, width in spots))
 
-exponentials = st.tuples(_rationals(0.5, 2), _rationals(-1, 1)).map(lambda ab: ab[0] * exp(ab[1] * s / LENGTH))
+# a e^(b s / L) >= a / e on [0, L]: a >= 0.55 keeps it above 0.2
+exponentials = st.tuples(_rationals(0.55, 2), _rationals(-1, 1)).map(lambda ab: ab[0] * exp(ab[1] * s / LENGTH))
 
 rationals = st.tuples(_rationals(0, 2), _rationals(0, 2)).map(lambda ab: (1 + ab[0] * s / LENGTH) / (1 + ab[1] * s / LENGTH))
 

@@ -43,3 +43,17 @@ def test_bench_is_a_subcommand_with_its_options(capsys):
         main(["bench", "--help"])
     out = capsys.readouterr().out
     assert stop.value.code == 0 and "--quick" in out and "--out" in out and "--strict" in out
+
+
+def test_a_missing_paper_skips_outside_ci_and_fails_in_ci(tmp_path, monkeypatch):
+    import pytest
+
+    from tests.paper import paper_labels
+
+    missing = tmp_path / "nowhere.txt"
+    monkeypatch.delenv("CI", raising=False)
+    with pytest.raises(pytest.skip.Exception, match="paper source not found"):
+        paper_labels(missing)
+    monkeypatch.setenv("CI", "true")
+    with pytest.raises(pytest.fail.Exception, match="CI needs the shared folder"):
+        paper_labels(missing)

@@ -1,13 +1,13 @@
 """Properties over random stiffness profiles (tests/strategies.py), checked at 30 digits."""
 import mpmath
 from hypothesis import example, given
-from sympy import Derivative, Rational, S, lambdify, sin
+from sympy import Derivative, Rational, S, exp, lambdify, sin
 
 from checks.solutions import Solution, component_residuals, numeric_residuals, paper_solutions
 from checks.zero import all_zero
 from derive.model import A0, B, B0, C0, K, M3, beta, c, kappa0, kF, s, tau, tau0
 from derive.registry import result
-from tests.strategies import _rationals, nonconstant_profiles, stiffness_profiles
+from tests.strategies import LENGTH, _rationals, nonconstant_profiles, stiffness_profiles
 
 SOLUTIONS = {solution.name: solution for solution in paper_solutions()}
 HELIX_CONSTANTS = {kappa0: Rational(6, 25), tau0: Rational(1, 20), M3: Rational(1, 20)}
@@ -19,19 +19,33 @@ def circular_helix():
     return Solution("circular helix", "", "helix", kappa0, tau0, tension, M3, lancret_ratio=kappa0 / tau0)
 
 
+def _steepest_points(bending, count=3):
+    """The sample points of [0, LENGTH] where |B'| is largest: where a residual proportional to B' shows."""
+    slope = lambdify(s, bending.diff(s), "mpmath")
+    grid = [mpmath.mpf(k) * LENGTH / 400 for k in range(1, 400)]
+    return tuple(float(p) for p in sorted(grid, key=lambda p: -abs(slope(p)))[:count])
+
+
 @given(nonconstant_profiles)
 @example(1 + s / 10)
 @example(1 + sin(s / 25 + 2) / 10)
+@example(1 - Rational(4, 10) * exp(-((s - 10) / Rational(3, 10)) ** 2))  # B' negligible away from s = 10
 def test_circular_helix_fails_on_every_nonconstant_profile_with_residual_of_Blinha(bending):
     residual = result("dif_1").subs({kF(s): kappa0, tau(s): tau0}).subs(B(s), bending).doit().subs(HELIX_CONSTANTS)
     predicted = (-2 * kappa0 * tau0 * bending.diff(s)).subs(HELIX_CONSTANTS)
+    points = _steepest_points(bending)
     with mpmath.workdps(30):
         difference, size = lambdify(s, residual - predicted, "mpmath"), lambdify(s, predicted, "mpmath")
-        points = [mpmath.mpf(k) / 3 for k in range(1, 30)]
-        assert max(abs(difference(p)) for p in points) < TINY
-        assert max(abs(size(p)) for p in points) > mpmath.mpf(10) ** -12
-    worst = numeric_residuals(circular_helix(), bending, constants=HELIX_CONSTANTS, points=(1.3, 4.1, 7.7))
+        grid = [mpmath.mpf(k) / 3 for k in range(1, 30)] + [mpmath.mpf(p) for p in points]
+        assert max(abs(difference(p)) for p in grid) < TINY
+        assert max(abs(size(p)) for p in grid) > mpmath.mpf(10) ** -12
+    worst = numeric_residuals(circular_helix(), bending, constants=HELIX_CONSTANTS, points=points)
     assert worst > mpmath.mpf(10) ** -12
+
+
+@given(_rationals(0.2, 3), stiffness_profiles)
+def test_circular_helix_holds_on_every_constant_profile(bending, twisting):
+    assert numeric_residuals(circular_helix(), bending, twisting, constants=HELIX_CONSTANTS) < TINY
 
 
 def test_circular_helix_symbolically_on_a_linear_and_a_periodic_profile():
@@ -55,14 +69,18 @@ def test_ring_parameters_give_an_equilibrium(curvature, a0, b0, offset, twisting
 
 @given(nonconstant_profiles, _rationals(0.2, 2))
 def test_profiles_off_the_ring_family_do_not_hold_a_ring(bending, curvature):
-    condition = (bending.diff(s, 3) + curvature**2 * bending.diff(s)).subs(K, curvature)
-    with mpmath.workdps(30):
-        evaluate = lambdify(s, condition, "mpmath")
-        off_family = max(abs(evaluate(mpmath.mpf(k) / 2)) for k in range(1, 20)) > mpmath.mpf(10) ** -12
-    if not off_family:
-        return  # the draw happens to solve B''' + K^2 B' = 0 (a ring profile): nothing to refute
+    # B''' + K^2 B' = 0 holds for at most one K when B' != 0: of K and K + 1/2 one is off the family
+    def off_family(value):
+        condition = bending.diff(s, 3) + value**2 * bending.diff(s)
+        with mpmath.workdps(30):
+            evaluate = lambdify(s, condition, "mpmath")
+            return max(abs(evaluate(mpmath.mpf(p))) for p in _steepest_points(bending)) > mpmath.mpf(10) ** -12
+
+    if not off_family(curvature):
+        curvature = curvature + Rational(1, 2)
+    assert off_family(curvature)
     ring = Solution("ring on an arbitrary B", "", "planar", K, S.Zero, Derivative(B(s), (s, 2)), M3)
-    worst = numeric_residuals(ring, bending, constants={K: curvature, M3: Rational(1, 20)}, points=(1.1, 3.9, 6.2, 8.8))
+    worst = numeric_residuals(ring, bending, constants={K: curvature, M3: Rational(1, 20)}, points=_steepest_points(bending))
     assert worst > mpmath.mpf(10) ** -12
 
 

@@ -288,3 +288,23 @@ def test_console_residuals_carry_their_exponent():
 
     row = {"name": "x", "status": "verified", "method": "m", "max_residual": 6.162975822039155e-33, "detail": ""}
     assert "6.16e-33" in verdict_table([row])
+
+
+def test_summary_json_is_strict_and_non_finite_values_become_null_with_a_warning():
+    from simulate.compute import Result
+    from simulate.output import json_text
+    from simulate.run import files_of
+
+    with pytest.raises(ValueError):
+        json_text({"x": float("nan")})
+    result = Result(numpy.zeros(2), {}, {"warnings": [], "computed": {"centerline": {"error_estimate": float("inf")}}})
+    files, summary = files_of(result)
+    assert strict_json(files["summary.json"])["computed"]["centerline"]["error_estimate"] is None
+    assert "computed.centerline.error_estimate" in summary["warnings"][-1]
+
+
+def test_a_closed_form_centerline_warns_when_its_rounding_exceeds_the_tolerance(tmp_path):
+    path = variant(tmp_path, "fig2a", "exact", {("output", "tolerance"): 1e-17, ("output", "want"): ["centerline"]})
+    result = compute(load(path))
+    assert result.summary["computed"]["centerline"]["method"].startswith("closed form")
+    assert len(result.summary["warnings"]) == 1 and "tolerance 1e-17 not met" in result.summary["warnings"][0]

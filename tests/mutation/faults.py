@@ -1,0 +1,110 @@
+"""Planted faults: each one plausible, each one a single textual change, each guarded by named checks.
+
+`regenerate`: after the change, generated/ is rewritten by `rods derive` (a developer who regenerates
+after editing a step), so that the fault is judged by the checks and tests, not by the staleness
+check. `guards`: pytest targets (or a rods command) that must fail on the fault.
+"""
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Fault:
+    id: str
+    description: str
+    path: str
+    old: str
+    new: str
+    guards: tuple
+    regenerate: bool = False
+
+
+JUDGES = "tests/checks/test_judges_fail.py"
+SOLUTIONS = "tests/checks/test_solutions.py"
+KERNELS = "tests/generated/test_kernel_equations.py"
+BAD_INPUT = "tests/simulate/test_bad_input.py"
+SCENES = "tests/simulate/test_paper_scenes.py"
+EQUATIONS = "tests/checks/test_equations.py"
+BASELINE = ("rods", "check", "--quiet", "--baseline", "checks/baseline.json")
+
+FAULTS = (
+    # the derivation (regenerated)
+    Fault("statics-cross-order", "M' = d3 x F instead of F x d3", "derive/statics.py",
+          "- cross(force, TANGENT)", "- cross(TANGENT, force)", (SOLUTIONS,), True),
+    Fault("statics-constitutive", "M3 = B k3 instead of C k3", "derive/statics.py",
+          "C(s) * twist[2])", "B(s) * twist[2])", (SOLUTIONS,), True),
+    Fault("frenet-hel_k3-sign", "k3 = -d1' . d2", "derive/frenet.py",
+          "_director_derivative(directors, rotation, 0).dot(directors[:, 1])",
+          "-_director_derivative(directors, rotation, 0).dot(directors[:, 1])", (SOLUTIONS, KERNELS), True),
+    Fault("twist-rate-plus-torsion", "xi' = M3 / C + tau_F", "derive/frenet.py",
+          "return Eq(rate, solve_linear(director_twist.rhs - twist_law.rhs, rate))",
+          "return Eq(rate, solve_linear(director_twist.rhs - twist_law.rhs, rate) + 2 * tau(s))", (KERNELS,), True),
+    Fault("kernel-curvature-d1-factor", "k_F' of the helix doubled", "derive/kernels.py",
+          'helix_curvature.diff(s), "B must', '2 * helix_curvature.diff(s), "B must', (KERNELS,), True),
+    Fault("kernel-force-normal-sign", "F . n = +(B k_F)'", "derive/kernels.py",
+          '"F . n = -(B k_F)\'.", force[0])', '"F . n = -(B k_F)\'.", -force[0])', (KERNELS,), True),
+    Fault("kernel-turning-rate", "theta' = k_F sin(alpha)", "derive/kernels.py",
+          "expand(helix_curvature / sin(axis_angle))", "expand(helix_curvature * sin(axis_angle))", (KERNELS, SCENES), True),
+    Fault("kernel-initial-radius", "x(0) divided by one leg instead of the hypotenuse", "derive/kernels.py",
+          "return UnevaluatedExpr(numerator / h) / h", "return UnevaluatedExpr(numerator / h) / legs[0]", (KERNELS,), True),
+    Fault("kernel-ring-d2-order", "ring B'' printed as B'", "derive/kernels.py",
+          'result("ring").rhs.diff(s, 2))', 'result("ring").rhs.diff(s, 1))', (KERNELS,), True),
+    Fault("planar-f3-sign", "f3 = -(B k_F)'' / k_F", "derive/planar.py",
+          "return Eq(f3(s), solve_linear(planar_2, f3(s)))", "return Eq(f3(s), -solve_linear(planar_2, f3(s)))",
+          (KERNELS, SOLUTIONS), True),
+    Fault("helical-f3-factor", "(f3_2) doubled", "derive/helical.py",
+          "return Eq(f3(s), restore(expand(solve_linear(expand(value.doit()), f3(s)))))",
+          "return Eq(f3(s), 2 * restore(expand(solve_linear(expand(value.doit()), f3(s)))))", (KERNELS, SOLUTIONS), True),
+    Fault("printed-dif3r-corrected", "the misprint of (dif3r) transcribed as correct", "derive/printed.py",
+          '_eq("dif3r", d(_B * _kF) + d(_f3)),', '_eq("dif3r", _kF * d(_B * _kF) + d(_f3)),', (EQUATIONS, BASELINE), True),
+    # the judges
+    Fault("t1-self-compare", "T1 compares the reduced (dif_3) with itself", "checks/theorems.py",
+          "_identity(reduced - condition)", "_identity(reduced - reduced)", (JUDGES,)),
+    Fault("t2-vacuous", "T2's dsolve step always passes", "checks/theorems.py",
+          "not solution.rhs.has(s)),", "True),", (JUDGES,)),
+    Fault("t3-counterexample-hardwired", "T3's counterexample step wired to fail", "checks/theorems.py",
+          "failing = all_zero(component_residuals(on_inhomogeneous)).zero is False", "failing = True", (JUDGES,)),
+    Fault("t3-necessity-vacuous", "T3's necessity step always passes", "checks/theorems.py",
+          "solve_linear(residual, Derivative(B(s), s)) == 0),", "True),", (JUDGES,)),
+    Fault("t4-constant", "T4 replaced by the constant True", "checks/theorems.py",
+          'all(x == 0 for x in result("F2_on_helix"))', "True", (JUDGES,)),
+    Fault("t5-root-count-vacuous", "T5 no longer needs a tau_F' factor", "checks/theorems.py",
+          "len(derivative_factor) == 1 and all(", "len(derivative_factor) >= 0 and all(", (JUDGES,)),
+    Fault("t5-factor-self-compare", "T5 compares the factored form with itself", "checks/theorems.py",
+          "_identity(reduced - Derivative(tau(s), s) * (M3 - 3 * constant_stiffness * tau(s)))",
+          "_identity(reduced - reduced)", (JUDGES,)),
+    Fault("solutions-only-abc", "the (a)-(f) row checks (a)-(c) only", "checks/solutions.py",
+          'for label in "abcdef":', 'for label in "abc":', (JUDGES,)),
+    Fault("solutions-no-directors", "the vector form drops d_i' = k x d_i", "checks/solutions.py",
+          "residuals += list(derivative(d) - k_lab.cross(d))", "residuals += []", (JUDGES,)),
+    Fault("integrated-tolerance-loose", "the 30-digit check accepts 1e-15", "checks/solutions.py",
+          "worst < mpmath.mpf(10) ** (5 - digits)", "worst < mpmath.mpf(10) ** (15 - digits)", (JUDGES,)),
+    Fault("undecided-counts-as-verified", "an undecided solution row reads verified", "checks/solutions.py",
+          "{True: VERIFIED, False: FAILED, None: UNDECIDED}[test.zero]",
+          "{True: VERIFIED, False: FAILED, None: VERIFIED}[test.zero]", (JUDGES,)),
+    Fault("zero-any-point", "the numeric layer says zero when one point is small", "checks/zero.py",
+          "if all(v <= mpmath.mpf(10) ** (10 - digits)", "if any(v <= mpmath.mpf(10) ** (10 - digits)", (JUDGES,)),
+    Fault("helix-frame-normal", "the judge's helix normal flipped", "checks/frames.py",
+          "normal = tangent.diff(theta(s)) / sin(angle)", "normal = -tangent.diff(theta(s)) / sin(angle)", (SOLUTIONS,)),
+    Fault("audit-misprint-is-match", "a nonzero difference is called a match", "checks/equations.py",
+          "if verdict.zero is True:", "if verdict.zero is not None:", (EQUATIONS,)),
+    # the numerics and the user path
+    Fault("estimate-signed", "theta's error carried with the sign of sin(alpha)", "simulate/centerline.py",
+          "abs(math.sin(alpha)) * length", "math.sin(alpha) * length", (BAD_INPUT,)),
+    Fault("proof-upper-end", "positivity accepted from the upper end of an enclosure", "simulate/intervals.py",
+          "if value is not UNBOUNDED and (not positive or value.a > 0):",
+          "if value is not UNBOUNDED and (not positive or value.b > 0):", (BAD_INPUT,)),
+    Fault("kink-sign", "sign(u) taken as 1 across a kink", "simulate/intervals.py",
+          "return UNBOUNDED  # a jump", "return iv.mpf(1)  # a jump", (BAD_INPUT,)),
+    Fault("equilibrium-threshold", "a residual of 1e-4 passes as an equilibrium", "simulate/compute.py",
+          "if worst > 1e-12 * scale:", "if worst > 1e-3 * scale:", (SCENES,)),
+    Fault("tolerance-warning", "an unmet tolerance warns only when the integral did not converge", "simulate/compute.py",
+          "if not shape.converged or not error <= scene.tolerance:", "if not shape.converged:", (BAD_INPUT,)),
+    Fault("profile-derivative", "B' computed with a wrong factor", "simulate/expressions.py",
+          "value = self.derivative(order - 1).diff(S)", "value = self.derivative(order - 1).diff(S) * 1.001", (SCENES,)),
+    Fault("folder-not-retired", "the old folder is not moved aside before the swap", "simulate/output.py",
+          "if target.exists() or target.is_symlink():", "if False:", (BAD_INPUT,)),
+    Fault("json-nan", "summary.json may hold NaN", "simulate/output.py",
+          "allow_nan=False", "allow_nan=True", (BAD_INPUT,)),
+    Fault("same-stem", "two scenes with one stem write one folder", "rods/cli.py",
+          "if scene.name in stems:", "if False:", (BAD_INPUT,)),
+)

@@ -1,0 +1,123 @@
+"""Mutation suite: plant each fault of tests/mutation/faults.py in a copy of the project and run its guards.
+
+    python -m tests.mutation.run [--jobs N] [--report FILE] [--only ID ...]
+
+Each fault is applied to its own copy (the tracked and untracked, not ignored, files; `shared/`
+linked beside it, as in a clone), generated/ is rewritten where the fault asks, and the fault's
+guards run there; a guard that fails catches the fault. The unmutated copy must pass every guard
+first, or nothing is judged. The report is JSON: {"mutations": [{"id", "description",
+"caught_by"}], "caught": N, "total": M}; the exit status is 1 unless every fault is caught.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+from tests.mutation.faults import FAULTS
+
+ROOT = Path(__file__).resolve().parents[2]
+SHARED = ROOT.parent / "shared"
+GUARD_SECONDS = 900
+
+
+def project_files():
+    listed = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT, check=True,
+                            capture_output=True, text=True).stdout.split("\n")
+    return [name for name in listed if name and (ROOT / name).is_file()]
+
+
+def copy_project(destination):
+    """A copy of the project in destination/main, with shared/ beside it when the checkout has one."""
+    target = destination / "main"
+    for name in project_files():
+        path = target / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(ROOT / name, path)
+    if SHARED.exists():
+        (destination / "shared").symlink_to(SHARED)
+    return target
+
+
+def apply(fault, project):
+    path = project / fault.path
+    text = path.read_text()
+    if text.count(fault.old) != 1:
+        raise ValueError(f"{fault.id}: {fault.path} holds {text.count(fault.old)} copies of the text to change")
+    path.write_text(text.replace(fault.old, fault.new))
+
+
+def _environment(project):
+    environment = {k: v for k, v in os.environ.items() if not k.startswith("PYTEST")}
+    environment["PYTHONPATH"] = str(project)
+    environment["PYTHONDONTWRITEBYTECODE"] = "1"
+    return environment
+
+
+def run_guard(guard, project):
+    """True when the guard passes on this copy."""
+    if isinstance(guard, str):
+        command = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", guard]
+    else:
+        command = [sys.executable, "-m", "rods", *guard[1:]]
+    done = subprocess.run(command, cwd=project, env=_environment(project), capture_output=True, text=True,
+                          timeout=GUARD_SECONDS)
+    return done.returncode == 0
+
+
+def _name(guard):
+    return guard if isinstance(guard, str) else " ".join(guard)
+
+
+def judge(fault, scratch):
+    """The guards that caught the fault (the regeneration counts when the derivation itself refuses)."""
+    folder = Path(tempfile.mkdtemp(dir=scratch, prefix=f"{fault.id}-"))
+    project = copy_project(folder)
+    apply(fault, project)
+    caught = []
+    if fault.regenerate:
+        done = subprocess.run([sys.executable, "-m", "rods", "derive"], cwd=project, env=_environment(project),
+                              capture_output=True, text=True, timeout=GUARD_SECONDS)
+        if done.returncode != 0:
+            caught.append("rods derive (the derivation's own guards refuse)")
+    if not caught:
+        caught = [_name(guard) for guard in fault.guards if not run_guard(guard, project)]
+    shutil.rmtree(folder, ignore_errors=True)
+    return {"id": fault.id, "description": fault.description, "caught_by": caught}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m tests.mutation.run", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="faults judged at once (default: the cores)")
+    parser.add_argument("--report", default="out/mutation.json", help="the JSON report (default: out/mutation.json)")
+    parser.add_argument("--only", nargs="*", help="judge only these fault ids")
+    args = parser.parse_args(argv)
+    faults = [f for f in FAULTS if not args.only or f.id in args.only]
+    started = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="rods-mutation-") as scratch:
+        scratch = Path(scratch)
+        clean = copy_project(Path(tempfile.mkdtemp(dir=scratch, prefix="unmutated-")))
+        guards = list(dict.fromkeys(guard for fault in faults for guard in fault.guards))
+        failing = [_name(g) for g in guards if not run_guard(g, clean)]
+        if failing:
+            print(f"mutation: the unmutated project fails {', '.join(failing)}; nothing judged", file=sys.stderr)
+            return 2
+        with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+            rows = list(pool.map(lambda fault: judge(fault, scratch), faults))
+    caught = sum(1 for row in rows if row["caught_by"])
+    report = {"mutations": rows, "caught": caught, "total": len(rows), "seconds": round(time.perf_counter() - started, 1)}
+    Path(args.report).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.report).write_text(json.dumps(report, indent=2) + "\n")
+    for row in rows:
+        print(f"  {'caught' if row['caught_by'] else 'SURVIVED':8s} {row['id']:30s} {', '.join(row['caught_by']) or row['description']}")
+    print(f"mutation: {caught} of {len(rows)} faults caught in {report['seconds']} s; report in {args.report}")
+    return 0 if caught == len(rows) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
