@@ -69,6 +69,8 @@ def test_t3_steps_fail_on_planted_faults_and_on_a_homogeneous_counterexample():
     assert row["status"] == FAILED and step(row, "the full (a)-(f) fail") == "NO"
     row = t3_circular_helix(planted("dif_3", lambda e: e + Derivative(B(s), s) + tau(s) * kF(s)))
     assert step(row, "(dif_1), (dif_3) hold") == "NO"
+    row = t3_circular_helix(planted("dif_1", lambda e: e + kF(s) * tau(s)))  # -2 k tau B' + k tau: B' = 1/2 is a root
+    assert step(row, "its only root is B' = 0") == "NO"
 
 
 def test_t4_fails_on_a_force_that_does_not_vanish():
@@ -130,12 +132,13 @@ def test_the_numeric_layer_tells_every_point_from_one_point():
     assert verdict.zero is False, verdict
 
 
-def test_an_undecided_expression_is_not_verified():
-    from checks.solutions import verdict
+def test_an_undecided_expression_is_reported_undecided_never_verified():
+    from checks.solutions import UNDECIDED, verdict
+    from sympy import cos
 
-    tiny = S(10) ** -20 * sin(s)  # below the nonzero threshold, above the zero one
-    row = verdict("tiny", [tiny])
-    assert row["status"] not in (VERIFIED,), row
+    nearly = sin(s) ** 2 + cos(s) ** 2 - 1 + S(10) ** -20  # 1e-20 against terms of size 1: neither zero nor not
+    row = verdict("nearly zero", [nearly])
+    assert row["status"] == UNDECIDED, row
 
 
 def test_a_wrong_tension_fails_the_components():
