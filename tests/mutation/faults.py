@@ -37,7 +37,7 @@ FAULTS = (
           "-_director_derivative(directors, rotation, 0).dot(directors[:, 1])", (SOLUTIONS, KERNELS), True),
     Fault("twist-rate-plus-torsion", "xi' = M3 / C + tau_F", "derive/frenet.py",
           "return Eq(rate, solve_linear(director_twist.rhs - twist_law.rhs, rate))",
-          "return Eq(rate, solve_linear(director_twist.rhs - twist_law.rhs, rate) + 2 * tau(s))", (KERNELS,), True),
+          "return Eq(rate, solve_linear(director_twist.rhs - twist_law.rhs, rate) + 2 * tau(s))", (KERNELS, SCENES), True),
     Fault("kernel-curvature-d1-factor", "k_F' of the helix doubled", "derive/kernels.py",
           'helix_curvature.diff(s), "B must', '2 * helix_curvature.diff(s), "B must', (KERNELS,), True),
     Fault("kernel-force-normal-sign", "F . n = +(B k_F)'", "derive/kernels.py",

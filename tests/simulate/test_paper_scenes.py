@@ -128,3 +128,19 @@ def test_an_unreachable_tolerance_is_reported_and_fails_under_strict(tmp_path):
     status, summary = run(load(path), tmp_path / "out")
     assert status == 0 and summary["warnings"] and "tolerance 1e-18 not met" in summary["warnings"][0]
     assert main(["scene", str(path), "--strict", "--out", str(tmp_path / "cli")]) == 1
+
+
+def test_the_material_frame_of_a_twisted_helix_turns_at_the_twist_density(tmp_path):
+    """d1' . d2 = k3 = M3 / C (from d_i' = k x d_i), by central differences of the written directors."""
+    status, summary = run(load(SHIPPED / "twisted_helix.toml"), tmp_path)
+    assert status == 0
+    frame = numpy.loadtxt(tmp_path / "twisted_helix" / "material-frame.csv", delimiter=",", skiprows=1)
+    twist = numpy.loadtxt(tmp_path / "twisted_helix" / "twist-density.csv", delimiter=",", skiprows=1)
+    s, d1, d2 = frame[:, 0], frame[:, 1:4], frame[:, 4:7]
+    h = s[1] - s[0]
+    turning = numpy.einsum("ij,ij->i", (d1[2:] - d1[:-2]) / (2 * h), d2[1:-1])
+    k3 = 0.05 / (1 + 0.2 * numpy.cos(0.05 * s[1:-1]))
+    assert numpy.allclose(twist[1:-1, 1], k3, rtol=1e-14)
+    assert numpy.max(numpy.abs(turning - k3)) < 1e-5  # central differences, h = 0.01
+    torsion = 0.05 / (1 + 0.1 * numpy.sin(0.04 * s[1:-1] + 2))
+    assert numpy.max(numpy.abs(twist[1:-1, 2] - (k3 - torsion))) < 1e-14
