@@ -4,11 +4,12 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import mpmath
-from sympy import Derivative, Matrix, S, Symbol, cos, lambdify, sin
+from sympy import Derivative, Matrix, S, Symbol, cos, lambdify, sin, sqrt
 from sympy.core.function import AppliedUndef
 
-from derive.model import A0, B, B0, C, C0, K, M3, beta, c, f1, f2, f3, k1, k2, k3, kF, s, tau, theta, xi
+from derive.model import A0, B, B0, C, C0, K, M3, beta, c, energy, f1, f2, f3, k1, k2, k3, kF, lam, s, s0, tau, theta, w, xi
 from derive.registry import result
+from derive.rewrite import solve_linear
 
 from .frames import LAB_Z, apply_rates, helix_frame, planar_frame, rates
 from .zero import all_zero
@@ -31,6 +32,7 @@ class Solution:
     force_free: bool = False
     axial_moment: bool = False
     twist_rate: object = None  # xi' of the directors; None: M3 / C - tau_F, as (f) requires
+    concrete: tuple = None  # ((symbol, value), ...) for the integrated check, where the defaults do not fit
 
 
 def paper_solutions():
@@ -49,6 +51,41 @@ def paper_solutions():
                  "helix", result("kf_1").rhs, result("tf_1").rhs, result("f3Zero").rhs, M3,
                  lancret_ratio=beta, force_free=True, axial_moment=True),
     )
+
+
+def lancret_nonfree():
+    """The branch off (sol1) at D = 0, w = +sqrt of (lancret_closed_form): B, tau_F, f3 from the derivation."""
+    root = sqrt(result("lancret_closed_form").rhs)
+    on_branch = lambda expr: expr.subs(w(s), root).doit()
+    torsion = on_branch(result("lancret_torsion_of_w").rhs)
+    return Solution("lancret-nonfree", "(lancret_B_of_w), (lancret_torsion_of_w) on (lancret_closed_form), "
+                    "k_F = beta tau_F, f3 from (lancret_force); B comes with the branch",
+                    "helix", beta * torsion, torsion, on_branch(result("lancret_force")[2]), M3,
+                    on_branch(result("lancret_B_of_w").rhs), beta,
+                    concrete=((lam, S(10)), (energy, S(1) / 20), (s0, S(2)), (beta, S(1)), (M3, S(1))))
+
+
+def lancret_any_D():
+    """The same branch with w an unknown function: its residuals vanish once (lancret_first_integral) holds."""
+    torsion = result("lancret_torsion_of_w").rhs
+    return Solution("lancret-nonfree, any D", "w(s) any solution of (lancret_first_integral)", "helix",
+                    beta * torsion, torsion, result("lancret_force")[2], M3, result("lancret_B_of_w").rhs, beta)
+
+
+def on_first_integral(expr, highest=5):
+    """Every derivative of w above the first replaced through (lancret_first_integral): only w, w' remain."""
+    law = result("lancret_first_integral")
+    second = solve_linear(law.lhs - law.rhs, Derivative(w(s), (s, 2)))
+    values = {2: second}
+    for order in range(3, highest + 1):
+        values[order] = values[order - 1].diff(s).subs(Derivative(w(s), (s, 2)), second)
+    for order in range(highest, 1, -1):
+        expr = expr.subs(Derivative(w(s), (s, order)), values[order])
+    return expr
+
+
+def beyond_paper_solutions():
+    return (lancret_nonfree(),)
 
 
 def _fields(solution):
@@ -143,11 +180,21 @@ def check_solution(solution):
     return [components, vectors]
 
 
+def check_any_D():
+    """The branch for every D: (a)-(f) with w unknown, reduced by (lancret_first_integral)."""
+    solution = lancret_any_D()
+    row = verdict(f"{solution.name}: (a)-(f)", [on_first_integral(r) for r in component_residuals(solution)])
+    row["detail"] = solution.description + "; w'' and higher eliminated, then w, w' arbitrary"
+    return row
+
+
 def check_solutions(solutions=None):
     rows = []
-    for solution in solutions or paper_solutions():
+    for solution in solutions or paper_solutions() + beyond_paper_solutions():
         rows.extend(check_solution(solution))
         rows.append(check_integrated(solution))
+    if solutions is None:
+        rows.append(check_any_D())
     return rows
 
 
@@ -183,6 +230,9 @@ def _concrete_case(solution):
     """A concrete profile and parameters on which to integrate the frame of each solution."""
     fig2c = 1 + sin(s / 25 + 2) / 10
     twisting = 1 + s / 10
+    if solution.concrete is not None:
+        values = dict(solution.concrete)
+        return solution.stiffness.subs(values), twisting, values
     if solution.stiffness is not None:  # the rings: B from (ring) with K = 1/2
         values = {K: S(1) / 2, A0: S(1) / 10, B0: S(1) / 20, C0: S(1) / 4}
         return solution.stiffness.subs(values), twisting, {**values, M3: S(1) / 20}

@@ -3,9 +3,9 @@
 Each theorem takes `result` (label -> derived object), the derivation's by default, so that the
 tests can hand it a planted fault and see the step that must notice it say NO.
 """
-from sympy import Derivative, Eq, Symbol, dsolve, expand, factor, solve
+from sympy import Derivative, Eq, Symbol, cancel, dsolve, expand, factor, fraction, solve, together
 
-from derive.model import B, K, M3, f3, kF, kappa0, s, tau, tau0
+from derive.model import B, K, M3, f3, kF, kappa0, lam, s, tau, tau0, u, w
 from derive.registry import result as derived
 from derive.rewrite import solve_linear
 
@@ -118,7 +118,40 @@ def t5_homogeneous_lancret(result=derived):
                 "the paper's appeal to xi' = 0.", checks, "symbolic")
 
 
-THEOREMS = (t1_ring_exists_iff, t2_ring_only_planar, t3_circular_helix, t4_free_standing, t5_homogeneous_lancret)
+def t6_lancret_branches(result=derived):
+    """T6: every Lancret equilibrium lies on (sol1) or on the branch B = lambda u (M3 - u)^2."""
+    u_, w_ = u(s), w(s)
+    on_u = result("eq_B1").subs(tau(s), u_ / B(s)).doit()
+    separation = result("lancret_separation")
+    stiffness, torsion = result("lancret_B_of_w").rhs, result("lancret_torsion_of_w").rhs
+    ode, first, energy_law = result("lancret_w_ode"), result("lancret_first_integral"), result("lancret_energy")
+    on_branch = result("eq_B2").subs(tau(s), torsion).subs(B(s), stiffness).doit()
+    numerator, denominator = fraction(together(expand(on_branch)))
+    ratio = cancel(expand(numerator) / expand(ode))
+    slope = Derivative(w_, s)
+    checks = [
+        ("(eq_B1) with tau_F = u/B is B' u (M3 - u) = B u' (M3 - 3u): linear in B', so B'/B is (lancret_separation)",
+         _identity(expand(on_u * B(s) ** 2) + (Derivative(B(s), s) * u_ * (M3 - u_) - B(s) * Derivative(u_, s) * (M3 - 3 * u_)))),
+        ("(lancret_separation) holds for every u on B = lambda u (M3 - u)^2",
+         _identity(together(separation.lhs.subs(B(s), result("lancret_B").rhs).doit() - separation.rhs))),
+        ("(eq_B2) on that B and tau_F is (lancret_w_ode) times a factor free of derivatives",
+         not ratio.has(Derivative) and ratio != 0 and not denominator.has(Derivative)),
+        ("(lancret_first_integral) differentiates back to (lancret_w_ode) / (lambda^2 w^2)",
+         _identity(first.lhs.diff(s) - ode / (lam**2 * w_**2))),
+        ("(lancret_energy) differentiates back to (lancret_first_integral) times 2 w' / w^2",
+         _identity(2 * slope * Derivative(w_, (s, 2)) - energy_law.rhs.diff(s) - 2 * slope / w_**2 * (first.lhs - first.rhs))),
+        ("on u' = 0 (sol1), (eq_B1) leaves tau_F' (M3 - B tau_F): tau_F = M3/B, or tau_F and B constant",
+         _identity(result("aux5") - Derivative(tau(s), s) * (M3 - B(s) * tau(s)))),
+    ]
+    return _row("T6 two Lancret branches",
+                "On an interval where beta != 0 and u = B tau_F avoids 0 and M3: if u' = 0 throughout, the helix is on "
+                "(sol1) (tau_F = M3/B, free standing; or tau_F, B constant); where u' != 0, B = lambda u (M3 - u)^2 and "
+                "w = M3 - u solves (lancret_w_ode), whose solutions are those of (lancret_energy) for some E, D. How "
+                "pieces join where u' vanishes at isolated points is not covered.", checks, "symbolic")
+
+
+THEOREMS = (t1_ring_exists_iff, t2_ring_only_planar, t3_circular_helix, t4_free_standing, t5_homogeneous_lancret,
+            t6_lancret_branches)
 
 
 def check_theorems():

@@ -10,14 +10,15 @@ from sympy import Abs, Add, Derivative, Symbol, UnevaluatedExpr, expand, sin, sq
 from sympy.codegen.cfunctions import hypot
 from sympy.core.function import AppliedUndef
 
-from .model import A0, B, B0, C, C0, K, M3, beta, c, f3, kF, kappa0, s, tau, tau0
+from .model import A0, B, B0, C, C0, D, K, M3, beta, c, energy, f3, kF, kappa0, lam, s, s0, tau, tau0, w
 from .registry import result
 from .rewrite import solve_linear
 
-FUNCTION_NAMES = {B: "bending", C: "twisting", kF: "curvature", tau: "torsion", f3: "tension"}
+FUNCTION_NAMES = {B: "bending", C: "twisting", kF: "curvature", tau: "torsion", f3: "tension", w: "lancret_w"}
 SYMBOL_NAMES = {
     s: "s", M3: "torsional_moment", beta: "lancret_ratio", K: "ring_curvature", A0: "ring_a0",
     B0: "ring_b0", C0: "ring_c0", c: "moment_constant", kappa0: "helix_curvature", tau0: "helix_torsion",
+    lam: "lancret_lambda", energy: "lancret_energy", D: "lancret_D", s0: "lancret_s0",
 }
 
 
@@ -68,7 +69,8 @@ ORDER = (
     "s", "bending", "bending_d1", "bending_d2", "bending_d3", "twisting", "curvature", "curvature_d1",
     "curvature_d2", "curvature_d3", "torsion", "torsion_d1", "torsion_d2", "torsion_d3", "tension", "tension_d1", "bending_at_0", "curvature_at_0",
     "torsional_moment", "lancret_ratio", "moment_constant", "ring_curvature", "ring_a0", "ring_b0",
-    "ring_c0", "helix_curvature", "helix_torsion",
+    "ring_c0", "helix_curvature", "helix_torsion", "lancret_w", "lancret_w_d1", "lancret_w_d2", "lancret_w_d3",
+    "lancret_w_at_0", "lancret_lambda", "lancret_energy", "lancret_D", "lancret_s0", "branch_sign",
 )
 
 
@@ -154,4 +156,45 @@ def kernels():
         kernel("residual_dif_3", "dif_3", "Left side of (dif_3).", result("dif_3")),
         kernel("circular_helix_residual", "Blinha", "(dif_1) on a circular helix: -2 k_F tau_F B'.",
                result("Blinha")),
+        *lancret_kernels(),
     )
+
+
+def lancret_kernels():
+    """The branch off (sol1) (labels lancret_*): w on the D = 0 closed form, then B, tau_F, f3 from w."""
+    branch_sign = Symbol("branch_sign", real=True)
+    closed = branch_sign * sqrt(result("lancret_closed_form").rhs)
+    stiffness, torsion = result("lancret_B_of_w").rhs, result("lancret_torsion_of_w").rhs
+    curvature = result("lan2").rhs.subs(tau(s), torsion)
+    tension = result("lancret_force")[2]
+    axis_angle = result("helix_axis_angle").rhs
+    magnitude = sqrt(result("lancret_force_magnitude").rhs)
+    found = [kernel("lancret_w", "lancret_closed_form", "w = +-sqrt((1 + beta^2)/(2 E lambda^2) + 2E (s - s0)^2) (D = 0).",
+                    closed, "E must be positive; branch_sign is +1 (0 < w, the inner branch) or -1.")]
+    found += [kernel(f"lancret_w_d{n}", "lancret_closed_form", f"Derivative {n} of w on the D = 0 closed form.",
+                     closed.diff(s, n), "E must be positive.") for n in (1, 2, 3)]
+    found.append(kernel("lancret_stiffness", "lancret_B_of_w", "B = lambda (M3 - w) w^2.", stiffness))
+    found += [kernel(f"lancret_stiffness_d{n}", "lancret_B_of_w", f"Derivative {n} of B = lambda (M3 - w) w^2.",
+                     stiffness.diff(s, n)) for n in (1, 2, 3)]
+    found.append(kernel("lancret_torsion", "lancret_torsion_of_w", "tau_F = 1 / (lambda w^2).", torsion,
+                        "w = 0 gives an infinite torsion; on the D = 0 closed form |w| >= its turning point."))
+    found += [kernel(f"lancret_torsion_d{n}", "lancret_torsion_of_w", f"Derivative {n} of tau_F = 1 / (lambda w^2).",
+                     torsion.diff(s, n), "w must be nonzero.") for n in (1, 2, 3)]
+    found.append(kernel("lancret_curvature", "lan2, lancret_torsion_of_w", "k_F = beta tau_F = beta / (lambda w^2).",
+                        curvature, "w must be nonzero."))
+    found += [kernel(f"lancret_curvature_d{n}", "lan2, lancret_torsion_of_w", f"Derivative {n} of k_F = beta / (lambda w^2).",
+                     curvature.diff(s, n), "w must be nonzero.") for n in (1, 2)]
+    found.append(kernel("lancret_turning_rate", "lan2, lancret_torsion_of_w, helix_axis_angle",
+                        "theta' = k_F / sin(alpha) on the branch.", expand(curvature / sin(axis_angle)), "w must be nonzero."))
+    found.append(kernel("lancret_tension", "lancret_force", "f3 = 1/(lambda w) - lambda w^2 w''.", tension,
+                        "w must be nonzero."))
+    found.append(kernel("lancret_tension_d1", "lancret_force", "f3' on the branch.", tension.diff(s), "w must be nonzero."))
+    found.append(kernel("lancret_initial_radius", "lancret_initial_radius",
+                        "x(0) = k_F(0) / (k_F(0)^2 + tau_F(0)^2) with tau_F(0) = 1 / (lambda w(0)^2).",
+                        result("lancret_initial_radius").rhs, "k_F(0) = 0 and w(0) infinite: undefined."))
+    found.append(kernel("lancret_half_width", "lancret_admissible",
+                        "h: on the inner branch B > 0 exactly for |s - s0| < h (D = 0).", result("lancret_admissible").rhs,
+                        "2 E lambda^2 M3^2 < 1 + beta^2: no inner branch (nan)."))
+    found.append(kernel("lancret_force_magnitude", "lancret_force_magnitude", "|F| = sqrt(2 E beta^2 + lambda^2 D^2 / 4).",
+                        magnitude))
+    return found

@@ -37,10 +37,18 @@ tau0 = Symbol("tau_F", real=True, nonzero=True)
 # Centerline position at s = 0 (X0)
 x0 = Symbol("x_0", real=True)
 
-UNKNOWNS = (k1, k2, k3, f1, f2, f3, kF, tau, xi, theta)
+# The Lancret branch off (sol1): u = B tau_F, w = M3 - u, and the constants of its integrals
+u = Function("u", real=True)
+w = Function("w", real=True)
+lam = Symbol("lambda", positive=True)  # B = lambda u (M3 - u)^2
+energy = Symbol("E", real=True)  # w'^2 = 2E + D/w - (1 + beta^2)/(lambda^2 w^2)
+D = Symbol("D", real=True)
+s0 = Symbol("s_0", real=True)  # where w is smallest, on the D = 0 closed form
+
+UNKNOWNS = (k1, k2, k3, f1, f2, f3, kF, tau, xi, theta, u, w)
 STIFFNESSES = (B, C)
 MODEL_FUNCTIONS = frozenset(UNKNOWNS + STIFFNESSES)
-MODEL_SYMBOLS = frozenset({s, M3, beta, K, A0, B0, C0, c, alpha, kappa0, tau0, x0})
+MODEL_SYMBOLS = frozenset({s, M3, beta, K, A0, B0, C0, c, alpha, kappa0, tau0, x0, lam, energy, D, s0})
 
 TANGENT = Matrix([0, 0, 1])  # d3 in the director basis, t in the (n, b, t) Frenet basis
 

@@ -6,7 +6,7 @@ the paper's `\\label`s; the few steps the paper does in prose carry descriptive 
 from dataclasses import dataclass
 from functools import cache
 
-from . import appendix, frenet, helical, planar, statics
+from . import appendix, frenet, helical, lancret, planar, statics
 
 CHAIN = (
     # Vector statics and the component equations (Sec. II)
@@ -79,7 +79,47 @@ CHAIN = (
     ("Blinha", ("dif_1",), "set k_F, tau_F constant", helical.Blinha),
     ("helix_axis_angle", ("lan2", "sf2"), "axial component of (sf2) on a Lancret frame", helical.helix_axis_angle),
     ("X0", ("helix_axis_angle", "lan2", "tf_1"), "1 / curvature of the projection on the plane normal to the axis", helical.X0),
+    # The other Lancret branch, (B tau_F)' != 0 (not in the paper)
+    ("lancret_separation", ("eq_B1",), "tau_F = u / B, solve for B'/B", lancret.lancret_separation),
+    ("lancret_B", ("lancret_separation",), "integrate log B in u (partial fractions)", lancret.lancret_B),
+    ("lancret_torsion", ("lancret_B",), "tau_F = u / B", lancret.lancret_torsion),
+    ("lancret_B_of_w", ("lancret_B",), "u = M3 - w", lancret.lancret_B_of_w),
+    ("lancret_torsion_of_w", ("lancret_torsion",), "u = M3 - w", lancret.lancret_torsion_of_w),
+    ("lancret_w_ode", ("eq_B2", "lancret_B_of_w", "lancret_torsion_of_w"), "substitute, numerator, normalise", lancret.lancret_w_ode),
+    ("lancret_first_integral", ("lancret_w_ode",), "divide by lambda^2 w^2, integrate (exact)", lancret.lancret_first_integral),
+    ("lancret_energy", ("lancret_first_integral",), "multiply by 2 w'/w^2, integrate (exact)", lancret.lancret_energy),
+    ("lancret_closed_form", ("lancret_energy",), "D = 0: q = w^2, q'' = 4E, dsolve, fix the constants", lancret.lancret_closed_form),
+    ("lancret_admissible", ("lancret_closed_form",), "solve w^2 = M3^2 for s", lancret.lancret_admissible),
+    ("lancret_turning_point", ("lancret_energy",), "w' = 0: roots of the quadratic w^2 w'^2", lancret.lancret_turning_point),
+    ("lancret_quadrature", ("lancret_energy", "lancret_turning_point"), "separate, integrate from a turning point", lancret.lancret_quadrature),
+    ("lancret_force", ("F2", "lancret_B_of_w", "lancret_torsion_of_w", "lan2", "f3_2"), "substitute", lancret.lancret_force),
+    ("lancret_force_magnitude", ("lancret_force", "lancret_first_integral", "lancret_energy"),
+     "|F|^2, eliminate w'' and w'^2", lancret.lancret_force_magnitude),
+    ("lancret_initial_radius", ("helix_axis_angle", "lan2", "lancret_torsion_of_w"),
+     "(X0) with tau_F from (lancret_torsion_of_w)", helical.X0),
+    ("lancret_untwisted", ("lancret_B",), "M3 = 0", lancret.lancret_untwisted),
 )
+
+
+# (first label of a part, its title, whether the paper derives it): how the documents are divided
+PARTS = (
+    ("F", "Vector statics and the component equations (Sec. II)", True),
+    ("def_xi", "The Frenet description", True),
+    ("ar", "Appendix A: the elimination of f1 and f2", True),
+    ("p1", "Planar solutions (Sec. III)", True),
+    ("lan2", "Helical solutions (Sec. IV)", True),
+    ("lancret_separation", "Beyond the paper: the Lancret branch with (B tau_F)' != 0", False),
+)
+
+
+def parts():
+    """label -> (title, from the paper) of the part each step belongs to, in chain order."""
+    starts = {first: (title, paper) for first, title, paper in PARTS}
+    current, owner = None, {}
+    for label, *_ in CHAIN:
+        current = starts.get(label, current)
+        owner[label] = current
+    return owner
 
 
 @dataclass(frozen=True)

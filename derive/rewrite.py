@@ -1,7 +1,7 @@
 """Targeted rewrites used by the derivation steps (no blind `simplify`)."""
 from itertools import count
 
-from sympy import Add, Derivative, Function, collect, cos, expand, integrate, sin
+from sympy import Add, Derivative, Dummy, Function, collect, cos, expand, integrate, sin
 
 from .model import s
 
@@ -65,3 +65,36 @@ def solve_linear(expr, unknown):
     if coefficient == 0 or expand(expr - coefficient * unknown).has(unknown):
         raise ValueError(f"{expr} is not linear in {unknown}")
     return -(expr - coefficient * unknown) / coefficient
+
+
+def exact_antiderivative(expr, function):
+    """P with P' = expr, for an expression in function(s) and its derivatives that is exact.
+
+    The highest derivative y_n must enter linearly, as g y_n; then G = int g dy_(n-1) (the lower
+    derivatives held fixed) is the part of P it forces, and the rest expr - G' is treated the same
+    way. An expression that is not an exact derivative raises ValueError.
+    """
+    f = function(s)
+    total, remainder = 0, expand(expr)
+    for _ in range(12):
+        if remainder == 0:
+            return total
+        orders = [dv.derivative_count for dv in remainder.atoms(Derivative) if dv.expr == f]
+        if not orders:
+            raise ValueError(f"not an exact derivative: {remainder} has no derivative of {f}")
+        highest = max(orders)
+        levels = [Dummy(f"y{k}") for k in range(highest + 1)]
+        plain = remainder
+        for k in range(highest, 0, -1):
+            plain = plain.subs(Derivative(f, (s, k)), levels[k])
+        plain = plain.subs(f, levels[0])
+        slope = expand(plain).diff(levels[highest])
+        if slope.has(levels[highest]):
+            raise ValueError(f"not an exact derivative: nonlinear in the derivative of order {highest}")
+        part = integrate(slope, levels[highest - 1])
+        for k in range(highest - 1, 0, -1):
+            part = part.subs(levels[k], Derivative(f, (s, k)))
+        part = part.subs(levels[0], f)
+        total += part
+        remainder = expand(remainder - part.diff(s))
+    raise ValueError("not an exact derivative after 12 reductions")

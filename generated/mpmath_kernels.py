@@ -358,6 +358,277 @@ def circular_helix_residual(bending_d1, helix_curvature, helix_torsion):
     return -2*bending_d1*helix_curvature*helix_torsion
 
 
+def lancret_w(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign):
+    """w = +-sqrt((1 + beta^2)/(2 E lambda^2) + 2E (s - s0)^2) (D = 0).
+
+    From (lancret_closed_form). E must be positive; branch_sign is +1 (0 < w, the inner branch) or -1.
+    """
+    s = mpmath.mpmathify(s)
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    lancret_energy = mpmath.mpmathify(lancret_energy)
+    lancret_s0 = mpmath.mpmathify(lancret_s0)
+    branch_sign = mpmath.mpmathify(branch_sign)
+    return branch_sign*mpmath.sqrt(2*lancret_energy*(-lancret_s0 + s)**2 + (mpmath.mpf(1)/mpmath.mpf(2))*(lancret_ratio**2 + 1)/(lancret_energy*lancret_lambda**2))
+
+
+def lancret_w_d1(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign):
+    """Derivative 1 of w on the D = 0 closed form.
+
+    From (lancret_closed_form). E must be positive.
+    """
+    s = mpmath.mpmathify(s)
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    lancret_energy = mpmath.mpmathify(lancret_energy)
+    lancret_s0 = mpmath.mpmathify(lancret_s0)
+    branch_sign = mpmath.mpmathify(branch_sign)
+    return branch_sign*lancret_energy*(-2*lancret_s0 + 2*s)/mpmath.sqrt(2*lancret_energy*(-lancret_s0 + s)**2 + (mpmath.mpf(1)/mpmath.mpf(2))*(lancret_ratio**2 + 1)/(lancret_energy*lancret_lambda**2))
+
+
+def lancret_w_d2(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign):
+    """Derivative 2 of w on the D = 0 closed form.
+
+    From (lancret_closed_form). E must be positive.
+    """
+    s = mpmath.mpmathify(s)
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    lancret_energy = mpmath.mpmathify(lancret_energy)
+    lancret_s0 = mpmath.mpmathify(lancret_s0)
+    branch_sign = mpmath.mpmathify(branch_sign)
+    common_0 = lancret_energy*(-lancret_s0 + s)**2
+    common_1 = (lancret_ratio**2 + 1)/(lancret_energy*lancret_lambda**2)
+    common_2 = 4*common_0
+    return -2*branch_sign*lancret_energy*(common_2/(common_1 + common_2) - 1)/mpmath.sqrt(2*common_0 + (mpmath.mpf(1)/mpmath.mpf(2))*common_1)
+
+
+def lancret_w_d3(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign):
+    """Derivative 3 of w on the D = 0 closed form.
+
+    From (lancret_closed_form). E must be positive.
+    """
+    s = mpmath.mpmathify(s)
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    lancret_energy = mpmath.mpmathify(lancret_energy)
+    lancret_s0 = mpmath.mpmathify(lancret_s0)
+    branch_sign = mpmath.mpmathify(branch_sign)
+    common_0 = -lancret_s0 + s
+    common_1 = common_0**2*lancret_energy
+    common_2 = (lancret_ratio**2 + 1)/(lancret_energy*lancret_lambda**2)
+    common_3 = 4*common_1
+    return 12*branch_sign*common_0*lancret_energy**2*(common_3/(common_2 + common_3) - 1)/(2*common_1 + (mpmath.mpf(1)/mpmath.mpf(2))*common_2)**(mpmath.mpf(3)/mpmath.mpf(2))
+
+
+def lancret_stiffness(torsional_moment, lancret_w, lancret_lambda):
+    """B = lambda (M3 - w) w^2.
+
+    From (lancret_B_of_w).
+    """
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    return lancret_lambda*lancret_w**2*(-lancret_w + torsional_moment)
+
+
+def lancret_stiffness_d1(torsional_moment, lancret_w, lancret_w_d1, lancret_lambda):
+    """Derivative 1 of B = lambda (M3 - w) w^2.
+
+    From (lancret_B_of_w).
+    """
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_w_d1 = mpmath.mpmathify(lancret_w_d1)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    return -3*lancret_lambda*lancret_w**2*lancret_w_d1 + 2*lancret_lambda*lancret_w*lancret_w_d1*torsional_moment
+
+
+def lancret_stiffness_d2(torsional_moment, lancret_w, lancret_w_d1, lancret_w_d2, lancret_lambda):
+    """Derivative 2 of B = lambda (M3 - w) w^2.
+
+    From (lancret_B_of_w).
+    """
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_w_d1 = mpmath.mpmathify(lancret_w_d1)
+    lancret_w_d2 = mpmath.mpmathify(lancret_w_d2)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    common_0 = lancret_w_d1**2
+    return -6*common_0*lancret_lambda*lancret_w + 2*common_0*lancret_lambda*torsional_moment - 3*lancret_lambda*lancret_w**2*lancret_w_d2 + 2*lancret_lambda*lancret_w*lancret_w_d2*torsional_moment
+
+
+def lancret_stiffness_d3(torsional_moment, lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lancret_lambda):
+    """Derivative 3 of B = lambda (M3 - w) w^2.
+
+    From (lancret_B_of_w).
+    """
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_w_d1 = mpmath.mpmathify(lancret_w_d1)
+    lancret_w_d2 = mpmath.mpmathify(lancret_w_d2)
+    lancret_w_d3 = mpmath.mpmathify(lancret_w_d3)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    return -3*lancret_lambda*lancret_w**2*lancret_w_d3 - 18*lancret_lambda*lancret_w*lancret_w_d1*lancret_w_d2 + 2*lancret_lambda*lancret_w*lancret_w_d3*torsional_moment - 6*lancret_lambda*lancret_w_d1**3 + 6*lancret_lambda*lancret_w_d1*lancret_w_d2*torsional_moment
+
+
+def lancret_torsion(lancret_w, lancret_lambda):
+    """tau_F = 1 / (lambda w^2).
+
+    From (lancret_torsion_of_w). w = 0 gives an infinite torsion; on the D = 0 closed form |w| >= its turning point.
+    """
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    return 1/(lancret_lambda*lancret_w**2)
+
+
+def lancret_torsion_d1(lancret_w, lancret_w_d1, lancret_lambda):
+    """Derivative 1 of tau_F = 1 / (lambda w^2).
+
+    From (lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_w_d1 = mpmath.mpmathify(lancret_w_d1)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    return -2*lancret_w_d1/(lancret_lambda*lancret_w**3)
+
+
+def lancret_torsion_d2(lancret_w, lancret_w_d1, lancret_w_d2, lancret_lambda):
+    """Derivative 2 of tau_F = 1 / (lambda w^2).
+
+    From (lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_w_d1 = mpmath.mpmathify(lancret_w_d1)
+    lancret_w_d2 = mpmath.mpmathify(lancret_w_d2)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    common_0 = 1/lancret_lambda
+    return -2*common_0*lancret_w_d2/lancret_w**3 + 6*common_0*lancret_w_d1**2/lancret_w**4
+
+
+def lancret_torsion_d3(lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lancret_lambda):
+    """Derivative 3 of tau_F = 1 / (lambda w^2).
+
+    From (lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_w_d1 = mpmath.mpmathify(lancret_w_d1)
+    lancret_w_d2 = mpmath.mpmathify(lancret_w_d2)
+    lancret_w_d3 = mpmath.mpmathify(lancret_w_d3)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    common_0 = 1/lancret_lambda
+    return -2*common_0*lancret_w_d3/lancret_w**3 + 18*common_0*lancret_w_d1*lancret_w_d2/lancret_w**4 - 24*common_0*lancret_w_d1**3/lancret_w**5
+
+
+def lancret_curvature(lancret_ratio, lancret_w, lancret_lambda):
+    """k_F = beta tau_F = beta / (lambda w^2).
+
+    From (lan2, lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    return lancret_ratio/(lancret_lambda*lancret_w**2)
+
+
+def lancret_curvature_d1(lancret_ratio, lancret_w, lancret_w_d1, lancret_lambda):
+    """Derivative 1 of k_F = beta / (lambda w^2).
+
+    From (lan2, lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_w_d1 = mpmath.mpmathify(lancret_w_d1)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    return -2*lancret_ratio*lancret_w_d1/(lancret_lambda*lancret_w**3)
+
+
+def lancret_curvature_d2(lancret_ratio, lancret_w, lancret_w_d1, lancret_w_d2, lancret_lambda):
+    """Derivative 2 of k_F = beta / (lambda w^2).
+
+    From (lan2, lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_w_d1 = mpmath.mpmathify(lancret_w_d1)
+    lancret_w_d2 = mpmath.mpmathify(lancret_w_d2)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    common_0 = 1/lancret_lambda
+    return -2*common_0*lancret_ratio*lancret_w_d2/lancret_w**3 + 6*common_0*lancret_ratio*lancret_w_d1**2/lancret_w**4
+
+
+def lancret_turning_rate(lancret_ratio, lancret_w, lancret_lambda):
+    """theta' = k_F / sin(alpha) on the branch.
+
+    From (lan2, lancret_torsion_of_w, helix_axis_angle). w must be nonzero.
+    """
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    return mpmath.sqrt(lancret_ratio**2 + 1)/(lancret_lambda*lancret_w**2)
+
+
+def lancret_tension(lancret_w, lancret_w_d2, lancret_lambda):
+    """f3 = 1/(lambda w) - lambda w^2 w''.
+
+    From (lancret_force). w must be nonzero.
+    """
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_w_d2 = mpmath.mpmathify(lancret_w_d2)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    return -lancret_lambda*lancret_w**2*lancret_w_d2 + 1/(lancret_lambda*lancret_w)
+
+
+def lancret_tension_d1(lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lancret_lambda):
+    """f3' on the branch.
+
+    From (lancret_force). w must be nonzero.
+    """
+    lancret_w = mpmath.mpmathify(lancret_w)
+    lancret_w_d1 = mpmath.mpmathify(lancret_w_d1)
+    lancret_w_d2 = mpmath.mpmathify(lancret_w_d2)
+    lancret_w_d3 = mpmath.mpmathify(lancret_w_d3)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    common_0 = lancret_w**2
+    return -common_0*lancret_lambda*lancret_w_d3 - 2*lancret_lambda*lancret_w*lancret_w_d1*lancret_w_d2 - lancret_w_d1/(common_0*lancret_lambda)
+
+
+def lancret_initial_radius(curvature_at_0, lancret_w_at_0, lancret_lambda):
+    """x(0) = k_F(0) / (k_F(0)^2 + tau_F(0)^2) with tau_F(0) = 1 / (lambda w(0)^2).
+
+    From (lancret_initial_radius). k_F(0) = 0 and w(0) infinite: undefined.
+    """
+    curvature_at_0 = mpmath.mpmathify(curvature_at_0)
+    lancret_w_at_0 = mpmath.mpmathify(lancret_w_at_0)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    common_0 = lancret_lambda**2*lancret_w_at_0**4
+    return common_0*curvature_at_0/(common_0*curvature_at_0**2 + 1)
+
+
+def lancret_half_width(torsional_moment, lancret_ratio, lancret_lambda, lancret_energy):
+    """h: on the inner branch B > 0 exactly for |s - s0| < h (D = 0).
+
+    From (lancret_admissible). 2 E lambda^2 M3^2 < 1 + beta^2: no inner branch (nan).
+    """
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    lancret_energy = mpmath.mpmathify(lancret_energy)
+    return (mpmath.mpf(1)/mpmath.mpf(2))*mpmath.sqrt(2*lancret_energy*lancret_lambda**2*torsional_moment**2 - lancret_ratio**2 - 1)/(lancret_energy*lancret_lambda)
+
+
+def lancret_force_magnitude(lancret_ratio, lancret_lambda, lancret_energy, lancret_D):
+    """|F| = sqrt(2 E beta^2 + lambda^2 D^2 / 4).
+
+    From (lancret_force_magnitude).
+    """
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    lancret_energy = mpmath.mpmathify(lancret_energy)
+    lancret_D = mpmath.mpmathify(lancret_D)
+    return (mpmath.mpf(1)/mpmath.mpf(2))*mpmath.sqrt(lancret_D**2*lancret_lambda**2 + 8*lancret_energy*lancret_ratio**2)
+
+
 ARGUMENTS = {
     'generalized_helix_curvature': ('bending', 'torsional_moment', 'lancret_ratio'),
     'generalized_helix_curvature_d1': ('bending', 'bending_d1', 'torsional_moment', 'lancret_ratio'),
@@ -387,6 +658,27 @@ ARGUMENTS = {
     'residual_dif_2': ('bending', 'bending_d1', 'bending_d2', 'curvature', 'curvature_d1', 'curvature_d2', 'torsion', 'tension', 'torsional_moment'),
     'residual_dif_3': ('bending', 'bending_d1', 'curvature', 'curvature_d1', 'tension_d1'),
     'circular_helix_residual': ('bending_d1', 'helix_curvature', 'helix_torsion'),
+    'lancret_w': ('s', 'lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_s0', 'branch_sign'),
+    'lancret_w_d1': ('s', 'lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_s0', 'branch_sign'),
+    'lancret_w_d2': ('s', 'lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_s0', 'branch_sign'),
+    'lancret_w_d3': ('s', 'lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_s0', 'branch_sign'),
+    'lancret_stiffness': ('torsional_moment', 'lancret_w', 'lancret_lambda'),
+    'lancret_stiffness_d1': ('torsional_moment', 'lancret_w', 'lancret_w_d1', 'lancret_lambda'),
+    'lancret_stiffness_d2': ('torsional_moment', 'lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_lambda'),
+    'lancret_stiffness_d3': ('torsional_moment', 'lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_w_d3', 'lancret_lambda'),
+    'lancret_torsion': ('lancret_w', 'lancret_lambda'),
+    'lancret_torsion_d1': ('lancret_w', 'lancret_w_d1', 'lancret_lambda'),
+    'lancret_torsion_d2': ('lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_lambda'),
+    'lancret_torsion_d3': ('lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_w_d3', 'lancret_lambda'),
+    'lancret_curvature': ('lancret_ratio', 'lancret_w', 'lancret_lambda'),
+    'lancret_curvature_d1': ('lancret_ratio', 'lancret_w', 'lancret_w_d1', 'lancret_lambda'),
+    'lancret_curvature_d2': ('lancret_ratio', 'lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_lambda'),
+    'lancret_turning_rate': ('lancret_ratio', 'lancret_w', 'lancret_lambda'),
+    'lancret_tension': ('lancret_w', 'lancret_w_d2', 'lancret_lambda'),
+    'lancret_tension_d1': ('lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_w_d3', 'lancret_lambda'),
+    'lancret_initial_radius': ('curvature_at_0', 'lancret_w_at_0', 'lancret_lambda'),
+    'lancret_half_width': ('torsional_moment', 'lancret_ratio', 'lancret_lambda', 'lancret_energy'),
+    'lancret_force_magnitude': ('lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_D'),
 }
 
 SOURCES = {
@@ -418,4 +710,25 @@ SOURCES = {
     'residual_dif_2': 'dif_2',
     'residual_dif_3': 'dif_3',
     'circular_helix_residual': 'Blinha',
+    'lancret_w': 'lancret_closed_form',
+    'lancret_w_d1': 'lancret_closed_form',
+    'lancret_w_d2': 'lancret_closed_form',
+    'lancret_w_d3': 'lancret_closed_form',
+    'lancret_stiffness': 'lancret_B_of_w',
+    'lancret_stiffness_d1': 'lancret_B_of_w',
+    'lancret_stiffness_d2': 'lancret_B_of_w',
+    'lancret_stiffness_d3': 'lancret_B_of_w',
+    'lancret_torsion': 'lancret_torsion_of_w',
+    'lancret_torsion_d1': 'lancret_torsion_of_w',
+    'lancret_torsion_d2': 'lancret_torsion_of_w',
+    'lancret_torsion_d3': 'lancret_torsion_of_w',
+    'lancret_curvature': 'lan2, lancret_torsion_of_w',
+    'lancret_curvature_d1': 'lan2, lancret_torsion_of_w',
+    'lancret_curvature_d2': 'lan2, lancret_torsion_of_w',
+    'lancret_turning_rate': 'lan2, lancret_torsion_of_w, helix_axis_angle',
+    'lancret_tension': 'lancret_force',
+    'lancret_tension_d1': 'lancret_force',
+    'lancret_initial_radius': 'lancret_initial_radius',
+    'lancret_half_width': 'lancret_admissible',
+    'lancret_force_magnitude': 'lancret_force_magnitude',
 }

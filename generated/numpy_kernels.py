@@ -420,6 +420,319 @@ def circular_helix_residual(bending_d1, helix_curvature, helix_torsion):
     return _shaped(value, bending_d1, helix_curvature, helix_torsion)
 
 
+def lancret_w(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign):
+    """w = +-sqrt((1 + beta^2)/(2 E lambda^2) + 2E (s - s0)^2) (D = 0).
+
+    From (lancret_closed_form). E must be positive; branch_sign is +1 (0 < w, the inner branch) or -1.
+    """
+    s = numpy.asarray(s, dtype=numpy.float64)
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
+    lancret_s0 = numpy.asarray(lancret_s0, dtype=numpy.float64)
+    branch_sign = numpy.asarray(branch_sign, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = branch_sign*numpy.sqrt(2*lancret_energy*(-lancret_s0 + s)**2 + (1/2)*(lancret_ratio**2 + 1)/(lancret_energy*lancret_lambda**2))
+    return _shaped(value, s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign)
+
+
+def lancret_w_d1(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign):
+    """Derivative 1 of w on the D = 0 closed form.
+
+    From (lancret_closed_form). E must be positive.
+    """
+    s = numpy.asarray(s, dtype=numpy.float64)
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
+    lancret_s0 = numpy.asarray(lancret_s0, dtype=numpy.float64)
+    branch_sign = numpy.asarray(branch_sign, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = branch_sign*lancret_energy*(-2*lancret_s0 + 2*s)/numpy.sqrt(2*lancret_energy*(-lancret_s0 + s)**2 + (1/2)*(lancret_ratio**2 + 1)/(lancret_energy*lancret_lambda**2))
+    return _shaped(value, s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign)
+
+
+def lancret_w_d2(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign):
+    """Derivative 2 of w on the D = 0 closed form.
+
+    From (lancret_closed_form). E must be positive.
+    """
+    s = numpy.asarray(s, dtype=numpy.float64)
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
+    lancret_s0 = numpy.asarray(lancret_s0, dtype=numpy.float64)
+    branch_sign = numpy.asarray(branch_sign, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = lancret_energy*(-lancret_s0 + s)**2
+        common_1 = (lancret_ratio**2 + 1)/(lancret_energy*lancret_lambda**2)
+        common_2 = 4*common_0
+        value = -2*branch_sign*lancret_energy*(common_2/(common_1 + common_2) - 1)/numpy.sqrt(2*common_0 + (1/2)*common_1)
+    return _shaped(value, s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign)
+
+
+def lancret_w_d3(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign):
+    """Derivative 3 of w on the D = 0 closed form.
+
+    From (lancret_closed_form). E must be positive.
+    """
+    s = numpy.asarray(s, dtype=numpy.float64)
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
+    lancret_s0 = numpy.asarray(lancret_s0, dtype=numpy.float64)
+    branch_sign = numpy.asarray(branch_sign, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = -lancret_s0 + s
+        common_1 = common_0**2*lancret_energy
+        common_2 = (lancret_ratio**2 + 1)/(lancret_energy*lancret_lambda**2)
+        common_3 = 4*common_1
+        value = 12*branch_sign*common_0*lancret_energy**2*(common_3/(common_2 + common_3) - 1)/(2*common_1 + (1/2)*common_2)**(3/2)
+    return _shaped(value, s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign)
+
+
+def lancret_stiffness(torsional_moment, lancret_w, lancret_lambda):
+    """B = lambda (M3 - w) w^2.
+
+    From (lancret_B_of_w).
+    """
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = lancret_lambda*lancret_w**2*(-lancret_w + torsional_moment)
+    return _shaped(value, torsional_moment, lancret_w, lancret_lambda)
+
+
+def lancret_stiffness_d1(torsional_moment, lancret_w, lancret_w_d1, lancret_lambda):
+    """Derivative 1 of B = lambda (M3 - w) w^2.
+
+    From (lancret_B_of_w).
+    """
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -3*lancret_lambda*lancret_w**2*lancret_w_d1 + 2*lancret_lambda*lancret_w*lancret_w_d1*torsional_moment
+    return _shaped(value, torsional_moment, lancret_w, lancret_w_d1, lancret_lambda)
+
+
+def lancret_stiffness_d2(torsional_moment, lancret_w, lancret_w_d1, lancret_w_d2, lancret_lambda):
+    """Derivative 2 of B = lambda (M3 - w) w^2.
+
+    From (lancret_B_of_w).
+    """
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
+    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = lancret_w_d1**2
+        value = -6*common_0*lancret_lambda*lancret_w + 2*common_0*lancret_lambda*torsional_moment - 3*lancret_lambda*lancret_w**2*lancret_w_d2 + 2*lancret_lambda*lancret_w*lancret_w_d2*torsional_moment
+    return _shaped(value, torsional_moment, lancret_w, lancret_w_d1, lancret_w_d2, lancret_lambda)
+
+
+def lancret_stiffness_d3(torsional_moment, lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lancret_lambda):
+    """Derivative 3 of B = lambda (M3 - w) w^2.
+
+    From (lancret_B_of_w).
+    """
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
+    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
+    lancret_w_d3 = numpy.asarray(lancret_w_d3, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -3*lancret_lambda*lancret_w**2*lancret_w_d3 - 18*lancret_lambda*lancret_w*lancret_w_d1*lancret_w_d2 + 2*lancret_lambda*lancret_w*lancret_w_d3*torsional_moment - 6*lancret_lambda*lancret_w_d1**3 + 6*lancret_lambda*lancret_w_d1*lancret_w_d2*torsional_moment
+    return _shaped(value, torsional_moment, lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lancret_lambda)
+
+
+def lancret_torsion(lancret_w, lancret_lambda):
+    """tau_F = 1 / (lambda w^2).
+
+    From (lancret_torsion_of_w). w = 0 gives an infinite torsion; on the D = 0 closed form |w| >= its turning point.
+    """
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = 1/(lancret_lambda*lancret_w**2)
+    return _shaped(value, lancret_w, lancret_lambda)
+
+
+def lancret_torsion_d1(lancret_w, lancret_w_d1, lancret_lambda):
+    """Derivative 1 of tau_F = 1 / (lambda w^2).
+
+    From (lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -2*lancret_w_d1/(lancret_lambda*lancret_w**3)
+    return _shaped(value, lancret_w, lancret_w_d1, lancret_lambda)
+
+
+def lancret_torsion_d2(lancret_w, lancret_w_d1, lancret_w_d2, lancret_lambda):
+    """Derivative 2 of tau_F = 1 / (lambda w^2).
+
+    From (lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
+    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = lancret_lambda**(-1.0)
+        value = -2*common_0*lancret_w_d2/lancret_w**3 + 6*common_0*lancret_w_d1**2/lancret_w**4
+    return _shaped(value, lancret_w, lancret_w_d1, lancret_w_d2, lancret_lambda)
+
+
+def lancret_torsion_d3(lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lancret_lambda):
+    """Derivative 3 of tau_F = 1 / (lambda w^2).
+
+    From (lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
+    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
+    lancret_w_d3 = numpy.asarray(lancret_w_d3, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = lancret_lambda**(-1.0)
+        value = -2*common_0*lancret_w_d3/lancret_w**3 + 18*common_0*lancret_w_d1*lancret_w_d2/lancret_w**4 - 24*common_0*lancret_w_d1**3/lancret_w**5
+    return _shaped(value, lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lancret_lambda)
+
+
+def lancret_curvature(lancret_ratio, lancret_w, lancret_lambda):
+    """k_F = beta tau_F = beta / (lambda w^2).
+
+    From (lan2, lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = lancret_ratio/(lancret_lambda*lancret_w**2)
+    return _shaped(value, lancret_ratio, lancret_w, lancret_lambda)
+
+
+def lancret_curvature_d1(lancret_ratio, lancret_w, lancret_w_d1, lancret_lambda):
+    """Derivative 1 of k_F = beta / (lambda w^2).
+
+    From (lan2, lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -2*lancret_ratio*lancret_w_d1/(lancret_lambda*lancret_w**3)
+    return _shaped(value, lancret_ratio, lancret_w, lancret_w_d1, lancret_lambda)
+
+
+def lancret_curvature_d2(lancret_ratio, lancret_w, lancret_w_d1, lancret_w_d2, lancret_lambda):
+    """Derivative 2 of k_F = beta / (lambda w^2).
+
+    From (lan2, lancret_torsion_of_w). w must be nonzero.
+    """
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
+    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = lancret_lambda**(-1.0)
+        value = -2*common_0*lancret_ratio*lancret_w_d2/lancret_w**3 + 6*common_0*lancret_ratio*lancret_w_d1**2/lancret_w**4
+    return _shaped(value, lancret_ratio, lancret_w, lancret_w_d1, lancret_w_d2, lancret_lambda)
+
+
+def lancret_turning_rate(lancret_ratio, lancret_w, lancret_lambda):
+    """theta' = k_F / sin(alpha) on the branch.
+
+    From (lan2, lancret_torsion_of_w, helix_axis_angle). w must be nonzero.
+    """
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = numpy.sqrt(lancret_ratio**2 + 1)/(lancret_lambda*lancret_w**2)
+    return _shaped(value, lancret_ratio, lancret_w, lancret_lambda)
+
+
+def lancret_tension(lancret_w, lancret_w_d2, lancret_lambda):
+    """f3 = 1/(lambda w) - lambda w^2 w''.
+
+    From (lancret_force). w must be nonzero.
+    """
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -lancret_lambda*lancret_w**2*lancret_w_d2 + 1/(lancret_lambda*lancret_w)
+    return _shaped(value, lancret_w, lancret_w_d2, lancret_lambda)
+
+
+def lancret_tension_d1(lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lancret_lambda):
+    """f3' on the branch.
+
+    From (lancret_force). w must be nonzero.
+    """
+    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
+    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
+    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
+    lancret_w_d3 = numpy.asarray(lancret_w_d3, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = lancret_w**2
+        value = -common_0*lancret_lambda*lancret_w_d3 - 2*lancret_lambda*lancret_w*lancret_w_d1*lancret_w_d2 - lancret_w_d1/(common_0*lancret_lambda)
+    return _shaped(value, lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lancret_lambda)
+
+
+def lancret_initial_radius(curvature_at_0, lancret_w_at_0, lancret_lambda):
+    """x(0) = k_F(0) / (k_F(0)^2 + tau_F(0)^2) with tau_F(0) = 1 / (lambda w(0)^2).
+
+    From (lancret_initial_radius). k_F(0) = 0 and w(0) infinite: undefined.
+    """
+    curvature_at_0 = numpy.asarray(curvature_at_0, dtype=numpy.float64)
+    lancret_w_at_0 = numpy.asarray(lancret_w_at_0, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = lancret_lambda**2*lancret_w_at_0**4
+        value = common_0*curvature_at_0/(common_0*curvature_at_0**2 + 1)
+    return _shaped(value, curvature_at_0, lancret_w_at_0, lancret_lambda)
+
+
+def lancret_half_width(torsional_moment, lancret_ratio, lancret_lambda, lancret_energy):
+    """h: on the inner branch B > 0 exactly for |s - s0| < h (D = 0).
+
+    From (lancret_admissible). 2 E lambda^2 M3^2 < 1 + beta^2: no inner branch (nan).
+    """
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = (1/2)*numpy.sqrt(2*lancret_energy*lancret_lambda**2*torsional_moment**2 - lancret_ratio**2 - 1)/(lancret_energy*lancret_lambda)
+    return _shaped(value, torsional_moment, lancret_ratio, lancret_lambda, lancret_energy)
+
+
+def lancret_force_magnitude(lancret_ratio, lancret_lambda, lancret_energy, lancret_D):
+    """|F| = sqrt(2 E beta^2 + lambda^2 D^2 / 4).
+
+    From (lancret_force_magnitude).
+    """
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
+    lancret_D = numpy.asarray(lancret_D, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = (1/2)*numpy.sqrt(lancret_D**2*lancret_lambda**2 + 8*lancret_energy*lancret_ratio**2)
+    return _shaped(value, lancret_ratio, lancret_lambda, lancret_energy, lancret_D)
+
+
 ARGUMENTS = {
     'generalized_helix_curvature': ('bending', 'torsional_moment', 'lancret_ratio'),
     'generalized_helix_curvature_d1': ('bending', 'bending_d1', 'torsional_moment', 'lancret_ratio'),
@@ -449,6 +762,27 @@ ARGUMENTS = {
     'residual_dif_2': ('bending', 'bending_d1', 'bending_d2', 'curvature', 'curvature_d1', 'curvature_d2', 'torsion', 'tension', 'torsional_moment'),
     'residual_dif_3': ('bending', 'bending_d1', 'curvature', 'curvature_d1', 'tension_d1'),
     'circular_helix_residual': ('bending_d1', 'helix_curvature', 'helix_torsion'),
+    'lancret_w': ('s', 'lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_s0', 'branch_sign'),
+    'lancret_w_d1': ('s', 'lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_s0', 'branch_sign'),
+    'lancret_w_d2': ('s', 'lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_s0', 'branch_sign'),
+    'lancret_w_d3': ('s', 'lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_s0', 'branch_sign'),
+    'lancret_stiffness': ('torsional_moment', 'lancret_w', 'lancret_lambda'),
+    'lancret_stiffness_d1': ('torsional_moment', 'lancret_w', 'lancret_w_d1', 'lancret_lambda'),
+    'lancret_stiffness_d2': ('torsional_moment', 'lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_lambda'),
+    'lancret_stiffness_d3': ('torsional_moment', 'lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_w_d3', 'lancret_lambda'),
+    'lancret_torsion': ('lancret_w', 'lancret_lambda'),
+    'lancret_torsion_d1': ('lancret_w', 'lancret_w_d1', 'lancret_lambda'),
+    'lancret_torsion_d2': ('lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_lambda'),
+    'lancret_torsion_d3': ('lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_w_d3', 'lancret_lambda'),
+    'lancret_curvature': ('lancret_ratio', 'lancret_w', 'lancret_lambda'),
+    'lancret_curvature_d1': ('lancret_ratio', 'lancret_w', 'lancret_w_d1', 'lancret_lambda'),
+    'lancret_curvature_d2': ('lancret_ratio', 'lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_lambda'),
+    'lancret_turning_rate': ('lancret_ratio', 'lancret_w', 'lancret_lambda'),
+    'lancret_tension': ('lancret_w', 'lancret_w_d2', 'lancret_lambda'),
+    'lancret_tension_d1': ('lancret_w', 'lancret_w_d1', 'lancret_w_d2', 'lancret_w_d3', 'lancret_lambda'),
+    'lancret_initial_radius': ('curvature_at_0', 'lancret_w_at_0', 'lancret_lambda'),
+    'lancret_half_width': ('torsional_moment', 'lancret_ratio', 'lancret_lambda', 'lancret_energy'),
+    'lancret_force_magnitude': ('lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_D'),
 }
 
 SOURCES = {
@@ -480,4 +814,25 @@ SOURCES = {
     'residual_dif_2': 'dif_2',
     'residual_dif_3': 'dif_3',
     'circular_helix_residual': 'Blinha',
+    'lancret_w': 'lancret_closed_form',
+    'lancret_w_d1': 'lancret_closed_form',
+    'lancret_w_d2': 'lancret_closed_form',
+    'lancret_w_d3': 'lancret_closed_form',
+    'lancret_stiffness': 'lancret_B_of_w',
+    'lancret_stiffness_d1': 'lancret_B_of_w',
+    'lancret_stiffness_d2': 'lancret_B_of_w',
+    'lancret_stiffness_d3': 'lancret_B_of_w',
+    'lancret_torsion': 'lancret_torsion_of_w',
+    'lancret_torsion_d1': 'lancret_torsion_of_w',
+    'lancret_torsion_d2': 'lancret_torsion_of_w',
+    'lancret_torsion_d3': 'lancret_torsion_of_w',
+    'lancret_curvature': 'lan2, lancret_torsion_of_w',
+    'lancret_curvature_d1': 'lan2, lancret_torsion_of_w',
+    'lancret_curvature_d2': 'lan2, lancret_torsion_of_w',
+    'lancret_turning_rate': 'lan2, lancret_torsion_of_w, helix_axis_angle',
+    'lancret_tension': 'lancret_force',
+    'lancret_tension_d1': 'lancret_force',
+    'lancret_initial_radius': 'lancret_initial_radius',
+    'lancret_half_width': 'lancret_admissible',
+    'lancret_force_magnitude': 'lancret_force_magnitude',
 }

@@ -142,7 +142,7 @@ def _scene(args):
                                                   "call; both would write one folder (rename one)")
             stems[scene.name] = str(path)
             if args.plan:
-                validate(scene)
+                validate(scene)  # the same refusals as a run
                 print(describe(scene))
                 continue
             code, summary = run(scene, args.out, strict=args.strict)

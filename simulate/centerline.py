@@ -88,7 +88,7 @@ def curve(scene, fields):
                      ROUNDING * (abs(x0) + 2 * length + abs(float(angle(length))) * largest / abs(strength)), 1)
     try:
         return spectral_curve(fields.turning_rate, alpha, x0, length, scene.tolerance,
-                              scene.max_nodes, breakpoints(scene.bending, length))
+                              scene.max_nodes, breakpoints(fields.bending, length))
     except FloatingPointError as error:
         raise SceneError(f"scene {scene.path.name}: centerline", str(error)) from None
 

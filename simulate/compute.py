@@ -127,7 +127,7 @@ def twist_density(state):
 def twist_angle(state):
     scene, fields = state.scene, state.fields
     rate = lambda x: kernels.twist_rate(scene.twisting(x), fields.torsion(x), scene.torsional_moment)[None, :]
-    spikes = breakpoints(scene.bending, scene.length) + breakpoints(scene.twisting, scene.length)
+    spikes = breakpoints(fields.bending, scene.length) + breakpoints(scene.twisting, scene.length)
     xi = antiderivative(rate, scene.length, scene.tolerance, max_nodes=scene.max_nodes, breakpoints=spikes)
     state.values["xi"] = xi(state.s)[0]
     if not xi.converged:
@@ -150,7 +150,9 @@ def force(state):
                   kernels.force_binormal(B(s), kF, tau, state.scene.torsional_moment), fields.tension(s)]
     state.table("force", ["s", "F_n", "F_b", "F_t"], [s, *components])
     state.values["force"] = components
-    state.values["force_max"] = float(numpy.max(numpy.linalg.norm(numpy.stack(components), axis=0)))
+    magnitude = numpy.linalg.norm(numpy.stack(components), axis=0)  # F' = 0: |F| is constant on any equilibrium
+    state.values["force_max"] = float(numpy.max(magnitude))
+    state.values["force_magnitude_spread"] = float(numpy.ptp(magnitude))
     return "generated kernels (F2)", None, s.size
 
 
@@ -181,7 +183,7 @@ def figure(state):
                          f"'figure' needs matplotlib ({error.name} is missing): pip install -e '.[figures]'") from None
     points = state.values["centerline"]
     axis = None
-    if state.scene.family in ("generalized-helix", "circular-helix"):
+    if state.scene.family in ("generalized-helix", "circular-helix", "lancret"):
         rotation, offset = state.values["placement"]
         axis = (offset, rotation[:, 2])  # the canonical axis is the z axis through the origin
     state.values["figure"] = figure_png(state.scene, state.s, points.T, state.values["curvature"], axis)
@@ -206,7 +208,7 @@ def ring_profile(scene):
 
 
 def validate(scene):
-    """Refuse before any work what the run would refuse; returns the plan."""
+    """Refuse before any work what the run would refuse; returns (the plan, the family's fields)."""
     quantities = plan(scene)
     label = f"scene {scene.path.name}"
     first_mesh = math.ceil(scene.length / PANEL_LENGTH) * DEGREE
@@ -219,15 +221,17 @@ def validate(scene):
     if scene.samples * max(columns, 1) > MAX_SAMPLE_VALUES:
         raise SceneError(f"{label}: [output] samples", f"{scene.samples} samples x {columns} columns exceed the memory budget "
                                                        f"of {MAX_SAMPLE_VALUES:.0e} values")
-    bending = ring_profile(scene) if scene.family == "ring" else scene.bending
-    bending.check_positive(scene.length)
+    # B is proved positive and smooth enough here; a family that brings its own B proves it in family_fields
+    bending = ring_profile(scene) if scene.family == "ring" else None if scene.family == "lancret" else scene.bending
+    if bending is not None:
+        bending.check_positive(scene.length)
     for quantity in quantities:
         for item in GRAPH[quantity][1]:
             if item == "C":
                 scene.twisting.check_positive(scene.length)
-            elif item != "B":
+            elif item != "B" and bending is not None:
                 bending.check_finite(scene.length, item.count("'"), purpose=quantity)
-    return quantities
+    return quantities, family_fields(scene)
 
 
 _COLUMNS = {"curvature": "k", "torsion": "t", "frenet-frame": "t" * 9, "centerline": "xyz", "twist-density": "kx",
@@ -275,8 +279,8 @@ def compute(scene, want=None):
     if want is not None:
         scene = with_want(scene, want)
     started = time.perf_counter()
-    quantities = validate(scene)
-    state = State(scene, family_fields(scene))
+    quantities, fields = validate(scene)
+    state = State(scene, fields)
     for quantity in quantities:
         tick = time.perf_counter()
         method, error, evaluations = QUANTITIES[quantity](state)
@@ -301,14 +305,16 @@ def _summary(state, quantities, seconds):
         "computed": state.computed, "warnings": state.warnings,
         "seconds": round(seconds, 6),
     }
-    if scene.family in ("generalized-helix", "circular-helix") and "placement" in values:
+    if scene.family in ("generalized-helix", "circular-helix", "lancret") and "placement" in values:
         rotation, offset = values["placement"]
         summary["helix_axis"] = {"point": [float(x) for x in offset], "direction": [float(x) for x in rotation[:, 2]]}
     if scene.settings.get("closed") and "centerline" in values:
         points = values["centerline"]
         summary["closure_gap"] = float(numpy.linalg.norm(points[:, -1] - points[:, 0]))
         summary["total_turning"] = float(values["theta"][-1] - values["theta"][0])
-    for key in ("equilibrium_residual_max", "equilibrium_residual_at", "force_max", "residual_max"):
+    if fields.admissible is not None:
+        summary["admissible_interval"] = fields.admissible
+    for key in ("equilibrium_residual_max", "equilibrium_residual_at", "force_max", "force_magnitude_spread", "residual_max"):
         if key in values:
             summary[key] = values[key]
     if state.verdict == NOT_EQUILIBRIUM:

@@ -28,6 +28,7 @@ class Fields:
     constants: dict
     equilibrium_residual: Callable = None  # the residual that decides a family that may fail
     equilibrium_source: str = ""
+    admissible: list = None  # where the family's own B is positive, when the family brings B
 
 
 def _zeros(points):
@@ -135,8 +136,78 @@ def straight(scene):
                   initial_radius=0.0, constants={"torsional_moment": scene.torsional_moment})
 
 
+def _kernel(name, values):
+    """A generated kernel called with the values it takes, by argument name."""
+    return getattr(kernels, name)(**{argument: values[argument] for argument in kernels.ARGUMENTS[name]})
+
+
+def _named(stem, order):
+    return stem if order == 0 else f"{stem}_d{order}"
+
+
+def lancret_admissible(scene, constants):
+    """The intervals of s where B = lambda u w^2 > 0 (u = M3 - w > 0), as [low, high] with None for infinity."""
+    M3, s0, sign = scene.torsional_moment, constants["lancret_s0"], constants["branch_sign"]
+    half = float(_kernel("lancret_half_width", constants))  # |w| = |M3| at s0 -+ half; nan: |w| > |M3| everywhere
+    if sign > 0:  # 0 < w: u > 0 exactly where w < M3
+        return [] if not half > 0 else [[s0 - half, s0 + half]]
+    if M3 >= 0 or not half > 0:  # w < 0 <= M3, or |w| > |M3| throughout
+        return [[None, None]]
+    return [[None, s0 - half], [s0 + half, None]]
+
+
+def _inside(intervals, length):
+    low = lambda a: -math.inf if a is None else a
+    high = lambda b: math.inf if b is None else b
+    return any(low(a) < 0 and length < high(b) for a, b in intervals)
+
+
+def lancret(scene):
+    settings, M3 = scene.settings, scene.torsional_moment
+    where = f"scene {scene.path.name}: [solution]"
+    sign = 1.0 if settings["branch"] == "inner" else -1.0
+    constants = {"torsional_moment": M3, "lancret_ratio": settings["lancret_ratio"], "lancret_lambda": settings["lambda"],
+                 "lancret_energy": settings["energy"], "lancret_D": settings["D"], "lancret_s0": settings["s0"],
+                 "branch_sign": sign}
+    admissible = lancret_admissible(scene, constants)
+    if not _inside(admissible, scene.length):
+        shown = ", ".join(f"({'-inf' if a is None else f'{a:.6g}'}, {'inf' if b is None else f'{b:.6g}'})" for a, b in admissible)
+        raise SceneError(where, f"B = lambda (M3 - w) w^2 is positive only for s in {shown or 'no interval'} "
+                                f"({settings['branch']} branch); the rod [0, {scene.length:g}] is not inside")
+
+    def w(x, order=0):
+        return _kernel(_named("lancret_w", order), {**constants, "s": numpy.asarray(x, dtype=float)})
+
+    def on_w(stem, order, x, highest):
+        values = dict(constants)
+        for k in range(highest + 1):
+            values[_named("lancret_w", k)] = w(x, k)
+        return _kernel(_named(stem, order), values)
+
+    bending = lambda x, order=0: on_w("lancret_stiffness", order, x, order)
+    curvature0 = float(on_w("lancret_curvature", 0, numpy.array([0.0]), 0)[0])
+    return Fields(
+        curvature=lambda x: on_w("lancret_curvature", 0, x, 0),
+        curvature_d1=lambda x: on_w("lancret_curvature", 1, x, 1),
+        curvature_d2=lambda x: on_w("lancret_curvature", 2, x, 2),
+        torsion=lambda x: on_w("lancret_torsion", 0, x, 0),
+        torsion_d1=lambda x: on_w("lancret_torsion", 1, x, 1),
+        tension=lambda x: on_w("lancret_tension", 0, x, 2),
+        tension_d1=lambda x: on_w("lancret_tension", 1, x, 3),
+        bending=bending,
+        turning_rate=lambda x: on_w("lancret_turning_rate", 0, x, 0),
+        axis_angle=float(kernels.axis_angle(settings["lancret_ratio"])),
+        initial_radius=float(_kernel("lancret_initial_radius", {**constants, "curvature_at_0": curvature0,
+                                                                 "lancret_w_at_0": float(w(numpy.array([0.0]))[0])})),
+        constants={"lambda": settings["lambda"], "energy": settings["energy"], "D": settings["D"], "s0": settings["s0"],
+                   "lancret_ratio": settings["lancret_ratio"], "branch_sign": sign, "torsional_moment": M3,
+                   "force_magnitude": float(_kernel("lancret_force_magnitude", constants))},
+        admissible=admissible,
+    )
+
+
 FAMILIES = {"generalized-helix": generalized_helix, "planar": planar, "ring": ring,
-            "circular-helix": circular_helix, "straight": straight}
+            "circular-helix": circular_helix, "straight": straight, "lancret": lancret}
 
 
 def fields(scene):

@@ -48,8 +48,9 @@ def inputs(scene, quantities):
         for item in GRAPH[quantity][1]:
             if item not in needed:
                 needed.append(item)
-    if scene.family == "ring":
-        needed = [item.replace("B", "B (ring)") for item in needed if item.startswith("B")] + [i for i in needed if i == "C"]
+    if scene.family in ("ring", "lancret"):
+        own = f"B ({scene.family})"
+        needed = [item.replace("B", own) for item in needed if item.startswith("B")] + [i for i in needed if i == "C"]
     return needed
 
 

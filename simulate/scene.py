@@ -16,7 +16,10 @@ FAMILIES = {
     "generalized-helix": {"lancret_ratio", "initial_curvature"},
     "circular-helix": {"curvature", "torsion"},
     "straight": set(),
+    "lancret": {"lambda", "energy", "D", "s0", "lancret_ratio", "branch"},
 }
+BRINGS_ITS_OWN_B = {"ring": "(ring): give curvature, a0, b0, c0 in [solution]",
+                    "lancret": "(lancret_B_of_w): give lambda, energy, D, s0, lancret_ratio in [solution]"}
 COMMON_SOLUTION_KEYS = {"family", "expect", "initial_frame", "initial_position"}
 WANTS = ("curvature", "torsion", "centerline", "frenet-frame", "material-frame", "twist-density", "force",
          "moment", "residual", "figure")
@@ -164,9 +167,9 @@ def loads(text, path="scene.toml"):
     if "length" not in rod:
         raise SceneError(f"{label}: [rod]", "missing key 'length'")
     length = float(_number(f"{label}: [rod] length", rod["length"], positive=True))
-    if family == "ring" and "bending" in rod:
-        raise SceneError(f"{label}: [rod] bending", "the ring family takes B(s) from (ring): give curvature, a0, b0, c0 in [solution]")
-    if family != "ring" and "bending" not in rod:
+    if family in BRINGS_ITS_OWN_B and "bending" in rod:
+        raise SceneError(f"{label}: [rod] bending", f"the {family} family takes B(s) from {BRINGS_ITS_OWN_B[family]}")
+    if family not in BRINGS_ITS_OWN_B and "bending" not in rod:
         raise SceneError(f"{label}: [rod]", "missing key 'bending'")
     bending_text = rod.get("bending", "1")
     bending = Profile(parse(bending_text, parameters, f"{label}: [rod] bending"), str(bending_text), f"{label}: [rod] bending")
@@ -181,7 +184,7 @@ def loads(text, path="scene.toml"):
     for key in FAMILIES[family]:
         if key in solution:
             value = solution[key]
-            settings[key] = value if key == "closed" else float(_number(f"{label}: [solution] {key}", value))
+            settings[key] = value if key in ("closed", "branch") else float(_number(f"{label}: [solution] {key}", value))
     expect = solution.get("expect", "equilibrium")
     if not isinstance(expect, str) or expect not in EXPECTATIONS:
         raise SceneError(f"{label}: [solution] expect", f"must be one of {', '.join(EXPECTATIONS)}, got {expect!r}")
@@ -251,6 +254,21 @@ def _validate_family(scene, label):
             if key not in settings:
                 raise SceneError(where, f"missing key {key!r}")
         _number(f"{where} curvature", settings["curvature"], positive=True)
+    if scene.family == "lancret":
+        for key in ("lambda", "energy", "s0", "lancret_ratio"):
+            if key not in settings:
+                raise SceneError(where, f"missing key {key!r}")
+        for key in ("lambda", "energy", "lancret_ratio"):
+            _number(f"{where} {key}", settings[key], positive=True)
+        settings.setdefault("D", 0.0)
+        if settings["D"] != 0:
+            raise SceneError(f"{where} D", f"D = {settings['D']!r}: w(s) has a closed form only for D = 0; for D != 0 the "
+                                           "toolkit derives the quadrature s(w) (lancret_quadrature), which scenes do not invert")
+        branch = settings.setdefault("branch", "inner" if scene.torsional_moment > 0 else "outer")
+        if branch not in ("inner", "outer"):
+            raise SceneError(f"{where} branch", f"expected 'inner' (0 < w < M3) or 'outer' (w < 0), got {branch!r}")
+        if branch == "inner" and not scene.torsional_moment > 0:
+            raise SceneError(f"{where} branch", "the inner branch 0 < u < M3 needs M3 > 0")
     if scene.family == "circular-helix":
         for key in ("curvature", "torsion"):
             if key not in settings:

@@ -16,9 +16,11 @@ from generated import numpy_kernels
 
 NAMES = sorted(name for name, f in vars(numpy_kernels).items() if inspect.isfunction(f) and not name.startswith("_"))
 CONSTANTS = {"torsional_moment": 0.07, "lancret_ratio": 3.3, "moment_constant": 0.4, "ring_curvature": 0.6,
-             "ring_a0": 0.2, "ring_b0": -0.15, "ring_c0": 0.5, "helix_curvature": 0.3, "helix_torsion": 0.11}
+             "ring_a0": 0.2, "ring_b0": -0.15, "ring_c0": 0.5, "helix_curvature": 0.3, "helix_torsion": 0.11,
+             "lancret_lambda": 100.0, "lancret_energy": 5.0, "lancret_D": 0.3, "lancret_s0": -3.0, "branch_sign": 1.0}
+FIXED = {"lancret_lambda", "lancret_energy", "lancret_D", "lancret_s0", "branch_sign"}  # not rescaled by _draw
 PROFILES = {"bending": (1.3, 0.2, 0.7, 0.3), "twisting": (1.1, 0.3, 0.4, 1.0), "curvature": (0.5, 0.1, 0.9, -0.4),
-            "torsion": (0.2, 0.05, 1.3, 0.8), "tension": (0.3, 0.2, 0.5, 0.1)}
+            "torsion": (0.2, 0.05, 1.3, 0.8), "tension": (0.3, 0.2, 0.5, 0.1), "lancret_w": (0.04, 0.01, 0.6, 0.2)}
 
 
 def _profile(name, order, s):
@@ -71,7 +73,16 @@ def _draw(rng):
             "curvature_d1": rng.uniform(-1, 1), "curvature_d2": rng.uniform(-1, 1), "torsion": rng.choice((-1, 1)) * rng.uniform(0.1, 2),
             "torsion_d1": rng.uniform(-1, 1), "torsion_d2": rng.uniform(-1, 1), "tension": rng.uniform(-1, 1),
             "tension_d1": rng.uniform(-1, 1), "bending_at_0": rng.uniform(0.3, 3), "curvature_at_0": rng.uniform(0.1, 2),
-            "s": rng.uniform(0, 10), **{k: v * rng.uniform(0.5, 2) for k, v in CONSTANTS.items()}}
+            "s": rng.uniform(0, 10), "lancret_w": rng.choice((-1, 1)) * rng.uniform(0.01, 1),
+            "lancret_w_d1": rng.uniform(-1, 1), "lancret_w_d2": rng.uniform(-1, 1), "lancret_w_d3": rng.uniform(-1, 1),
+            "lancret_w_at_0": rng.uniform(0.01, 1),
+            **{k: v if k in FIXED else v * rng.uniform(0.5, 2) for k, v in CONSTANTS.items()}}
+
+
+def _lancret_square(v):
+    """w^2 on the D = 0 closed form, as the branch's integration gives it."""
+    return (1 + v["lancret_ratio"] ** 2) / (2 * v["lancret_energy"] * v["lancret_lambda"] ** 2) \
+        + 2 * v["lancret_energy"] * (v["s"] - v["lancret_s0"]) ** 2
 
 
 def _ring_stiffness(v):
@@ -113,6 +124,21 @@ ORACLES = {
     "residual_dif_3": lambda v, f: f - ((v["bending_d1"] * v["curvature"] + v["bending"] * v["curvature_d1"]) * v["curvature"]
                                         + v["tension_d1"]),  # (dif_3)
     "circular_helix_residual": lambda v, f: f + 2 * v["helix_curvature"] * v["helix_torsion"] * v["bending_d1"],  # (Blinha)
+    # the branch off (sol1): B = lambda u (M3 - u)^2, w = M3 - u, tau_F = u / B, f3 from (f3_2)
+    "lancret_w": lambda v, f: f - v["branch_sign"] * math.sqrt(_lancret_square(v)),
+    "lancret_stiffness": lambda v, f: f - v["lancret_lambda"] * (v["torsional_moment"] - v["lancret_w"]) * v["lancret_w"] ** 2,
+    "lancret_torsion": lambda v, f: f * v["lancret_lambda"] * v["lancret_w"] ** 2 - 1,
+    "lancret_curvature": lambda v, f: f - v["lancret_ratio"] / (v["lancret_lambda"] * v["lancret_w"] ** 2),
+    "lancret_turning_rate": lambda v, f: f * math.sin(math.atan(v["lancret_ratio"]))
+    - v["lancret_ratio"] / (v["lancret_lambda"] * v["lancret_w"] ** 2),
+    "lancret_tension": lambda v, f: f - (1 / (v["lancret_lambda"] * v["lancret_w"])
+                                         - v["lancret_lambda"] * v["lancret_w"] ** 2 * v["lancret_w_d2"]),
+    "lancret_initial_radius": lambda v, f: f - v["curvature_at_0"] / (v["curvature_at_0"] ** 2
+                                                                       + (v["lancret_lambda"] * v["lancret_w_at_0"] ** 2) ** -2),
+    "lancret_half_width": lambda v, f: f ** 2 - (v["torsional_moment"] ** 2 - _lancret_square({**v, "s": v["lancret_s0"]}))
+    / (2 * v["lancret_energy"]),
+    "lancret_force_magnitude": lambda v, f: f ** 2 - (2 * v["lancret_energy"] * v["lancret_ratio"] ** 2
+                                                      + v["lancret_lambda"] ** 2 * v["lancret_D"] ** 2 / 4),
 }
 RING_DERIVATIVES = {"ring_stiffness_d2": lambda v, f: f + v["ring_curvature"] ** 2 * _ring_stiffness(v) - v["ring_c0"]}  # (eqB)
 

@@ -19,7 +19,7 @@ from generated import mpmath_kernels, numpy_kernels
 EPS = numpy.finfo(float).eps
 KERNELS = {k.name: k for k in kernels()}
 
-POSITIVE = {"bending", "twisting", "bending_at_0", "ring_curvature"}
+POSITIVE = {"bending", "twisting", "bending_at_0", "ring_curvature", "lancret_lambda", "lancret_energy", "lancret_w_at_0"}
 
 
 def _draw(name, rng, scale):
@@ -27,13 +27,19 @@ def _draw(name, rng, scale):
     magnitude = rng.uniform(0.2, 3.0) * scale
     if name in POSITIVE or name.startswith("curvature") and name == "curvature":
         return magnitude
-    if name in {"torsion", "curvature_at_0", "lancret_ratio", "torsional_moment", "helix_curvature", "helix_torsion"}:
+    if name in {"torsion", "curvature_at_0", "lancret_ratio", "torsional_moment", "helix_curvature", "helix_torsion",
+                "lancret_w"}:
         return magnitude * rng.choice((-1, 1))
+    if name == "branch_sign":
+        return float(rng.choice((-1, 1)))
     return rng.uniform(-3, 3) * scale
 
 
 def _inputs(kernel, rng, scale=1.0):
-    return {str(a): _draw(str(a), rng, 1.0 if str(a) == "s" else scale) for a in kernel.arguments}
+    values = {str(a): _draw(str(a), rng, 1.0 if str(a) == "s" else scale) for a in kernel.arguments}
+    if kernel.name == "lancret_half_width":  # an inner branch exists: 2 E lambda^2 M3^2 > 1 + beta^2
+        values["lancret_energy"] = (1 + values["lancret_ratio"] ** 2) / (values["lancret_lambda"] * values["torsional_moment"]) ** 2
+    return values
 
 
 def _reference(kernel, values):

@@ -25,6 +25,9 @@ BAD_INPUT = "tests/simulate/test_bad_input.py"
 SCENES = "tests/simulate/test_paper_scenes.py"
 EQUATIONS = "tests/checks/test_equations.py"
 BASELINE = ("rods", "check", "--quiet", "--baseline", "checks/baseline.json")
+LANCRET_DERIVE = "tests/derive/test_lancret.py"
+LANCRET_CHECKS = "tests/checks/test_lancret.py"
+LANCRET_SCENES = "tests/simulate/test_lancret_scenes.py"
 
 FAULTS = (
     # the derivation (regenerated)
@@ -56,7 +59,20 @@ FAULTS = (
           "return Eq(f3(s), 2 * restore(expand(solve_linear(expand(value.doit()), f3(s)))))", (KERNELS, SOLUTIONS), True),
     Fault("printed-dif3r-corrected", "the misprint of (dif3r) transcribed as correct", "derive/printed.py",
           '_eq("dif3r", d(_B * _kF) + d(_f3)),', '_eq("dif3r", _kF * d(_B * _kF) + d(_f3)),', (EQUATIONS, BASELINE), True),
+    Fault("lancret-force-sign", "f3 on the branch with the sign of w'' flipped", "derive/lancret.py",
+          "frenet = force.subs(values).subs(f3(s), tension.rhs)", "frenet = force.subs(values).subs(f3(s), -tension.rhs)",
+          (LANCRET_SCENES, LANCRET_DERIVE), True),
+    Fault("lancret-closed-form-centre", "the closed form centred at -s0", "derive/lancret.py",
+          "subs(slope, -curvature_of_q * s0)", "subs(slope, curvature_of_q * s0)", (LANCRET_DERIVE,), True),
+    Fault("lancret-kernel-torsion-d1", "tau_F' of the branch doubled", "derive/kernels.py",
+          'f"Derivative {n} of tau_F = 1 / (lambda w^2).",\n                     torsion.diff(s, n)',
+          'f"Derivative {n} of tau_F = 1 / (lambda w^2).",\n                     2 * torsion.diff(s, n)', (KERNELS,), True),
     # the judges
+    Fault("t6-ode-step-vacuous", "T6 accepts any factor between (eq_B2) and the w equation", "checks/theorems.py",
+          "not ratio.has(Derivative) and ratio != 0 and not denominator.has(Derivative)", "ratio != 0", (LANCRET_CHECKS,)),
+    Fault("lancret-admissible-sign", "the outer branch taken for the inner one", "simulate/families.py",
+          'sign = 1.0 if settings["branch"] == "inner" else -1.0', 'sign = -1.0 if settings["branch"] == "inner" else 1.0',
+          (LANCRET_SCENES,)),
     Fault("t1-self-compare", "T1 compares the reduced (dif_3) with itself", "checks/theorems.py",
           "_identity(reduced - condition)", "_identity(reduced - reduced)", (JUDGES,)),
     Fault("t2-vacuous", "T2's dsolve step always passes", "checks/theorems.py",

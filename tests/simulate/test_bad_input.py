@@ -221,7 +221,7 @@ def test_concurrent_runs_on_one_folder_leave_one_whole_run(tmp_path):
 
 
 def test_a_terminated_run_leaves_no_temporary_files_and_a_dead_runs_staging_is_cleared(tmp_path):
-    slow = variant(tmp_path, "fig2c", "slow", {("output", "samples"): 2000000, ("output", "want"): ["frenet-frame", "curvature"]})
+    slow = variant(tmp_path, "fig2c", "slow", {("output", "samples"): 1000000, ("output", "want"): ["frenet-frame", "curvature"]})
     out = tmp_path / "out"
     out.mkdir()
     dead = out / ".slow.partial-999999999-x"
