@@ -18,3 +18,26 @@ def test_readme_opens_with_the_main_job_and_the_test_command():
 
 def test_ci_runs_the_readme_test_command_verbatim():
     assert _commands()[1] in (ROOT / ".ci" / "run").read_text().splitlines()
+
+
+def test_readme_counts_match_what_the_code_holds():
+    from derive.registry import derivation, parts
+    from tests.mutation.faults import FAULTS
+
+    text = (ROOT / "README.md").read_text()
+    steps = derivation()
+    beyond = sum(1 for label in steps if not parts()[label][1])
+    assert f"({len(steps)} steps, {beyond} of them beyond the paper)" in text
+    assert f"the derivation ({len(steps)} steps)" in text
+    assert f"{len(FAULTS)} plausible faults" in text and f"{len(FAULTS)} of {len(FAULTS)} caught" in text
+    scenes = sorted(p.stem for p in (ROOT / "scenes").glob("*.toml"))
+    assert f"the {len(scenes)} scenes" in text
+    for name in scenes:
+        assert f"`{name}`" in text, name
+
+
+def test_every_figure_the_readme_shows_exists():
+    import re
+
+    for path in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", (ROOT / "README.md").read_text()):
+        assert (ROOT / path).is_file(), path

@@ -57,6 +57,9 @@ def test_the_force_is_beta_w_prime_n_plus_k_f_w_b_and_has_a_constant_size():
     force = result("lancret_force")
     assert expand(force[0] - beta * Derivative(w(s), s)) == 0
     assert simplify(force[1] - beta / (lam * w(s) ** 2) * w(s)) == 0  # k_F w
+    # f3 from (f3_2): (B tau_F)''/tau_F + tau_F (M3 - B tau_F), with B tau_F = u = M3 - w
+    torsion = 1 / (lam * w(s) ** 2)
+    assert simplify(force[2] - (-Derivative(w(s), (s, 2)) / torsion + torsion * w(s))) == 0
     assert expand(result("lancret_force_magnitude").rhs - (2 * energy * beta**2 + lam**2 * D**2 / 4)) == 0
 
 
