@@ -259,9 +259,6 @@ class Result:
     def __contains__(self, name):
         return name in self.tables or (name == "figure" and self.figure is not None)
 
-    def header(self, name):
-        return list(self.tables[name][0])
-
 
 def with_want(scene, want):
     """A copy of the scene asking for `want` instead."""

@@ -10,9 +10,10 @@ time or memory.
 import math
 from dataclasses import dataclass
 
+import mpmath
 from mpmath import iv
-from sympy import (Abs, Add, DiracDelta, Heaviside, Mul, Number, Pow, Symbol, cos, cosh, exp, log, sign, sin, sinh,
-                   tan, tanh)
+from sympy import (Abs, Add, DiracDelta, Heaviside, Mul, Number, NumberSymbol, Pow, Symbol, cos, cosh, exp, log, sign,
+                   sin, sinh, tan, tanh)
 
 LIMIT = 1e300  # beyond this a value is not usable in float64 kernels
 EXP_LIMIT = math.log(LIMIT)
@@ -155,6 +156,10 @@ def compile_interval(expr, variable):
         return lambda x: constant
     if isinstance(expr, Symbol):
         raise NotEnclosable(f"the free symbol {expr}")
+    if isinstance(expr, NumberSymbol):  # e (from exp(1)), pi: enclosed from 40 digits, widened by 1e-30
+        value = mpmath.mpf(str(expr.evalf(40)))
+        constant = _interval(value - abs(value) * mpmath.mpf("1e-30"), value + abs(value) * mpmath.mpf("1e-30"))
+        return lambda x: constant
     parts = [compile_interval(argument, variable) for argument in expr.args]
     if isinstance(expr, (Add, Mul)):
         combine = (lambda a, b: a + b) if isinstance(expr, Add) else (lambda a, b: a * b)

@@ -249,6 +249,8 @@ def _validate_family(scene, label):
             raise SceneError(f"{where} closed", f"expected true or false, got {closed!r}")
         if len(given) + bool(closed) != 1:
             raise SceneError(where, "give exactly one of moment_constant, initial_curvature, closed = true")
+        for key in given:  # k_F = c / B is a curvature: positive (c = 0 is the straight rod, its own family)
+            _number(f"{where} {key}", settings[key], positive=True)
     if scene.family == "ring":
         for key in ("curvature",):
             if key not in settings:

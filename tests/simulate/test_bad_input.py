@@ -127,6 +127,8 @@ def test_every_shipped_summary_is_strict_json(tmp_path):
      '[output]\nwant = ["curvature"]', "overflows"),
     ('[rod]\nlength = 1\nbending = "1 + exp(exp(exp(exp(s + 10))))"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
      '[output]\nwant = ["curvature"]', "B is not positive"),
+    ('[rod]\nlength = 10\nbending = "1"\n[solution]\nfamily = "planar"\nmoment_constant = 0.0\n'
+     '[output]\nwant = ["curvature"]', "[solution] moment_constant: must be positive"),
     ('[rod]\nlength = 1e9\nbending = "1 + 0.1*sin(s)"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
      '[output]\nwant = ["centerline"]', "node budget [output] max_nodes"),
     ('[rod]\nlength = 10\nbending = "1"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
@@ -175,11 +177,12 @@ def test_out_is_checked_before_any_work(tmp_path, capsys):
     assert main(["scene", str(SHIPPED / "fig2b.toml"), "--out", str(blocker / "below")]) == 3
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root writes anywhere")
-def test_an_unwritable_out_is_named(tmp_path, capsys):
+def test_an_unwritable_out_is_named_before_any_work(tmp_path, capsys, monkeypatch):
     locked = tmp_path / "locked"
-    locked.mkdir(mode=0o500)
+    locked.mkdir()
+    monkeypatch.setattr(os, "access", lambda path, mode: False)  # as for a user without write permission
     assert main(["scene", str(SHIPPED / "fig2b.toml"), "--out", str(locked)]) == 3
+    assert "is not writable" in capsys.readouterr().err and list(locked.iterdir()) == []
 
 
 def test_a_rerun_replaces_the_folder_as_a_whole(tmp_path):
@@ -308,3 +311,15 @@ def test_a_closed_form_centerline_warns_when_its_rounding_exceeds_the_tolerance(
     result = compute(load(path))
     assert result.summary["computed"]["centerline"]["method"].startswith("closed form")
     assert len(result.summary["warnings"]) == 1 and "tolerance 1e-17 not met" in result.summary["warnings"][0]
+
+
+@pytest.mark.parametrize("bending, verdict", [("1 + exp(1)*s", True), ("1 - exp(1)*s/10", True), ("1 - exp(1)*s", False)])
+def test_constants_such_as_e_are_enclosed_like_numbers(bending, verdict):
+    from simulate.expressions import Profile, parse
+
+    profile = Profile(parse(bending, {}, "test"), bending, "test")
+    if verdict:
+        profile.check_positive(3)
+    else:
+        with pytest.raises(SceneError, match=r"first at s = 0\.36787944"):
+            profile.check_positive(3)

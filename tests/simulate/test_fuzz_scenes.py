@@ -62,7 +62,10 @@ FAMILY_KEYS = {"planar": {"initial_curvature": st.floats(0.01, 2), "moment_const
                "generalized-helix": {"initial_curvature": st.floats(0.01, 1), "lancret_ratio": st.floats(-10, 10)},
                "ring": {"curvature": st.floats(0.05, 2), "a0": st.floats(-1, 1), "b0": st.floats(-1, 1), "c0": st.floats(-2, 4)},
                "circular-helix": {"curvature": st.floats(-1, 1), "torsion": st.floats(-1, 1)},
-               "straight": {}}
+               "straight": {},
+               "lancret": {"lambda": st.floats(0.1, 1e6), "energy": st.floats(-1, 1), "D": st.floats(-1, 1),
+                           "s0": st.floats(-50, 50), "lancret_ratio": st.floats(-5, 5),
+                           "branch": st.sampled_from(["inner", "outer", "middle"])}}
 WANTS = ["curvature", "torsion", "centerline", "frenet-frame", "material-frame", "twist-density", "force", "moment",
          "residual", "centreline"]
 
