@@ -11,7 +11,7 @@ import numpy
 from sympy import Abs, Float, Integer, Rational, Symbol, cos, cosh, count_ops, exp, lambdify, log, sin, sinh, sqrt, tan, tanh
 
 from .errors import SceneError
-from .intervals import NotEnclosable, compile_interval, prove
+from .intervals import NotEnclosable, compile_interval, pieces_for, prove
 
 S = Symbol("s", real=True)
 FUNCTIONS = {"sin": sin, "cos": cos, "tan": tan, "exp": exp, "log": log, "sqrt": sqrt,
@@ -20,7 +20,7 @@ MAX_LENGTH = 2000
 MAX_EXPONENT = 64
 MAX_DEPTH = 60  # nesting of the expression's syntax tree
 MAX_MAGNITUDE_DIGITS = 400  # a constant above 10^400 is refused before it is computed
-MAX_OPERATIONS = 20000  # size of a derivative's expression (sympy count_ops)
+MAX_OPERATIONS = 5000  # size of a derivative's expression (sympy count_ops)
 
 _BINARY = {ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b, ast.Mult: lambda a, b: a * b,
            ast.Div: lambda a, b: a / b, ast.Pow: lambda a, b: a**b}
@@ -190,7 +190,7 @@ class Profile:
         key = (order, float(length), positive)
         if key in self._proved:
             return
-        outcome = prove(self._enclosure(order), length, positive)
+        outcome = prove(self._enclosure(order), length, positive, pieces_for(count_ops(self.derivative(order))))
         if not outcome.proved:
             name = self.derivative_name(order)
             claim = "positive" if positive else "finite"

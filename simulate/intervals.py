@@ -18,6 +18,7 @@ from sympy import (Abs, Add, DiracDelta, Heaviside, Mul, Number, NumberSymbol, P
 LIMIT = 1e300  # beyond this a value is not usable in float64 kernels
 EXP_LIMIT = math.log(LIMIT)
 MAX_PIECES = 4000
+WORK = 200_000  # operations evaluated per proof (about 5 s of iv arithmetic): pieces = WORK / size, at most MAX_PIECES
 UNBOUNDED = None  # the enclosure of a piece where the expression is undefined or beyond LIMIT
 
 
@@ -227,24 +228,29 @@ def _search(enclose, start, end, positive, budget):
     return Outcome(True, pieces=pieces)
 
 
-def prove(enclose, length, positive):
+def pieces_for(operations):
+    """How many pieces a proof of an expression of this size may bisect into."""
+    return int(min(MAX_PIECES, max(16, WORK // max(1, operations))))
+
+
+def prove(enclose, length, positive, budget=MAX_PIECES):
     """Prove that `enclose` (from compile_interval) is finite (and positive) on [0, length].
 
     A refutation is narrowed to the first failing point: everything left of the piece it was
     found in is proved, and the piece is bisected down to the resolution.
     """
-    outcome = _search(enclose, 0.0, float(length), positive, MAX_PIECES)
+    outcome = _search(enclose, 0.0, float(length), positive, budget)
     if outcome.proved or not outcome.decided:
         return outcome
     low, high, found, pieces = 0.0, outcome.point, outcome, outcome.pieces
     resolution = 1e-12 * max(1.0, float(length))
-    while high - low > resolution and pieces < MAX_PIECES:
+    while high - low > resolution and pieces < budget:
         middle = (low + high) / 2
         failed, at = _fails(enclose, middle, positive)
         if failed:
             high, found = middle, Outcome(False, middle, _describe(at), True, pieces)
             continue
-        left = _search(enclose, low, middle, positive, MAX_PIECES - pieces)
+        left = _search(enclose, low, middle, positive, budget - pieces)
         pieces += left.pieces
         if left.proved:
             low = middle

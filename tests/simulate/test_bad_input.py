@@ -129,6 +129,8 @@ def test_every_shipped_summary_is_strict_json(tmp_path):
      '[output]\nwant = ["curvature"]', "B is not positive"),
     ('[rod]\nlength = 10\nbending = "1"\n[solution]\nfamily = "planar"\nmoment_constant = 0.0\n'
      '[output]\nwant = ["curvature"]', "[solution] moment_constant: must be positive"),
+    ('[rod]\nlength = 100\nbending = "2 + ' + "*".join(f"sin({k}*s)" for k in range(1, 15)) + '"\n[solution]\n'
+     'family = "planar"\ninitial_curvature = 1\n[output]\nwant = ["residual"]', "grows to more than 5000 operations"),
     ('[rod]\nlength = 1e9\nbending = "1 + 0.1*sin(s)"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
      '[output]\nwant = ["centerline"]', "node budget [output] max_nodes"),
     ('[rod]\nlength = 10\nbending = "1"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
