@@ -12,6 +12,7 @@ from simulate.output import write_atomic
 
 from . import costs
 from .figure import work_precision_png
+from .user_path import estimate_factors, user_path, worst_ratio
 from .work_precision import as_rows, cases, headline, sweep, table, unvouched
 
 GOAL = 100.0  # headline ratio the toolkit aims for
@@ -46,9 +47,19 @@ def _markdown(records, summary):
     lines = [
         f"# Benchmark results ({'quick' if summary['quick'] else 'full'} run)", "",
         f"Machine: {info['cores']} cores, {info['processor']}, {info['platform']}; Python {info['python']}; {versions}.", "",
+        "## The user path", "",
+        "`rods.compute(scene, want=['centerline'])` (the whole path a user runs) against DOP853 with a hand-written "
+        "scalar right-hand side built once, asked for the same samples, at the loosest rtol whose end point meets the "
+        "scene's tolerance; loop medians.", "",
+        "| scene | L | samples | rods.compute (s) | error | estimate | DOP853 (s) | DOP853 rtol | ratio |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *[f"| {r['scene']} | {r['length']:g} | {r['samples']} | {r['ours_seconds']:.3g} | {r['ours_error']:.2g} | "
+          f"{r['ours_estimate']:.2g} | {r['dop853_seconds'] or float('nan'):.3g} | {r['dop853_rtol'] or float('nan'):.2g} | "
+          f"{r['ratio'] or float('nan'):.1f} |" for r in summary["user_path"]], "",
+        "## The best case", "",
         f"Headline (the worse of {', '.join(r['scene'] for r in summary['headline_by_scene'])}): "
         f"DOP853 (hand-written scalar right-hand side) to an end-point error of 1e-10 takes {ratio} the time the "
-        f"spectral quadrature takes to 1e-12 on {top['scene']} (goal {GOAL:g}x)."
+        f"fixed-mesh spectral quadrature, its panel count picked against the reference, takes to 1e-12 on {top['scene']}."
         + (f" With the generated kernels in DOP853's right-hand side the worse ratio is {summary['headline_kernel_rhs']['ratio']:.0f}x."
            if summary["headline_kernel_rhs"]["ratio"] is not None else ""), "",
         "| scene | ours to 1e-12 (s) | DOP853 to 1e-10 (s) | DOP853 rtol | ratio |", "|---|---|---|---|---|",
@@ -86,6 +97,8 @@ def bench(out, quick=False, strict=False, log=print):
                                   "closed_form_vs_quadrature": exact.check}
     worse, by_scene = headline(records)
     kernel_rhs = headline(records, baseline="DOP853")[0]
+    log("user path (rods.compute against DOP853 with the same samples):")
+    path_rows = user_path(quick, log=log)
     log("symbolic phases and kernel throughput:")
     phases = costs.phase_seconds()
     rates = costs.throughput(points=10 ** 5 if quick else 10 ** 6, mp_points=10 ** 3 if quick else 10 ** 5)
@@ -95,8 +108,10 @@ def bench(out, quick=False, strict=False, log=print):
                  if ref["error"] > 1e-30]
     if worse["ratio"] is None:
         warnings.append(f"headline not measured on {worse['scene']}: no run of one of the two methods reached its error")
-    summary = {"headline": worse, "headline_by_scene": by_scene, "headline_kernel_rhs": kernel_rhs, "goal": GOAL,
-               "goal_met": worse["ratio"] is not None and worse["ratio"] >= GOAL, "quick": quick,
+    summary = {"user_path": path_rows, "user_path_ratio": worst_ratio(path_rows),
+               "user_path_estimate_factors": estimate_factors(path_rows),
+               "headline": worse, "headline_by_scene": by_scene, "headline_kernel_rhs": kernel_rhs, "goal": GOAL,
+               "goal_met": worst_ratio(path_rows) is not None and worst_ratio(path_rows) >= GOAL, "quick": quick,
                "phases": phases, "throughput": rates, "references": references, "machine": machine(),
                "warnings": warnings, "notes": notes, "seconds": round(time.perf_counter() - started, 3)}
     write_atomic(out / "work_precision.csv", _csv(records))
@@ -112,8 +127,11 @@ def bench(out, quick=False, strict=False, log=print):
             f"{row['ours_seconds']} s = {ratio}")
     if kernel_rhs["ratio"] is not None:
         log(f"with the generated kernels in DOP853's right-hand side instead: {kernel_rhs['ratio']:.0f}x on {kernel_rhs['scene']}")
-    log(f"headline (worse scene, {worse['scene']}): "
-        + (f"{worse['ratio']:.0f}x, goal {GOAL:g}x {'met' if summary['goal_met'] else 'NOT met'}" if worse["ratio"] else "not measured"))
+    path_ratio = summary["user_path_ratio"]
+    log(f"user path (what rods.compute does): {path_ratio:.1f}x DOP853 with the same samples, goal {GOAL:g}x "
+        f"{'met' if summary['goal_met'] else 'NOT met'}" if path_ratio else "user path: not measured")
+    log(f"best case (fixed mesh, panels picked against the reference), worse scene {worse['scene']}: "
+        + (f"{worse['ratio']:.0f}x" if worse["ratio"] else "not measured"))
     log("phases: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases.items()))
     for warning in warnings:
         log(f"warning: {warning}")

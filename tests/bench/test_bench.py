@@ -96,6 +96,7 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
     monkeypatch.setattr(bench_run, "cases", lambda quick: tiny)
     monkeypatch.setattr(bench_run.costs, "phase_seconds", lambda: {"derive": 1.0, "check": 2.0, "emit": 0.5})
     monkeypatch.setattr(bench_run.costs, "throughput", lambda **_: [])
+    monkeypatch.setattr(bench_run, "user_path", lambda quick, log: [])
     status = bench_run.bench(tmp_path, quick=True, log=lambda *_: None)
     assert status == 0
     rows = list(csv.reader((tmp_path / "work_precision.csv").open()))
@@ -105,3 +106,14 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
     assert summary["headline"]["ratio"] is None and summary["warnings"]  # fig2b and fig2c were not run
     assert (tmp_path / "work_precision.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert bench_run.bench(tmp_path / "strict", quick=True, strict=True, log=lambda *_: None) == 1
+
+
+def test_the_user_path_times_rods_compute_against_dop853_with_the_same_samples():
+    from bench.user_path import dop853_sampled, row
+
+    found = row("fig2c", 130.0)
+    assert found["samples"] == 1301 and found["ours_error"] <= found["tolerance"] <= 1e-10
+    assert found["dop853_error"] <= found["tolerance"] and found["ratio"] == found["dop853_seconds"] / found["ours_seconds"]
+    assert found["ours_estimate"] >= found["ours_error"]  # an upper bound (how tight is reported, not asserted)
+    solution = dop853_sampled(shipped("fig2c"), numpy.linspace(0, 130, 7), 1e-8)()
+    assert solution.shape == (4, 7)

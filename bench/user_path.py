@@ -1,0 +1,103 @@
+"""What a user runs, side by side with what a careful user would write instead.
+
+Ours: `rods.compute(scene, want=["centerline"])` with the scene's samples and tolerance, the
+whole path (validation, fields, the adaptive integrals, the sampled centerline). Theirs: SciPy's
+DOP853 on the turning-angle system with a hand-written scalar right-hand side, built once outside
+the timed call, asked for the same samples (`t_eval`), at the loosest rtol (half decades) whose
+end point meets the scene's tolerance. Both are timed as loop medians (timeit's autorange, then
+five repeats). Error: max over components of |x(L) - x_ref(L)| against a mpmath reference.
+"""
+import dataclasses
+import math
+import statistics
+import timeit
+
+import numpy
+
+import rods
+
+from .methods import _scalar_system
+from .problems import SCENES, problem
+from .reference import reference
+
+RTOLS = [10.0 ** (-k / 2) for k in range(12, 27)]  # 1e-6 ... 1e-13 in half decades
+REPEATS = 5
+
+
+def loop_seconds(call, repeats=REPEATS):
+    """Median seconds per call over `repeats` loops, each as long as timeit's autorange makes it."""
+    timer = timeit.Timer(call)
+    number, _ = timer.autorange()
+    return statistics.median(timer.repeat(repeats, number)) / number
+
+
+def dop853_sampled(problem_, samples, rtol):
+    """(the whole sampled solution, x(L)) from DOP853 with a scalar right-hand side built once."""
+    from scipy.integrate import solve_ivp
+
+    rhs, start = _scalar_system(problem_)
+    start = numpy.asarray(start, dtype=float)
+    scale = numpy.full(start.shape, max(problem_.initial_radius, 1e-300))
+    scale[0] = 1.0
+
+    def solve():
+        solution = solve_ivp(rhs, (0.0, problem_.length), start, method="DOP853", rtol=rtol, atol=rtol * scale,
+                             t_eval=samples)
+        if solution.status != 0:
+            raise ArithmeticError(f"DOP853 failed: {solution.message}")
+        return solution.y
+    return solve
+
+
+def row(name, length, digits=25, points=28):
+    """One scene at one length: ours and DOP853 to the scene's tolerance, with the same samples."""
+    scene = rods.load(SCENES / f"{name}.toml")
+    scene = dataclasses.replace(scene, length=float(length), want=("centerline",))
+    exact = reference(problem(scene), digits=digits, points=points, check=False)
+    target = [float(v) for v in exact.point]
+    error_of = lambda point: max(abs(a - b) for a, b in zip(point, target))
+
+    ours_call = lambda: rods.compute(scene)
+    result = ours_call()
+    ours_error = error_of(result["centerline"][-1])
+    estimate = result.summary["computed"]["centerline"]["error_estimate"]
+    ours_seconds = loop_seconds(ours_call)
+
+    samples = result.s
+    theirs = {"rtol": None, "seconds": None, "error": None}
+    for rtol in RTOLS:
+        solve = dop853_sampled(problem(scene), samples, rtol)
+        error = error_of(solve()[1:4, -1])
+        if error <= scene.tolerance:
+            theirs = {"rtol": rtol, "seconds": loop_seconds(solve, repeats=3), "error": error}
+            break
+    ratio = theirs["seconds"] / ours_seconds if theirs["seconds"] else None
+    return {"scene": name, "length": float(length), "samples": int(samples.size), "tolerance": scene.tolerance,
+            "ours_seconds": ours_seconds, "ours_error": ours_error, "ours_estimate": estimate,
+            "dop853_seconds": theirs["seconds"], "dop853_error": theirs["error"], "dop853_rtol": theirs["rtol"],
+            "ratio": ratio, "reference_error": exact.error}
+
+
+def user_path(quick, log=print):
+    """The rows of the user path: fig2c at L = 130 (and 10^4 in a full run)."""
+    lengths = (130.0,) if quick else (130.0, 1e4)
+    rows = []
+    for length in lengths:
+        found = row("fig2c", length)
+        rows.append(found)
+        ratio = f"{found['ratio']:.1f}x" if found["ratio"] else "not measured"
+        log(f"  user path fig2c L = {length:g}, {found['samples']} samples: rods.compute {found['ours_seconds'] * 1e3:.3g} ms "
+            f"(error {found['ours_error']:.2g}, estimate {found['ours_estimate']:.2g}); DOP853 "
+            + (f"{found['dop853_seconds'] * 1e3:.3g} ms at rtol {found['dop853_rtol']:.2g}" if found["dop853_seconds"] else "-")
+            + f": {ratio}")
+    return rows
+
+
+def worst_ratio(rows):
+    measured = [r["ratio"] for r in rows if r["ratio"] is not None]
+    return min(measured) if measured else None
+
+
+def estimate_factors(rows):
+    """estimate / true error of our runs (>= 1 for an honest estimate)."""
+    return [r["ours_estimate"] / r["ours_error"] if r["ours_error"] > 0 else math.inf for r in rows]
