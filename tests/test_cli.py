@@ -57,3 +57,16 @@ def test_a_missing_paper_skips_outside_ci_and_fails_in_ci(tmp_path, monkeypatch)
     monkeypatch.setenv("CI", "true")
     with pytest.raises(pytest.fail.Exception, match="CI needs the shared folder"):
         paper_labels(missing)
+
+
+def test_a_baseline_records_every_verdict_and_any_change_fails(tmp_path, capsys):
+    recorded = tmp_path / "baseline.json"
+    assert main(["check", "--equations", "--quiet", "--write-baseline", str(recorded)]) == 0
+    assert main(["check", "--equations", "--quiet", "--baseline", str(recorded)]) == 0
+    baseline = json.loads(recorded.read_text())
+    assert baseline["equations"]["dif3r"] == "misprint" and baseline["equations"]["dif_1"] == "match"
+    baseline["equations"]["dif3r"] = "match"  # as if the misprint had been transcribed away
+    recorded.write_text(json.dumps(baseline))
+    capsys.readouterr()
+    assert main(["check", "--equations", "--quiet", "--baseline", str(recorded)]) == 1
+    assert "equations dif3r: match -> misprint" in capsys.readouterr().out
