@@ -1,7 +1,7 @@
 """Run a scene: compute its plan (simulate.compute) and write its folder as one run."""
 from pathlib import Path
 
-from .compute import EQUILIBRIUM, NOT_EQUILIBRIUM, compute  # noqa: F401  (re-exported verdicts)
+from .compute import compute
 from .output import csv_text, json_text, strict as strict_json, write_folder
 
 EXIT_OK, EXIT_TOLERANCE, EXIT_NOT_EQUILIBRIUM = 0, 1, 2
