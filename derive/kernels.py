@@ -10,11 +10,13 @@ from sympy import Abs, Add, Derivative, Symbol, UnevaluatedExpr, expand, sin, sq
 from sympy.codegen.cfunctions import hypot
 from sympy.core.function import AppliedUndef
 
+from .jacobi import Fb, Fn
 from .model import A0, B, B0, C, C0, D, K, M3, beta, c, energy, f3, kF, kappa0, lam, s, s0, tau, tau0, w
 from .registry import result
 from .rewrite import solve_linear
 
-FUNCTION_NAMES = {B: "bending", C: "twisting", kF: "curvature", tau: "torsion", f3: "tension", w: "lancret_w"}
+FUNCTION_NAMES = {B: "bending", C: "twisting", kF: "curvature", tau: "torsion", f3: "tension", w: "lancret_w",
+                  Fn: "force_normal", Fb: "force_binormal"}
 SYMBOL_NAMES = {
     s: "s", M3: "torsional_moment", beta: "lancret_ratio", K: "ring_curvature", A0: "ring_a0",
     B0: "ring_b0", C0: "ring_c0", c: "moment_constant", kappa0: "helix_curvature", tau0: "helix_torsion",
@@ -67,7 +69,7 @@ def _arguments(expr, order):
 
 ORDER = (
     "s", "bending", "bending_d1", "bending_d2", "bending_d3", "twisting", "curvature", "curvature_d1",
-    "curvature_d2", "curvature_d3", "torsion", "torsion_d1", "torsion_d2", "torsion_d3", "tension", "tension_d1", "bending_at_0", "curvature_at_0",
+    "curvature_d2", "curvature_d3", "torsion", "torsion_d1", "torsion_d2", "torsion_d3", "force_normal", "force_binormal", "tension", "tension_d1", "bending_at_0", "curvature_at_0",
     "torsional_moment", "lancret_ratio", "moment_constant", "ring_curvature", "ring_a0", "ring_b0",
     "ring_c0", "helix_curvature", "helix_torsion", "lancret_w", "lancret_w_d1", "lancret_w_d2", "lancret_w_d3",
     "lancret_w_at_0", "lancret_lambda", "lancret_energy", "lancret_D", "lancret_s0", "branch_sign",
@@ -157,6 +159,18 @@ def kernels():
         kernel("circular_helix_residual", "Blinha", "(dif_1) on a circular helix: -2 k_F tau_F B'.",
                result("Blinha")),
         *lancret_kernels(),
+        *jacobi_kernels(),
+    )
+
+
+def jacobi_kernels():
+    """The coefficient matrices of the Jacobi equations Y' = A Y, in the Frenet frame (jac_frenet, jac_straight)."""
+    return (
+        kernel("jacobi_matrix", "jac_frenet", "A(s) of Y' = A Y, Y = (w, delta x, delta F, delta M) on (n, b, t): (12, 12).",
+               result("jac_frenet"), "B and C must be positive."),
+        kernel("jacobi_matrix_straight", "jac_straight",
+               "A(s) on a straight rod, without delta x . t and delta F . t: (10, 10).", result("jac_straight"),
+               "B and C must be positive."),
     )
 
 

@@ -6,7 +6,7 @@ the paper's `\\label`s; the few steps the paper does in prose carry descriptive 
 from dataclasses import dataclass
 from functools import cache
 
-from . import appendix, frenet, helical, lancret, planar, statics
+from . import appendix, frenet, helical, jacobi, lancret, planar, statics
 
 CHAIN = (
     # Vector statics and the component equations (Sec. II)
@@ -98,6 +98,22 @@ CHAIN = (
     ("lancret_initial_radius", ("helix_axis_angle", "lan2", "lancret_torsion_of_w"),
      "(X0) with tau_F from (lancret_torsion_of_w)", helical.X0),
     ("lancret_untwisted", ("lancret_B",), "M3 = 0", lancret.lancret_untwisted),
+    # The second variation about an equilibrium (not in the paper)
+    ("jac_directors", (), "definition: delta d_i = w x d_i, first order in eps", jacobi.jac_directors),
+    ("jac_twist", ("jac_directors", "dis"), "perturb (dis), first order in eps, solve for delta k", jacobi.jac_twist),
+    ("jac_strain", ("jac_twist", "jac_directors", "dis"), "perturb k_i = k . d_i, first order", jacobi.jac_strain),
+    ("jac_moment", ("kir1_c", "jac_strain", "jac_directors"), "perturb (kir1_c), first order", jacobi.jac_moment),
+    ("jac_legendre", ("jac_moment",), "Hessian of the strain energy; equals d(delta M)/d(w')", jacobi.jac_legendre),
+    ("jac_force", ("dis", "F"), "perturb (kir1_a), first order", jacobi.jac_force),
+    ("jac_moment_balance", ("kir1_c", "F", "dis", "jac_directors"), "perturb (kir1_b) and d3, first order",
+     jacobi.jac_moment_balance),
+    ("jac_position", ("dis", "jac_directors"), "perturb x' = d3, first order", jacobi.jac_position),
+    ("jac_system", ("jac_moment", "jac_force", "jac_moment_balance", "jac_position"),
+     "solve for the twelve derivatives, Jacobian in Y", jacobi.jac_system),
+    ("jac_frenet", ("jac_system", "def_xi", "hel_k1", "hel_k2", "k3", "F_frenet", "twist_rate"),
+     "turn each block by (def_xi), substitute, sin^2 + cos^2 = 1", jacobi.jac_frenet),
+    ("jac_straight", ("jac_frenet",), "k_F = 0, drop the two axial unknowns", jacobi.jac_straight),
+    ("jac_clamped", ("jac_system",), "definition: w(0) = 0, delta x(0) = 0, unit (delta F(0), delta M(0))", jacobi.jac_clamped),
 )
 
 
@@ -109,6 +125,7 @@ PARTS = (
     ("p1", "Planar solutions (Sec. III)", True),
     ("lan2", "Helical solutions (Sec. IV)", True),
     ("lancret_separation", "Beyond the paper: the Lancret branch with (B tau_F)' != 0", False),
+    ("jac_directors", "Beyond the paper: the second variation (Jacobi equations)", False),
 )
 
 

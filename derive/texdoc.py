@@ -26,7 +26,20 @@ VECTORS = {  # label: (left side, basis, the components are a residual set to ze
     "F2": (r"\mathbf{F}", FRENET, False),
     "F2_on_helix": (r"\mathbf{F}", FRENET, False),
     "lancret_force": (r"\mathbf{F}", FRENET, False),
+    "jac_twist": (r"\delta\mathbf{k}", DIRECTORS, False),
+    "jac_strain": (r"(\delta k_i)\,\mathbf{d}_i", DIRECTORS, False),
+    "jac_moment": (r"\delta\mathbf{M}", DIRECTORS, False),
+    "jac_force": (r"\delta\mathbf{F}'", DIRECTORS, True),
+    "jac_moment_balance": (r"(\delta\mathbf{M}' - \delta(\mathbf{F}\times\mathbf{d}_3))", DIRECTORS, True),
+    "jac_position": (r"(\delta\mathbf{x}' - \delta\mathbf{d}_3)", DIRECTORS, True),
 }
+MATRICES = {  # label: what the matrix is
+    "def_xi": r"(\mathbf{d}_1\;\mathbf{d}_2\;\mathbf{d}_3) = (\mathbf{n}\;\mathbf{b}\;\mathbf{t})",
+    "jac_directors": r"(\mathbf{d}_i + \epsilon\,\mathbf{w}\times\mathbf{d}_i)_{i=1,2,3} = (\mathbf{d}_1\;\mathbf{d}_2\;\mathbf{d}_3)",
+    "jac_legendre": r"\frac{\partial^2 W}{\partial k_i\,\partial k_j} = \frac{\partial\,\delta M_i}{\partial w_j'} =",
+    "jac_clamped": r"Y(0) =",
+}
+SPARSE = {"jac_system": "A", "jac_frenet": r"\bar{A}", "jac_straight": r"\bar{A}^{\mathrm{straight}}"}  # by nonzero entry
 
 
 def tex_text(text):
@@ -76,15 +89,30 @@ def _vector_lines(label, vector):
     nonzero = [(component, b) for component, b in zip(vector, basis) if component != 0]
     if not nonzero:
         return [f"{lhs} = 0"]
-    body = " + ".join(rf"\left({latex(component)}\right) {b}" if isinstance(component, Add)
-                      else rf"{latex(component)}\, {b}" for component, b in nonzero)
-    return [f"{lhs} = {body.replace('+ -', '- ')}"]
+    terms = [rf"\left({latex(component)}\right) {b}" if isinstance(component, Add)
+             else rf"{latex(component)}\, {b}" for component, b in nonzero]
+    body = " + ".join(terms).replace("+ -", "- ")
+    if len(body) <= LINE_WIDTH:
+        return [f"{lhs} = {body}"]
+    return [f"{lhs} ={{}}& {terms[0]}"] + [f"&+ {term}" for term in terms[1:]]
+
+
+def _sparse_lines(name, matrix):
+    """The nonzero entries of a large matrix, one row per line (1-based indices)."""
+    lines = []
+    for i in range(matrix.rows):
+        entries = [rf"{name}_{{{i + 1},{j + 1}}} = {latex(matrix[i, j])}" for j in range(matrix.cols) if matrix[i, j] != 0]
+        if entries:
+            lines.append("&" + r",\quad ".join(entries))
+    return lines
 
 
 def display(label, result, tag=None):
     """An amsmath display of one result, labelled `tag` (unnumbered without one)."""
-    if isinstance(result, MatrixBase) and result.shape == (3, 3):
-        lines = [r"(\mathbf{d}_1\;\mathbf{d}_2\;\mathbf{d}_3) = (\mathbf{n}\;\mathbf{b}\;\mathbf{t})" + latex(result)]
+    if isinstance(result, MatrixBase) and label in SPARSE:
+        lines = _sparse_lines(SPARSE[label], result)
+    elif isinstance(result, MatrixBase) and label in MATRICES:
+        lines = [MATRICES[label] + " " + latex(result)]
     elif isinstance(result, MatrixBase):
         lines = _vector_lines(label, result) if label in VECTORS else [latex(result)]
     elif isinstance(result, Eq):

@@ -629,6 +629,45 @@ def lancret_force_magnitude(lancret_ratio, lancret_lambda, lancret_energy, lancr
     return (mpmath.mpf(1)/mpmath.mpf(2))*mpmath.sqrt(lancret_D**2*lancret_lambda**2 + 8*lancret_energy*lancret_ratio**2)
 
 
+def jacobi_matrix(bending, twisting, curvature, torsion, force_normal, force_binormal, tension, torsional_moment):
+    """A(s) of Y' = A Y, Y = (w, delta x, delta F, delta M) on (n, b, t): (12, 12).
+
+    From (jac_frenet). B and C must be positive.
+    """
+    bending = mpmath.mpmathify(bending)
+    twisting = mpmath.mpmathify(twisting)
+    curvature = mpmath.mpmathify(curvature)
+    torsion = mpmath.mpmathify(torsion)
+    force_normal = mpmath.mpmathify(force_normal)
+    force_binormal = mpmath.mpmathify(force_binormal)
+    tension = mpmath.mpmathify(tension)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    common_0 = 1/bending
+    common_1 = -common_0*torsional_moment + torsion
+    common_2 = -curvature
+    common_3 = 1/twisting
+    common_4 = -torsion
+    return mpmath.matrix([[0, common_1, 0, 0, 0, 0, 0, 0, 0, common_0, 0, 0], [-common_1, 0, 0, 0, 0, 0, 0, 0, 0, 0, common_0, 0], [-bending*common_3*curvature - common_2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, common_3], [0, 1, 0, 0, torsion, common_2, 0, 0, 0, 0, 0, 0], [-1, 0, 0, common_4, 0, 0, 0, 0, 0, 0, 0, 0], [0, 0, 0, curvature, 0, 0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, torsion, common_2, 0, 0, 0], [0, 0, 0, 0, 0, 0, common_4, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, curvature, 0, 0, 0, 0, 0], [tension, 0, 0, 0, 0, 0, 0, 1, 0, 0, torsion, common_2], [0, tension, 0, 0, 0, 0, -1, 0, 0, common_4, 0, 0], [-force_normal, -force_binormal, 0, 0, 0, 0, 0, 0, 0, curvature, 0, 0]])
+
+
+def jacobi_matrix_straight(bending, twisting, torsion, force_normal, force_binormal, tension, torsional_moment):
+    """A(s) on a straight rod, without delta x . t and delta F . t: (10, 10).
+
+    From (jac_straight). B and C must be positive.
+    """
+    bending = mpmath.mpmathify(bending)
+    twisting = mpmath.mpmathify(twisting)
+    torsion = mpmath.mpmathify(torsion)
+    force_normal = mpmath.mpmathify(force_normal)
+    force_binormal = mpmath.mpmathify(force_binormal)
+    tension = mpmath.mpmathify(tension)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    common_0 = 1/bending
+    common_1 = -common_0*torsional_moment + torsion
+    common_2 = -torsion
+    return mpmath.matrix([[0, common_1, 0, 0, 0, 0, 0, common_0, 0, 0], [-common_1, 0, 0, 0, 0, 0, 0, 0, common_0, 0], [0, 0, 0, 0, 0, 0, 0, 0, 0, 1/twisting], [0, 1, 0, 0, torsion, 0, 0, 0, 0, 0], [-1, 0, 0, common_2, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, torsion, 0, 0, 0], [0, 0, 0, 0, 0, common_2, 0, 0, 0, 0], [tension, 0, 0, 0, 0, 0, 1, 0, torsion, 0], [0, tension, 0, 0, 0, -1, 0, common_2, 0, 0], [-force_normal, -force_binormal, 0, 0, 0, 0, 0, 0, 0, 0]])
+
+
 ARGUMENTS = {
     'generalized_helix_curvature': ('bending', 'torsional_moment', 'lancret_ratio'),
     'generalized_helix_curvature_d1': ('bending', 'bending_d1', 'torsional_moment', 'lancret_ratio'),
@@ -679,6 +718,8 @@ ARGUMENTS = {
     'lancret_initial_radius': ('curvature_at_0', 'lancret_w_at_0', 'lancret_lambda'),
     'lancret_half_width': ('torsional_moment', 'lancret_ratio', 'lancret_lambda', 'lancret_energy'),
     'lancret_force_magnitude': ('lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_D'),
+    'jacobi_matrix': ('bending', 'twisting', 'curvature', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
+    'jacobi_matrix_straight': ('bending', 'twisting', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
 }
 
 SOURCES = {
@@ -731,4 +772,6 @@ SOURCES = {
     'lancret_initial_radius': 'lancret_initial_radius',
     'lancret_half_width': 'lancret_admissible',
     'lancret_force_magnitude': 'lancret_force_magnitude',
+    'jacobi_matrix': 'jac_frenet',
+    'jacobi_matrix_straight': 'jac_straight',
 }

@@ -12,6 +12,16 @@ def _shaped(value, *inputs):
     return numpy.broadcast_to(value, shape).copy()
 
 
+def _matrix(rows, *inputs):
+    """Nested lists of entries as a float64 array of shape (broadcast shape of the inputs) + (rows, columns)."""
+    shape = numpy.broadcast_shapes(*(numpy.shape(x) for x in inputs))
+    value = numpy.empty(shape + (len(rows), len(rows[0])))
+    for i, row in enumerate(rows):
+        for j, entry in enumerate(row):
+            value[..., i, j] = entry
+    return value
+
+
 def generalized_helix_curvature(bending, torsional_moment, lancret_ratio):
     """k_F = beta M3 / B on the generalized helix.
 
@@ -733,6 +743,49 @@ def lancret_force_magnitude(lancret_ratio, lancret_lambda, lancret_energy, lancr
     return _shaped(value, lancret_ratio, lancret_lambda, lancret_energy, lancret_D)
 
 
+def jacobi_matrix(bending, twisting, curvature, torsion, force_normal, force_binormal, tension, torsional_moment):
+    """A(s) of Y' = A Y, Y = (w, delta x, delta F, delta M) on (n, b, t): (12, 12).
+
+    From (jac_frenet). B and C must be positive.
+    """
+    bending = numpy.asarray(bending, dtype=numpy.float64)
+    twisting = numpy.asarray(twisting, dtype=numpy.float64)
+    curvature = numpy.asarray(curvature, dtype=numpy.float64)
+    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    force_normal = numpy.asarray(force_normal, dtype=numpy.float64)
+    force_binormal = numpy.asarray(force_binormal, dtype=numpy.float64)
+    tension = numpy.asarray(tension, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = bending**(-1.0)
+        common_1 = -common_0*torsional_moment + torsion
+        common_2 = -curvature
+        common_3 = twisting**(-1.0)
+        common_4 = -torsion
+        value = [[0, common_1, 0, 0, 0, 0, 0, 0, 0, common_0, 0, 0], [-common_1, 0, 0, 0, 0, 0, 0, 0, 0, 0, common_0, 0], [-bending*common_3*curvature - common_2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, common_3], [0, 1, 0, 0, torsion, common_2, 0, 0, 0, 0, 0, 0], [-1, 0, 0, common_4, 0, 0, 0, 0, 0, 0, 0, 0], [0, 0, 0, curvature, 0, 0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, torsion, common_2, 0, 0, 0], [0, 0, 0, 0, 0, 0, common_4, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, curvature, 0, 0, 0, 0, 0], [tension, 0, 0, 0, 0, 0, 0, 1, 0, 0, torsion, common_2], [0, tension, 0, 0, 0, 0, -1, 0, 0, common_4, 0, 0], [-force_normal, -force_binormal, 0, 0, 0, 0, 0, 0, 0, curvature, 0, 0]]
+    return _matrix(value, bending, twisting, curvature, torsion, force_normal, force_binormal, tension, torsional_moment)
+
+
+def jacobi_matrix_straight(bending, twisting, torsion, force_normal, force_binormal, tension, torsional_moment):
+    """A(s) on a straight rod, without delta x . t and delta F . t: (10, 10).
+
+    From (jac_straight). B and C must be positive.
+    """
+    bending = numpy.asarray(bending, dtype=numpy.float64)
+    twisting = numpy.asarray(twisting, dtype=numpy.float64)
+    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    force_normal = numpy.asarray(force_normal, dtype=numpy.float64)
+    force_binormal = numpy.asarray(force_binormal, dtype=numpy.float64)
+    tension = numpy.asarray(tension, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = bending**(-1.0)
+        common_1 = -common_0*torsional_moment + torsion
+        common_2 = -torsion
+        value = [[0, common_1, 0, 0, 0, 0, 0, common_0, 0, 0], [-common_1, 0, 0, 0, 0, 0, 0, 0, common_0, 0], [0, 0, 0, 0, 0, 0, 0, 0, 0, twisting**(-1.0)], [0, 1, 0, 0, torsion, 0, 0, 0, 0, 0], [-1, 0, 0, common_2, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, torsion, 0, 0, 0], [0, 0, 0, 0, 0, common_2, 0, 0, 0, 0], [tension, 0, 0, 0, 0, 0, 1, 0, torsion, 0], [0, tension, 0, 0, 0, -1, 0, common_2, 0, 0], [-force_normal, -force_binormal, 0, 0, 0, 0, 0, 0, 0, 0]]
+    return _matrix(value, bending, twisting, torsion, force_normal, force_binormal, tension, torsional_moment)
+
+
 ARGUMENTS = {
     'generalized_helix_curvature': ('bending', 'torsional_moment', 'lancret_ratio'),
     'generalized_helix_curvature_d1': ('bending', 'bending_d1', 'torsional_moment', 'lancret_ratio'),
@@ -783,6 +836,8 @@ ARGUMENTS = {
     'lancret_initial_radius': ('curvature_at_0', 'lancret_w_at_0', 'lancret_lambda'),
     'lancret_half_width': ('torsional_moment', 'lancret_ratio', 'lancret_lambda', 'lancret_energy'),
     'lancret_force_magnitude': ('lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_D'),
+    'jacobi_matrix': ('bending', 'twisting', 'curvature', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
+    'jacobi_matrix_straight': ('bending', 'twisting', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
 }
 
 SOURCES = {
@@ -835,4 +890,6 @@ SOURCES = {
     'lancret_initial_radius': 'lancret_initial_radius',
     'lancret_half_width': 'lancret_admissible',
     'lancret_force_magnitude': 'lancret_force_magnitude',
+    'jacobi_matrix': 'jac_frenet',
+    'jacobi_matrix_straight': 'jac_straight',
 }

@@ -143,8 +143,12 @@ ORACLES = {
 RING_DERIVATIVES = {"ring_stiffness_d2": lambda v, f: f + v["ring_curvature"] ** 2 * _ring_stiffness(v) - v["ring_c0"]}  # (eqB)
 
 
+# checked in tests/generated/test_jacobi_kernels.py against a finite-difference linearisation of the statics
+LINEARISED = {"jacobi_matrix", "jacobi_matrix_straight"}
+
+
 def test_every_kernel_has_an_independent_oracle():
-    assert set(NAMES) == set(ORACLES) | set(DERIVATIVES)
+    assert set(NAMES) == set(ORACLES) | set(DERIVATIVES) | LINEARISED
 
 
 @pytest.mark.parametrize("name", sorted(ORACLES) + sorted(RING_DERIVATIVES))

@@ -11,7 +11,7 @@ import tokenize
 import mpmath
 import numpy
 import pytest
-from sympy import Add, Symbol, expand
+from sympy import Add, MatrixBase, Symbol, expand
 
 from derive.kernels import kernels
 from generated import mpmath_kernels, numpy_kernels
@@ -42,13 +42,20 @@ def _inputs(kernel, rng, scale=1.0):
     return values
 
 
-def _reference(kernel, values):
+def _entries(kernel):
+    """(index, expression) of each value a kernel returns: () for a scalar, (i, j) for a matrix."""
+    if isinstance(kernel.expr, MatrixBase):
+        return [((i, j), kernel.expr[i, j]) for i in range(kernel.expr.rows) for j in range(kernel.expr.cols)]
+    return [((), kernel.expr)]
+
+
+def _reference(expr, arguments, values):
     with mpmath.workdps(40):
         exact = {Symbol(k, real=True): mpmath.mpf(v) for k, v in values.items()}
-        terms = list(Add.make_args(expand(kernel.expr)))
-        terms += [x * kernel.expr.diff(x) for x in kernel.arguments]
+        terms = list(Add.make_args(expand(expr)))
+        terms += [x * expr.diff(x) for x in arguments]
         term_values = [abs(mpmath.mpf(str(t.evalf(40, subs=exact)))) for t in terms]
-        value = mpmath.mpf(str(kernel.expr.evalf(40, subs=exact)))
+        value = mpmath.mpf(str(expr.evalf(40, subs=exact)))
         return value, mpmath.fsum(term_values)
 
 
@@ -57,15 +64,19 @@ def _reference(kernel, values):
 def test_numpy_and_mpmath_kernels_agree_with_sympy_evalf(name, scale):
     kernel, rng = KERNELS[name], random.Random(f"{name}-{scale}")
     numpy_kernel, mpmath_kernel = getattr(numpy_kernels, name), getattr(mpmath_kernels, name)
-    for _ in range(20):
+    entries = _entries(kernel)
+    for _ in range(20 if len(entries) == 1 else 2):
         values = _inputs(kernel, rng, scale)
-        reference, term_scale = _reference(kernel, values)
         with mpmath.workdps(40):
             high = mpmath_kernel(**{k: mpmath.mpf(v) for k, v in values.items()})
-            assert abs(high - reference) <= mpmath.mpf(10) ** -30 * (abs(reference) + term_scale)
-        low = float(numpy_kernel(**values))
-        bound = 64 * EPS * float(abs(reference) + term_scale)
-        assert abs(low - float(reference)) <= bound, (values, low, reference)
+        low = numpy.asarray(numpy_kernel(**values))
+        for index, expr in entries:
+            reference, term_scale = _reference(expr, kernel.arguments, values)
+            with mpmath.workdps(40):
+                value = high[index] if index else high
+                assert abs(value - reference) <= mpmath.mpf(10) ** -30 * (abs(reference) + term_scale), index
+            bound = 64 * EPS * float(abs(reference) + term_scale)
+            assert abs(float(low[index]) - float(reference)) <= bound, (values, index, low[index], reference)
 
 
 @pytest.mark.parametrize("name", sorted(KERNELS))
@@ -74,7 +85,8 @@ def test_numpy_kernels_are_vectorised_and_never_nan_on_valid_input(name):
     samples = [_inputs(kernel, rng) for _ in range(200)]
     arrays = {k: numpy.array([sample[k] for sample in samples]) for k in samples[0]}
     values = getattr(numpy_kernels, name)(**arrays)
-    assert values.shape == (200,) and values.dtype == numpy.float64
+    shape = kernel.expr.shape if isinstance(kernel.expr, MatrixBase) else ()
+    assert values.shape == (200, *shape) and values.dtype == numpy.float64
     assert numpy.all(numpy.isfinite(values))
 
 
@@ -87,7 +99,9 @@ def test_constant_kernels_broadcast_to_the_input_shape():
 
 def test_every_kernel_that_divides_says_what_happens_at_zero():
     for kernel in kernels():
-        _, denominator = kernel.expr.as_numer_denom()
+        _, denominator = (kernel.expr if isinstance(kernel.expr, MatrixBase) else [kernel.expr])[0].as_numer_denom()
+        for index, expr in _entries(kernel):
+            denominator = denominator * expr.as_numer_denom()[1]
         if denominator.free_symbols:
             assert kernel.degenerate, kernel.name
             assert kernel.degenerate in " ".join(getattr(numpy_kernels, kernel.name).__doc__.split())

@@ -33,7 +33,7 @@ def _worst_multiple(name, columns):
     worst_difference, worst_size = 0.0, 0.0
     for i in range(len(POINTS)):
         values = {k: float(numpy.broadcast_to(v, POINTS.shape)[i]) for k, v in columns.items()}
-        exact, scale = _reference(kernel, values)
+        exact, scale = _reference(kernel.expr, kernel.arguments, values)
         unit = EPS * float(abs(exact) + scale)
         worst_difference = max(worst_difference, abs(float(low[i]) - float(exact)) / unit)
         worst_size = max(worst_size, abs(float(low[i])) / unit)
