@@ -171,6 +171,9 @@ def _scene_line(summary, code, out):
         extra += f", max |residual| = {_number(summary['equilibrium_residual_max'])}"
     if "closure_gap" in summary:
         extra += f", closure gap {_number(summary['closure_gap'])}"
+    if "clamped_stable" in summary:
+        extra += (", clamped stable" if summary["clamped_stable"] else
+                  f", critical length {summary['critical_length']:.12g} (+- {_number(summary['critical_length_error'])})")
     mark = "FAILED" if code else "WARN" if summary["warnings"] else "ok"
     return f"  {mark:6s} {summary['scene']:32s} {verdict}{expected}{extra}  -> {out}/{summary['scene']}/"
 

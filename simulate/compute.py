@@ -18,8 +18,9 @@ from .expressions import Profile, parse
 from .families import fields as family_fields
 from .features import breakpoints
 from .plan import GRAPH, plan
-from .scene import WANTS
+from .scene import WANTS, check_wants
 from .spectral import DEGREE, antiderivative
+from .stability import critical_length, jacobi_matrix
 
 EQUILIBRIUM, NOT_EQUILIBRIUM = "equilibrium", "not-an-equilibrium"
 PANEL_LENGTH = 8.0  # the adaptive integrals' first mesh: one panel per 8 units of length
@@ -175,12 +176,24 @@ def residual(state):
     return "generated kernels (dif_1)-(dif_3)", None, s.size
 
 
+def stability(state):
+    scene = state.scene
+    found = critical_length(jacobi_matrix(scene, state.fields), scene.length, whole_rod="figure" in scene.want)
+    state.values["stability"] = found
+    if found.note:
+        state.warnings.append(f"stability: relative accuracy 1e-10 not met (error estimate {found.error:.3g}): {found.note}")
+    return "clamped conjugate points of the Jacobi equations (jac_frenet): order-6 Magnus, pencil Newton", \
+        found.error, 3 * found.steps
+
+
 def figure(state):
     try:
-        from .figures import figure_png
+        from .figures import figure_png, stability_png
     except ImportError as error:
         raise SceneError(f"scene {state.scene.name}: [output] want",
                          f"'figure' needs matplotlib ({error.name} is missing): pip install -e '.[figures]'") from None
+    if "stability" in state.values:
+        state.values["stability_figure"] = stability_png(state.scene, state.values["stability"])
     points = state.values["centerline"]
     axis = None
     if state.scene.family in ("generalized-helix", "circular-helix", "lancret"):
@@ -193,7 +206,7 @@ def figure(state):
 QUANTITIES = {"equilibrium": equilibrium, "curvature": curvature, "torsion": torsion, "turning-angle": turning_angle,
               "frenet-frame": frenet_frame, "centerline": centerline, "twist-density": twist_density,
               "twist-angle": twist_angle, "material-frame": material_frame, "force": force, "moment": moment,
-              "residual": residual, "figure": figure}
+              "residual": residual, "stability": stability, "figure": figure}
 assert set(QUANTITIES) == set(GRAPH)
 
 
@@ -245,6 +258,7 @@ class Result:
     tables: dict
     summary: dict
     figure: bytes = None
+    stability_figure: bytes = None  # the singularity measure against s, with "stability" and "figure"
 
     def __getitem__(self, name):
         """The table `name` without its s column: (n,) for one column, else (n, columns)."""
@@ -268,7 +282,9 @@ def with_want(scene, want):
             raise SceneError(f"scene {scene.path.name}: want", f"unknown quantity {item!r}; any of: {', '.join(WANTS)}")
     if not want:
         raise SceneError(f"scene {scene.path.name}: want", "asks for nothing")
-    return dataclasses.replace(scene, want=tuple(dict.fromkeys(want)))
+    scene = dataclasses.replace(scene, want=tuple(dict.fromkeys(want)))
+    check_wants(scene, f"scene {scene.path.name}")
+    return scene
 
 
 def compute(scene, want=None):
@@ -289,7 +305,7 @@ def compute(scene, want=None):
                                                         + state.computed["turning-angle"]["seconds"], 6)
     wanted = {name: table for name, table in state.tables.items() if name in scene.want}
     summary = _summary(state, quantities, time.perf_counter() - started)
-    return Result(state.s, wanted, summary, state.values.get("figure"))
+    return Result(state.s, wanted, summary, state.values.get("figure"), state.values.get("stability_figure"))
 
 
 def _summary(state, quantities, seconds):
@@ -311,6 +327,13 @@ def _summary(state, quantities, seconds):
         summary["total_turning"] = float(values["theta"][-1] - values["theta"][0])
     if fields.admissible is not None:
         summary["admissible_interval"] = fields.admissible
+    if "stability" in values:
+        found = values["stability"]
+        summary["critical_length"] = None if found.critical_length is None else float(found.critical_length)
+        summary["critical_length_error"] = float(found.error)
+        summary["clamped_stable"] = found.critical_length is None
+        if found.measure is not None:
+            summary["conjugate_points"] = [float(r) for r in found.conjugate_points]
     for key in ("equilibrium_residual_max", "equilibrium_residual_at", "force_max", "force_magnitude_spread", "residual_max"):
         if key in values:
             summary[key] = values[key]

@@ -50,3 +50,23 @@ def figure_png(scene, s, centerline, curvature, axis=None):
     fig.savefig(buffer, format="png")
     plt.close(fig)
     return buffer.getvalue()
+
+
+def stability_png(scene, found):
+    """PNG bytes of the clamped test's singularity measure against s, conjugate points marked."""
+    fig, axes = plt.subplots(figsize=(7, 3.5), dpi=100)
+    axes.axhline(0.0, color="0.6", linewidth=0.8)
+    axes.plot(found.nodes, found.measure, linewidth=1.2, label=r"$\det J / \sqrt{\det \Phi^T \Phi}$")
+    for number, point in enumerate(found.conjugate_points):
+        axes.axvline(point, color="C3", linestyle="--", linewidth=1, label="conjugate points" if number == 0 else None)
+    axes.set_xlabel("s")
+    axes.set_ylabel("singularity measure")
+    axes.set_xlim(0, scene.length)
+    critical = "none in (0, L]: clamped stable" if found.critical_length is None else f"critical length {found.critical_length:.10g}"
+    axes.set_title(f"{scene.name}: {critical}")
+    axes.legend(loc="upper right")
+    fig.tight_layout()
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    plt.close(fig)
+    return buffer.getvalue()

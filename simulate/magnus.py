@@ -11,6 +11,8 @@ precision.
 """
 from dataclasses import dataclass
 
+import math
+
 import numpy
 
 SQRT3 = numpy.sqrt(3.0)
@@ -86,3 +88,55 @@ def integrate(curvature, torsion, length, steps, frame, position, keep=True):
     if not keep:
         frames, positions = [Q[None]], [x.astype(float)[None]]
     return Path(numpy.concatenate(frames), numpy.concatenate(positions), worst, 4 * steps)
+
+
+# Sixth-order Magnus steps for a linear system Y' = A(s) Y (three Gauss-Legendre points per step)
+GAUSS3 = 0.5 + numpy.array([-1.0, 0.0, 1.0]) * numpy.sqrt(15.0) / 10
+TAYLOR_DEGREE = 14  # terms of exp(X) for ||X|| <= 1/2: truncation below 1e-19 of ||exp(X)||
+
+
+def _commutator(x, y):
+    return x @ y - y @ x
+
+
+def expm(matrices):
+    """exp of each matrix of a stack (n, d, d): scaling and squaring around a Taylor polynomial."""
+    norm = float(numpy.max(numpy.sum(numpy.abs(matrices), axis=-1), initial=0.0))
+    squarings = max(0, math.ceil(math.log2(norm / 0.5))) if norm > 0.5 else 0
+    x = matrices / 2.0 ** squarings
+    identity = numpy.eye(matrices.shape[-1])
+    result = identity + x / TAYLOR_DEGREE
+    for k in range(TAYLOR_DEGREE - 1, 0, -1):
+        result = identity + (x @ result) / k
+    for _ in range(squarings):
+        result = result @ result
+    return result
+
+
+def linear_propagators(matrix, starts, h):
+    """exp(Omega) over [s0, s0 + h] for each s0, Omega the order-6 Magnus expansion of Y' = A(s) Y.
+
+    `matrix(points)` returns A at each point, (n, d, d).
+    """
+    values = matrix((starts[:, None] + h * GAUSS3).reshape(-1))
+    return expm(magnus6(values.reshape(starts.size, 3, *values.shape[1:]), h))
+
+
+def magnus6(values, h):
+    """Order-6 Magnus exponent of each step from A at its three Gauss-Legendre points, (n, 3, d, d).
+
+    Blanes, Casas, Oteo and Ros (2009): alpha_k are the Legendre moments of A over the step.
+    """
+    a1, a2, a3 = values[:, 0], values[:, 1], values[:, 2]
+    alpha1 = h * a2
+    alpha2 = numpy.sqrt(15.0) * h / 3 * (a3 - a1)
+    alpha3 = 10 * h / 3 * (a3 - 2 * a2 + a1)
+    c1 = _commutator(alpha1, alpha2)
+    c2 = -_commutator(alpha1, 2 * alpha3 + c1) / 60
+    return alpha1 + alpha3 / 12 + _commutator(-20 * alpha1 - alpha3 + c1, alpha2 + c2) / 240
+
+
+def transported(propagators, start):
+    """Y after each step, Y_{k+1} = E_k Y_k from Y_0 = start: (n, d, m), by a prefix product."""
+    backwards = _prefix_products(numpy.swapaxes(propagators, -1, -2))  # (E_k ... E_0)^T = E_0^T ... E_k^T
+    return numpy.swapaxes(backwards, -1, -2) @ start

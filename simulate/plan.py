@@ -14,6 +14,7 @@ GRAPH = {
     "force": (("curvature", "torsion"), ("B", "B'", "B''")),
     "moment": (("frenet-frame", "curvature"), ("B",)),
     "residual": (("curvature", "torsion", "force"), ("B", "B'", "B''", "B'''")),
+    "stability": ((), ("B", "B'", "B''", "C")),
     "figure": (("centerline", "curvature"), ()),
 }
 

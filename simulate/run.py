@@ -23,6 +23,8 @@ def files_of(result):
     files = {f"{name}.csv": csv_text(header, columns) for name, (header, columns) in result.tables.items()}
     if result.figure is not None:
         files["figure.png"] = result.figure
+    if result.stability_figure is not None:
+        files["stability.png"] = result.stability_figure
     files["summary.json"] = json_text(summary)
     return files, summary
 

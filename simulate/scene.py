@@ -22,7 +22,7 @@ BRINGS_ITS_OWN_B = {"ring": "(ring): give curvature, a0, b0, c0 in [solution]",
                     "lancret": "(lancret_B_of_w): give lambda, energy, D, s0, lancret_ratio in [solution]"}
 COMMON_SOLUTION_KEYS = {"family", "expect", "initial_frame", "initial_position"}
 WANTS = ("curvature", "torsion", "centerline", "frenet-frame", "material-frame", "twist-density", "force",
-         "moment", "residual", "figure")
+         "moment", "residual", "stability", "figure")
 TABLES = {
     "rod": {"length", "bending", "twisting", "torsional_moment"},
     "parameters": None,  # any identifier
@@ -230,12 +230,30 @@ def loads(text, path="scene.toml"):
     return scene
 
 
+def closes(scene):
+    """The centerline is closed: a planar closed = true rod, or a ring whose length is whole turns."""
+    if scene.family == "planar":
+        return scene.settings.get("closed") is True
+    if scene.family == "ring":
+        turns = scene.length * scene.settings["curvature"] / (2 * math.pi)
+        return round(turns) >= 1 and abs(turns - round(turns)) <= 1e-9 * turns
+    return False
+
+
+def check_wants(scene, label):
+    """What the wanted quantities need of the scene, checked again when a caller changes want."""
+    needs_twist = {"material-frame", "twist-density", "stability"} & set(scene.want)
+    if needs_twist and scene.twisting is None:
+        raise SceneError(f"{label}: [rod]", f"missing key 'twisting': {', '.join(sorted(needs_twist))} needs C(s)")
+    if "stability" in scene.want and closes(scene):
+        raise SceneError(f"{label}: [output] want", "'stability' is the clamped test of an open rod; this rod closes into a "
+                                                    "ring, whose stability needs the isoperimetric theory (not provided)")
+
+
 def _validate_family(scene, label):
     where = f"{label}: [solution]"
     settings = scene.settings
-    needs_twist = {"material-frame", "twist-density"} & set(scene.want)
-    if needs_twist and scene.twisting is None:
-        raise SceneError(f"{label}: [rod]", f"missing key 'twisting': {', '.join(sorted(needs_twist))} needs C(s)")
+    check_wants(scene, label)
     if scene.family == "generalized-helix":
         given = {"lancret_ratio", "initial_curvature"} & set(settings)
         if len(given) != 1:

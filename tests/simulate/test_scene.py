@@ -56,7 +56,7 @@ def test_a_stiffness_that_is_not_positive_says_where(tmp_path):
 
 
 def test_twist_outputs_without_twisting_stiffness_are_refused(tmp_path):
-    message = _error(variant(tmp_path, "fig2b", "twist", {("output", "want"): ["twist-density"]}))
+    message = _error(variant(tmp_path, "fig1", "twist", {("output", "want"): ["twist-density"]}))
     assert "missing key 'twisting'" in message
 
 
