@@ -11,6 +11,7 @@ from pathlib import Path
 from simulate.output import write_atomic
 
 from . import costs
+from . import stability as stability_bench
 from .figure import work_precision_png
 from .user_path import estimate_factors, user_path, worst_ratio
 from .work_precision import as_rows, cases, headline, sweep, table, unvouched
@@ -56,6 +57,14 @@ def _markdown(records, summary):
         *[f"| {r['scene']} | {r['length']:g} | {r['samples']} | {r['ours_seconds']:.3g} | {r['ours_error']:.2g} | "
           f"{r['ours_estimate']:.2g} | {r['dop853_seconds'] or float('nan'):.3g} | {r['dop853_rtol'] or float('nan'):.2g} | "
           f"{r['ratio'] or float('nan'):.1f} |" for r in summary["user_path"]], "",
+        "## Stability: the critical length of fig2b", "",
+        f"Goal: 1e-10 relative in at most {summary['stability']['goal']['goal_seconds'] * 1e3:g} ms through rods.compute "
+        f"({'met' if summary['stability']['goal']['goal_met'] else 'NOT met'}); reference {summary['stability']['reference']!r} "
+        "(the same search on a four times finer first mesh).", "",
+        "| method | setting | critical length | error | estimate | seconds |", "|---|---|---|---|---|---|",
+        *[f"| {r['method']} | {r['setting']:g} | {r['critical_length']!r} | {r['error']:.2g} | "
+          f"{'-' if r['estimate'] is None else format(r['estimate'], '.2g')} | {r['seconds']:.3g} |" for r in summary["stability"]["rows"]],
+        "",
         "## The best case", "",
         f"Headline (the worse of {', '.join(r['scene'] for r in summary['headline_by_scene'])}): "
         f"DOP853 (hand-written scalar right-hand side) to an end-point error of 1e-10 takes {ratio} the time the "
@@ -99,6 +108,14 @@ def bench(out, quick=False, strict=False, log=print):
     kernel_rhs = headline(records, baseline="DOP853")[0]
     log("user path (rods.compute against DOP853 with the same samples):")
     path_rows = user_path(quick, log=log)
+    log("critical length of fig2b (rods.compute against DOP853 shooting):")
+    reference, stability_rows = stability_bench.rows(quick)
+    stability_rows = [{k: (float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v) for k, v in r.items()}
+                      for r in stability_rows]
+    stability_goal = {k: (bool(v) if k == "goal_met" else float(v) if v is not None else None)
+                      for k, v in stability_bench.goal(stability_rows).items()}
+    for r in stability_rows:
+        log(f"  {r['method']} {r['setting']:g}: {r['critical_length']!r} (error {r['error']:.2g}) in {r['seconds'] * 1e3:.3g} ms")
     log("symbolic phases and kernel throughput:")
     phases = costs.phase_seconds()
     rates = costs.throughput(points=10 ** 5 if quick else 10 ** 6, mp_points=10 ** 3 if quick else 10 ** 5)
@@ -110,6 +127,7 @@ def bench(out, quick=False, strict=False, log=print):
         warnings.append(f"headline not measured on {worse['scene']}: no run of one of the two methods reached its error")
     summary = {"user_path": path_rows, "user_path_ratio": worst_ratio(path_rows),
                "user_path_estimate_factors": estimate_factors(path_rows),
+               "stability": {"scene": "fig2b", "reference": float(reference), "rows": stability_rows, "goal": stability_goal},
                "headline": worse, "headline_by_scene": by_scene, "headline_kernel_rhs": kernel_rhs, "goal": GOAL,
                "goal_met": worst_ratio(path_rows) is not None and worst_ratio(path_rows) >= GOAL, "quick": quick,
                "phases": phases, "throughput": rates, "references": references, "machine": machine(),
@@ -132,6 +150,11 @@ def bench(out, quick=False, strict=False, log=print):
         f"{'met' if summary['goal_met'] else 'NOT met'}" if path_ratio else "user path: not measured")
     log(f"best case (fixed mesh, panels picked against the reference), worse scene {worse['scene']}: "
         + (f"{worse['ratio']:.0f}x" if worse["ratio"] else "not measured"))
+    sg = summary["stability"]["goal"]
+    log(f"stability (fig2b critical length through rods.compute): {sg['ours_seconds'] * 1e3:.3g} ms at relative error "
+        f"{sg['ours_relative_error']:.2g}, goal {sg['goal_seconds'] * 1e3:g} ms {'met' if sg['goal_met'] else 'NOT met'}; "
+        f"the brute force's best is {sg['brute_force_best_relative_error']:.2g} in {sg['brute_force_best_seconds']:.3g} s "
+        f"({sg['ratio']:.0f}x the time)")
     log("phases: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases.items()))
     for warning in warnings:
         log(f"warning: {warning}")

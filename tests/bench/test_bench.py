@@ -97,6 +97,10 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
     monkeypatch.setattr(bench_run.costs, "phase_seconds", lambda: {"derive": 1.0, "check": 2.0, "emit": 0.5})
     monkeypatch.setattr(bench_run.costs, "throughput", lambda **_: [])
     monkeypatch.setattr(bench_run, "user_path", lambda quick, log: [])
+    fake = [{"method": "rods.compute", "setting": 1e-10, "seconds": 0.01, "critical_length": 30.0, "estimate": 1e-13, "error": 1e-14},
+            {"method": "DOP853 shooting (finite differences)", "setting": 1e-8, "seconds": 0.5, "critical_length": 30.1,
+             "estimate": None, "error": 0.1}]
+    monkeypatch.setattr(bench_run.stability_bench, "rows", lambda quick: (30.0, fake))
     status = bench_run.bench(tmp_path, quick=True, log=lambda *_: None)
     assert status == 0
     rows = list(csv.reader((tmp_path / "work_precision.csv").open()))
@@ -104,6 +108,8 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert set(summary["headline"]) >= {"scene", "ours_seconds", "dop853_seconds", "ratio"}
     assert summary["headline"]["ratio"] is None and summary["warnings"]  # fig2b and fig2c were not run
+    assert summary["stability"]["goal"]["goal_met"] is True and summary["stability"]["goal"]["ratio"] == 50.0
+    assert "critical length of fig2b" in (tmp_path / "RESULTS.md").read_text()
     assert (tmp_path / "work_precision.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert bench_run.bench(tmp_path / "strict", quick=True, strict=True, log=lambda *_: None) == 1
 
@@ -117,3 +123,15 @@ def test_the_user_path_times_rods_compute_against_dop853_with_the_same_samples()
     assert found["ours_estimate"] >= found["ours_error"]  # an upper bound (how tight is reported, not asserted)
     solution = dop853_sampled(shipped("fig2c"), numpy.linspace(0, 130, 7), 1e-8)()
     assert solution.shape == (4, 7)
+
+
+def test_the_stability_row_puts_the_user_path_beside_a_brute_force_that_converges_to_it():
+    from bench import stability as stability_bench
+
+    reference, rows = stability_bench.rows(quick=True)
+    ours, *theirs = rows
+    assert ours["method"] == "rods.compute" and ours["error"] <= ours["estimate"] <= 1e-10 * reference
+    errors = [r["error"] for r in theirs]
+    assert errors == sorted(errors, reverse=True) and errors[-1] < 1e-3 * reference  # tighter rtol, closer to ours
+    goal = stability_bench.goal(rows)
+    assert goal["ratio"] == theirs[-1]["seconds"] / ours["seconds"]

@@ -28,6 +28,8 @@ BASELINE = ("rods", "check", "--quiet", "--baseline", "checks/baseline.json")
 LANCRET_DERIVE = "tests/derive/test_lancret.py"
 LANCRET_CHECKS = "tests/checks/test_lancret.py"
 LANCRET_SCENES = "tests/simulate/test_lancret_scenes.py"
+JACOBI_KERNELS = "tests/generated/test_jacobi_kernels.py"
+STABILITY = "tests/simulate/test_stability.py"
 
 FAULTS = (
     # the derivation (regenerated)
@@ -123,4 +125,17 @@ FAULTS = (
           "allow_nan=False", "allow_nan=True", (BAD_INPUT,)),
     Fault("same-stem", "two scenes with one stem write one folder", "rods/cli.py",
           "if scene.name in stems:", "if False:", (BAD_INPUT,)),
+    # the second variation
+    Fault("jacobi-tangent-fixed", "the moment balance perturbed with d3 held fixed", "derive/jacobi.py",
+          "cross(force + eps * FORCE_VARIATION, directors[:, 2])", "cross(force + eps * FORCE_VARIATION, TANGENT)",
+          (JACOBI_KERNELS, STABILITY), True),
+    Fault("jacobi-frame-turning", "the Frenet frame's turning against the directors left out", "derive/jacobi.py",
+          "frenet = rotation * system.subs(state) * rotation.T + turning", "frenet = rotation * system.subs(state) * rotation.T",
+          (JACOBI_KERNELS, STABILITY), True),
+    Fault("stability-real-pairs-only", "only exactly real pencil roots are candidates (double roots missed)",
+          "simulate/stability.py", "(numpy.abs(steps.imag) <= 0.3 * numpy.abs(steps))", "(steps.imag == 0)", (STABILITY,)),
+    Fault("stability-no-rounding", "the critical length's estimate without its rounding term", "simulate/stability.py",
+          "+ ROUNDING * steps ** 0.5 * first", "+ 0.0", (STABILITY,)),
+    Fault("stability-straight-full", "the straight rod tested on the full, degenerate system", "simulate/stability.py",
+          'if scene.family == "straight":', "if False:", (STABILITY,)),
 )
