@@ -195,6 +195,11 @@ def _reproduce(args):
     scenes = sorted((Path(simulate.__file__).resolve().parents[1] / "scenes").glob("*.toml"))
     print(f"== rods scene ({len(scenes)} scenes)")
     status = max(status, _scene(argparse.Namespace(files=scenes, out=args.out, plan=False, strict=True)))
+    studies = [path for path in scenes if "[sweep]" in path.read_text(encoding="utf-8")]
+    for path in studies:
+        print(f"== rods sweep {path.name}")
+        status = max(status, min(1, _sweep(argparse.Namespace(file=path, vary=[], workers=None, scheduler=None,
+                                                               out=str(Path(args.out) / "sweeps"), keep_points=False))))
     print("reproduce:", "ok" if status == 0 else "FAILED")
     return status
 
@@ -209,6 +214,55 @@ def _bench(args):
         print(f"rods bench: {error.name} is missing; install the bench extra: pip install -e '.[bench]'", file=sys.stderr)
         return 2
     return bench(args.out, quick=args.quick, strict=args.strict)
+
+
+def _positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _progress(stream=None):
+    stream = stream or sys.stdout
+    terminal = stream.isatty()
+
+    def report(done, total):
+        if terminal:
+            filled = int(30 * done / max(total, 1))
+            stream.write(f"\r  [{'#' * filled}{'.' * (30 - filled)}] {done}/{total}")
+            if done == total:
+                stream.write("\n")
+            stream.flush()
+        elif done == total or done % max(1, total // 10) == 0:
+            print(f"  {done}/{total} points", file=stream, flush=True)
+    return report
+
+
+def _sweep(args):
+    from simulate.errors import SceneError
+    from simulate.sweep import failed, run_sweep, study
+
+    try:
+        the_study = study(args.file, args.vary)
+        names = ", ".join(f"{a.name} ({len(a.values)})" for a in the_study.axes)
+        print(f"sweep {the_study.name}: {names}")
+        table, resumed = run_sweep(the_study, args.out, args.workers, args.scheduler, args.keep_points, _progress())
+    except SceneError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 101
+    bad = [row for row in table if failed(row)]
+    for row in bad[:10]:
+        values = ", ".join(f"{a.name} = {row[a.name]:g}" for a in the_study.axes)
+        print(f"  {row['status']:18s} {values}: {row['message']}")
+    if len(bad) > 10:
+        print(f"  ... and {len(bad) - 10} more (sweep.csv has them all)")
+    print(f"sweep {the_study.name}: {len(table)} points ({resumed} from an earlier run), {len(bad)} failed "
+          f"-> {args.out}/{the_study.name}/sweep.csv")
+    return min(len(bad), 100)
 
 
 def _version():
@@ -250,13 +304,27 @@ def parser():
     scene.add_argument("--strict", action="store_true", help="exit 1 when a tolerance cannot be met")
     scene.set_defaults(run=_scene)
 
+    sweep = commands.add_parser("sweep", help="run a scene over a grid of its numbers (a parameter study)",
+                                description="Each point is an ordinary scene run; rows go to DIR/<stem>/sweep.csv and "
+                                            "sweep.json. Points already in DIR are not run again (an interrupted sweep resumes). "
+                                            "Exit status: the number of points that failed (at most 100).")
+    sweep.add_argument("file", metavar="FILE", help="scene file (TOML); its [sweep] table is used when no --vary is given")
+    sweep.add_argument("--vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",
+                       help="a [parameters] name or a dotted key (rod.length, solution.initial_curvature) over COUNT evenly "
+                            "spaced values, or NAME=v1,v2,...; several --vary make a grid")
+    sweep.add_argument("--workers", type=_positive_int, default=None, metavar="N", help="worker processes (default: one per core)")
+    sweep.add_argument("--scheduler", metavar="ADDRESS", help="run the points on a dask.distributed cluster (tcp://HOST:PORT)")
+    sweep.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
+    sweep.add_argument("--keep-points", action="store_true", help="also write each point's tables under DIR/<stem>/point-tables/")
+    sweep.set_defaults(run=_sweep)
+
     bench = commands.add_parser("bench", help="work-precision of the integrators against SciPy and mpmath; symbolic costs")
     bench.add_argument("--quick", action="store_true", help="fewer settings (under a minute); still measures the headline")
     bench.add_argument("--out", default="out/bench", metavar="DIR", help="output folder (default: out/bench/)")
     bench.add_argument("--strict", action="store_true", help="exit 1 when a warning is raised (an unmet tolerance, a weak reference)")
     bench.set_defaults(run=_bench)
 
-    reproduce = commands.add_parser("reproduce", help="derivation check, rods check and every shipped scene")
+    reproduce = commands.add_parser("reproduce", help="derivation check, rods check, every shipped scene and study")
     reproduce.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
     reproduce.set_defaults(run=_reproduce)
     return top

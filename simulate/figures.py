@@ -70,3 +70,44 @@ def stability_png(scene, found):
     fig.savefig(buffer, format="png")
     plt.close(fig)
     return buffer.getvalue()
+
+
+def _plotted(axes, table):
+    """The numeric summary scalars that vary over the sweep, most telling first (at most four)."""
+    skip = {a.name for a in axes} | {"warnings", "samples", "tolerance", "length", "seconds"}
+    names = []
+    for name in sorted({k for row in table for k in row}):
+        values = {row.get(name) for row in table if isinstance(row.get(name), (int, float)) and not isinstance(row.get(name), bool)}
+        if name in skip or name.endswith("_error") or name.startswith("constants.") or len(values) < 2:
+            continue
+        names.append(name)
+    names.sort(key=lambda n: (n != "critical_length", n))
+    return names[:4]
+
+
+def sweep_png(name, axes, table):
+    """PNG bytes of a sweep: a line per scalar over one varied name, a heat map per scalar over two."""
+    shown = _plotted(axes, table)
+    value = lambda row, key: row.get(key) if isinstance(row.get(key), (int, float)) and not isinstance(row.get(key), bool) else numpy.nan
+    fig, panels = plt.subplots(1, max(len(shown), 1), figsize=(4.5 * max(len(shown), 1), 4), dpi=100, squeeze=False)
+    for panel, key in zip(panels[0], shown):
+        if len(axes) == 1:
+            panel.plot(axes[0].values, [value(r, key) for r in table], "o-", markersize=3)
+            panel.set_xlabel(axes[0].name)
+            panel.set_ylabel(key)
+        else:
+            first, second = axes[0].values, axes[1].values
+            grid = numpy.array([value(r, key) for r in table], dtype=float).reshape(len(first), len(second))
+            image = panel.pcolormesh(numpy.array(second), numpy.array(first), numpy.ma.masked_invalid(grid), shading="nearest")
+            fig.colorbar(image, ax=panel, label=key)
+            panel.set_xlabel(axes[1].name)
+            panel.set_ylabel(axes[0].name)
+        panel.set_title(key)
+    if not shown:
+        panels[0][0].text(0.5, 0.5, "no scalar varies", ha="center", va="center")
+    fig.suptitle(f"{name}: {len(table)} points")
+    fig.tight_layout()
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    plt.close(fig)
+    return buffer.getvalue()

@@ -28,6 +28,7 @@ TABLES = {
     "parameters": None,  # any identifier
     "solution": None,  # checked against the family
     "output": {"want", "samples", "tolerance", "max_nodes"},
+    "sweep": None,  # read by `rods sweep` (simulate.sweep); a scene run ignores it
 }
 EXPECTATIONS = ("equilibrium", "not-an-equilibrium")
 MAX_FILE_BYTES = 1 << 20
@@ -137,6 +138,13 @@ def loads(text, path="scene.toml"):
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise SceneError(label, f"not valid TOML ({error})") from None
+    return from_document(data, path)
+
+
+def from_document(data, path="scene.toml"):
+    """Validate a scene already read from TOML (a dict of tables), as `loads` does."""
+    path = Path(path)
+    label = f"scene {path.name}"
     _check_keys(label, data, TABLES)
     for name in ("rod", "solution", "output", "parameters"):
         if name not in data and name != "parameters":

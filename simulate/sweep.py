@@ -1,0 +1,317 @@
+"""Parameter studies: a grid of points over a scene's numbers, each point an ordinary scene run.
+
+A point is the scene document (the TOML tables) with the varied numbers set; its key is a hash of
+that document, so a folder that already holds a point's row is not recomputed (an interrupted
+sweep resumes). Points run in worker processes (concurrent.futures) or on a dask.distributed
+cluster; both call `run_point`, so their rows agree except for the timings.
+"""
+import copy
+import csv
+import difflib
+import hashlib
+import io
+import json
+import math
+import os
+import time
+import tomllib
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+
+from .errors import SceneError
+from .output import json_text, strict, write_atomic
+
+MAX_POINTS = 100_000
+TIMINGS = ("seconds",)  # columns that differ from run to run
+FIXED_COLUMNS = ("status", "message", "verdict", "warnings", "seconds")
+
+
+@dataclass(frozen=True)
+class Axis:
+    name: str
+    values: tuple
+
+
+def _numbers(where, text):
+    try:
+        return float(text)
+    except ValueError:
+        raise SceneError(where, f"expected a number, got {text!r}") from None
+
+
+def _range(where, start, stop, count):
+    if isinstance(count, float) and count.is_integer():
+        count = int(count)
+    if not isinstance(count, int) or isinstance(count, bool) or not 1 <= count <= MAX_POINTS:
+        raise SceneError(where, f"COUNT must be a whole number from 1 to {MAX_POINTS}, got {count!r}")
+    if count == 1:
+        return (float(start),)
+    return tuple(float(start) + (float(stop) - float(start)) * k / (count - 1) for k in range(count))
+
+
+def parse_vary(text):
+    """One --vary: NAME=START:STOP:COUNT (COUNT evenly spaced values, ends included) or NAME=v1,v2,..."""
+    where = f"--vary {text}"
+    name, sep, values = text.partition("=")
+    if not sep or not name.strip() or not values.strip():
+        raise SceneError(where, "expected NAME=START:STOP:COUNT or NAME=v1,v2,...")
+    name = name.strip()
+    if ":" in values:
+        parts = values.split(":")
+        if len(parts) != 3:
+            raise SceneError(where, "a range is START:STOP:COUNT")
+        start, stop = (_numbers(where, p) for p in parts[:2])
+        count = _numbers(where, parts[2])
+        return Axis(name, _range(where, start, stop, int(count) if count.is_integer() else count))
+    return Axis(name, tuple(_numbers(where, v) for v in values.split(",")))
+
+
+def axes_of_table(table, label):
+    """The [sweep] table of a scene file: name = [v1, v2, ...] or name = "START:STOP:COUNT"."""
+    axes = []
+    for name, value in table.items():
+        where = f"{label}: [sweep] {name}"
+        if isinstance(value, str):
+            try:
+                axes.append(parse_vary(f"{name}={value}"))
+            except SceneError:
+                raise SceneError(where, f"expected a list of numbers or \"START:STOP:COUNT\", got {value!r}") from None
+        elif isinstance(value, list) and value and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+            axes.append(Axis(name, tuple(float(v) for v in value)))
+        else:
+            raise SceneError(where, f"expected a list of numbers or \"START:STOP:COUNT\", got {value!r}")
+    return axes
+
+
+def _slot(document, name, label):
+    """(table, key) that NAME sets: a [parameters] entry, or a dotted key such as rod.length."""
+    if "." in name:
+        table, _, key = name.partition(".")
+    else:
+        table, key = "parameters", name
+    numbers = sorted(f"{t}.{k}" if t != "parameters" else k for t, section in document.items() if isinstance(section, dict)
+                     for k, v in section.items() if isinstance(v, (int, float)) and not isinstance(v, bool))
+    section = document.get(table)
+    if not isinstance(section, dict) or key not in section:
+        near = difflib.get_close_matches(name, numbers, n=1, cutoff=0.6)
+        hint = f" (did you mean {near[0]!r}?)" if near else ""
+        raise SceneError(f"{label}: --vary {name}", f"no such number in the scene{hint}; its numbers: {', '.join(numbers) or 'none'}")
+    value = section[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SceneError(f"{label}: --vary {name}", f"{table}.{key} is {value!r}, not a number")
+    return table, key
+
+
+def grid(document, axes, label):
+    """Every point of the grid, in order (the last axis fastest): (values, point document)."""
+    names = [axis.name for axis in axes]
+    if len(set(names)) != len(names):
+        raise SceneError(f"{label}: --vary", f"a name is varied twice: {', '.join(names)}")
+    slots = [_slot(document, axis.name, label) for axis in axes]
+    total = math.prod(len(axis.values) for axis in axes)
+    if total > MAX_POINTS:
+        raise SceneError(f"{label}: --vary", f"{total} points: more than {MAX_POINTS}")
+    points = [((), {k: v for k, v in document.items() if k != "sweep"})]
+    for axis, (table, key) in zip(axes, slots):
+        grown = []
+        for values, point in points:
+            for value in axis.values:
+                changed = copy.deepcopy(point)
+                original = changed[table][key]
+                changed[table][key] = int(value) if isinstance(original, int) and float(value).is_integer() else value
+                grown.append((values + (value,), changed))
+        points = grown
+    return points
+
+
+def key_of(document):
+    """The hash a point is known by: its scene document, canonically serialised."""
+    return hashlib.sha256(json.dumps(document, sort_keys=True, separators=(",", ":")).encode()).hexdigest()[:16]
+
+
+def _scalars(summary, prefix=""):
+    """Every scalar of a summary, nested tables flattened with dotted names (lists are left out)."""
+    found = {}
+    for name, value in summary.items():
+        dotted = f"{prefix}{name}"
+        if isinstance(value, dict):
+            found.update(_scalars(value, dotted + "."))
+        elif value is None or isinstance(value, (bool, int, float, str)):
+            found[dotted] = value
+    return found
+
+
+def run_point(document, name, keep=None):
+    """Run one point in this process; its row (never raises for a point that fails)."""
+    from .compute import compute
+    from .run import files_of, status_of
+    from .scene import from_document
+    from .output import write_folder
+
+    started = time.perf_counter()
+    try:
+        scene = from_document(copy.deepcopy(document), f"{name}.toml")
+        if keep is None:
+            scene = _without_figure(scene)
+        result = compute(scene)
+        files, summary = files_of(result)
+        if keep is not None:
+            write_folder(Path(keep) / key_of(document), files)
+    except SceneError as error:
+        return {"status": "refused", "message": str(error), "verdict": None, "warnings": 0,
+                "seconds": round(time.perf_counter() - started, 6)}
+    except (ArithmeticError, RuntimeError, ValueError) as error:  # a point that fails numerically is a row too
+        return {"status": "error", "message": f"{type(error).__name__}: {error}", "verdict": None, "warnings": 0,
+                "seconds": round(time.perf_counter() - started, 6)}
+    code = status_of(summary, strict_tolerance=True)
+    status = "ok" if code == 0 else "not-an-equilibrium" if code == 2 else "warning"
+    message = summary.get("note", "") or "; ".join(summary["warnings"])
+    row = {"status": status, "message": message, "verdict": summary["verdict"], "warnings": len(summary["warnings"]),
+           "seconds": round(time.perf_counter() - started, 6)}
+    row.update({k: v for k, v in _scalars(summary).items() if not k.startswith("computed.") and k not in row
+                and k != "note" and k != "seconds"})
+    return row
+
+
+def _without_figure(scene):
+    """A sweep draws its own figure: the points skip theirs (and stability stops at the first root)."""
+    import dataclasses
+
+    want = tuple(w for w in scene.want if w != "figure") or scene.want
+    return dataclasses.replace(scene, want=want)
+
+
+def failed(row):
+    return row["status"] not in ("ok",)
+
+
+@dataclass
+class Study:
+    name: str
+    document: dict
+    axes: list
+    want: tuple
+
+
+def study(path, varied=()):
+    """The scene file's document and its axes: --vary strings, or its [sweep] table."""
+    from .scene import _read, from_document
+
+    path = Path(path)
+    label = f"scene {path.name}"
+    try:
+        document = tomllib.loads(_read(path, label))
+    except tomllib.TOMLDecodeError as error:
+        raise SceneError(label, f"not valid TOML ({error})") from None
+    base = from_document(copy.deepcopy(document), path)  # the scene itself must be valid
+    if varied:
+        axes = [parse_vary(text) for text in varied]
+    elif isinstance(document.get("sweep"), dict) and document["sweep"]:
+        axes = axes_of_table(document["sweep"], label)
+    else:
+        raise SceneError(f"{label}", "nothing to vary: give --vary NAME=START:STOP:COUNT or a [sweep] table")
+    return Study(path.stem, document, axes, base.want)
+
+
+def _engine(workers, scheduler):
+    """A submit(function, *args) -> future callable and a closer."""
+    if scheduler:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise SceneError("rods sweep --scheduler", "needs dask.distributed: pip install -e '.[cluster]'") from None
+        client = Client(scheduler)
+        return (lambda f, *a: client.submit(f, *a, pure=False)), client.close, _dask_completed
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_warm)
+    return pool.submit, pool.shutdown, as_completed
+
+
+def _dask_completed(futures):
+    from distributed import as_completed as dask_completed
+
+    return dask_completed(futures)
+
+
+def _warm():
+    """Import the toolkit once per worker process, before the first point."""
+    import simulate.compute  # noqa: F401
+
+
+def run_sweep(the_study, out, workers=None, scheduler=None, keep_points=False, progress=None):
+    """Run every point not already in out/<name>/points, then write sweep.csv, sweep.json (and a figure)."""
+    folder = Path(out) / the_study.name
+    stored = folder / "points"
+    points = grid(the_study.document, the_study.axes, f"scene {the_study.name}.toml")
+    keys = [key_of(document) for _, document in points]
+    rows = {}
+    for key in keys:
+        path = stored / f"{key}.json"
+        if path.is_file():
+            try:
+                rows[key] = json.loads(path.read_text())
+            except (OSError, json.JSONDecodeError):
+                pass  # a damaged row is run again
+    todo = [(key, document) for key, (_, document) in zip(keys, points) if key not in rows]
+    resumed = len(rows)
+    keep = str(folder / "point-tables") if keep_points else None
+    done = resumed
+    if progress:
+        progress(done, len(points))
+    if todo and (workers == 1 and not scheduler):
+        for key, document in todo:
+            rows[key] = _store(stored, key, run_point(document, the_study.name, keep))
+            done += 1
+            if progress:
+                progress(done, len(points))
+    elif todo:
+        submit, close, completed = _engine(workers or os.cpu_count() or 1, scheduler)
+        try:
+            futures = {submit(run_point, document, the_study.name, keep): key for key, document in todo}
+            for future in completed(list(futures)):
+                rows[futures[future]] = _store(stored, futures[future], future.result())
+                done += 1
+                if progress:
+                    progress(done, len(points))
+        finally:
+            close()
+    table = []
+    for (values, _), key in zip(points, keys):
+        row = {axis.name: value for axis, value in zip(the_study.axes, values)}
+        row["point"] = key
+        row.update(rows[key])
+        table.append(row)
+    _write(folder, the_study, table, resumed)
+    return table, resumed
+
+
+def _store(stored, key, row):
+    write_atomic(stored / f"{key}.json", json_text(strict(row)[0]))
+    return row
+
+
+def columns_of(the_study, table):
+    names = [axis.name for axis in the_study.axes] + ["point", *FIXED_COLUMNS]
+    rest = sorted({k for row in table for k in row} - set(names))
+    return names + rest
+
+
+def csv_of(the_study, table):
+    text = io.StringIO()
+    writer = csv.writer(text, lineterminator="\n")
+    columns = columns_of(the_study, table)
+    writer.writerow(columns)
+    for row in table:
+        writer.writerow(["" if row.get(c) is None else repr(row[c]) if isinstance(row[c], float) else row[c] for c in columns])
+    return text.getvalue()
+
+
+def _write(folder, the_study, table, resumed):
+    record = {"scene": the_study.name, "axes": {a.name: list(a.values) for a in the_study.axes},
+              "points": len(table), "failed": sum(failed(r) for r in table), "resumed": resumed, "rows": table}
+    write_atomic(folder / "sweep.csv", csv_of(the_study, table))
+    write_atomic(folder / "sweep.json", json_text(strict(record)[0]))
+    if "figure" in the_study.want and len(the_study.axes) <= 2:  # lines over one name, heat maps over two
+        from .figures import sweep_png
+
+        write_atomic(folder / "sweep.png", sweep_png(the_study.name, the_study.axes, table))
