@@ -12,6 +12,7 @@ from simulate.output import write_atomic
 
 from . import costs
 from . import stability as stability_bench
+from . import sweep as sweep_bench
 from .figure import work_precision_png
 from .user_path import estimate_factors, user_path, worst_ratio
 from .work_precision import as_rows, cases, headline, sweep, table, unvouched
@@ -65,6 +66,13 @@ def _markdown(records, summary):
         *[f"| {r['method']} | {r['setting']:g} | {r['critical_length']!r} | {r['error']:.2g} | "
           f"{'-' if r['estimate'] is None else format(r['estimate'], '.2g')} | {r['seconds']:.3g} |" for r in summary["stability"]["rows"]],
         "",
+        "## rods sweep", "",
+        f"{summary['sweep']['points']:.0f} points of Greenhill's scene (stability): direct loop "
+        f"{summary['sweep']['direct_seconds']:.3g} s, `run_sweep` in process {summary['sweep']['in_process_seconds']:.3g} s "
+        f"(overhead {summary['sweep']['overhead_ms_per_point']:.2f} ms per point, goal {summary['sweep']['goal_ms']:g} ms: "
+        f"{'met' if summary['sweep']['goal_met'] else 'NOT met'}), two worker processes "
+        f"{summary['sweep']['two_workers_seconds']:.3g} s (speed-up {summary['sweep']['speedup_two_workers']:.2f}x, "
+        "pool start-up included).", "",
         "## The best case", "",
         f"Headline (the worse of {', '.join(r['scene'] for r in summary['headline_by_scene'])}): "
         f"DOP853 (hand-written scalar right-hand side) to an end-point error of 1e-10 takes {ratio} the time the "
@@ -116,6 +124,10 @@ def bench(out, quick=False, strict=False, log=print):
                       for k, v in stability_bench.goal(stability_rows).items()}
     for r in stability_rows:
         log(f"  {r['method']} {r['setting']:g}: {r['critical_length']!r} (error {r['error']:.2g}) in {r['seconds'] * 1e3:.3g} ms")
+    log("rods sweep (overhead per point, two workers):")
+    sweep_costs = {k: (bool(v) if isinstance(v, bool) else float(v)) for k, v in sweep_bench.measure(quick).items()}
+    log(f"  {sweep_costs['points']:.0f} points: direct {sweep_costs['direct_seconds']:.3g} s, in process "
+        f"{sweep_costs['in_process_seconds']:.3g} s, two workers {sweep_costs['two_workers_seconds']:.3g} s")
     log("symbolic phases and kernel throughput:")
     phases = costs.phase_seconds()
     rates = costs.throughput(points=10 ** 5 if quick else 10 ** 6, mp_points=10 ** 3 if quick else 10 ** 5)
@@ -128,6 +140,7 @@ def bench(out, quick=False, strict=False, log=print):
     summary = {"user_path": path_rows, "user_path_ratio": worst_ratio(path_rows),
                "user_path_estimate_factors": estimate_factors(path_rows),
                "stability": {"scene": "fig2b", "reference": float(reference), "rows": stability_rows, "goal": stability_goal},
+               "sweep": sweep_costs,
                "headline": worse, "headline_by_scene": by_scene, "headline_kernel_rhs": kernel_rhs, "goal": GOAL,
                "goal_met": worst_ratio(path_rows) is not None and worst_ratio(path_rows) >= GOAL, "quick": quick,
                "phases": phases, "throughput": rates, "references": references, "machine": machine(),
@@ -155,6 +168,9 @@ def bench(out, quick=False, strict=False, log=print):
         f"{sg['ours_relative_error']:.2g}, goal {sg['goal_seconds'] * 1e3:g} ms {'met' if sg['goal_met'] else 'NOT met'}; "
         f"the brute force's best is {sg['brute_force_best_relative_error']:.2g} in {sg['brute_force_best_seconds']:.3g} s "
         f"({sg['ratio']:.0f}x the time)")
+    sc = summary["sweep"]
+    log(f"sweep: {sc['overhead_ms_per_point']:.2f} ms per point beyond the scenes (goal {sc['goal_ms']:g} ms "
+        f"{'met' if sc['goal_met'] else 'NOT met'}), two workers {sc['speedup_two_workers']:.2f}x one")
     log("phases: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases.items()))
     for warning in warnings:
         log(f"warning: {warning}")

@@ -101,6 +101,9 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
             {"method": "DOP853 shooting (finite differences)", "setting": 1e-8, "seconds": 0.5, "critical_length": 30.1,
              "estimate": None, "error": 0.1}]
     monkeypatch.setattr(bench_run.stability_bench, "rows", lambda quick: (30.0, fake))
+    monkeypatch.setattr(bench_run.sweep_bench, "measure", lambda quick: {
+        "points": 4, "direct_seconds": 1.0, "in_process_seconds": 1.004, "two_workers_seconds": 0.6,
+        "overhead_ms_per_point": 1.0, "goal_ms": 5.0, "goal_met": True, "speedup_two_workers": 1.67})
     status = bench_run.bench(tmp_path, quick=True, log=lambda *_: None)
     assert status == 0
     rows = list(csv.reader((tmp_path / "work_precision.csv").open()))
@@ -110,6 +113,7 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
     assert summary["headline"]["ratio"] is None and summary["warnings"]  # fig2b and fig2c were not run
     assert summary["stability"]["goal"]["goal_met"] is True and summary["stability"]["goal"]["ratio"] == 50.0
     assert "critical length of fig2b" in (tmp_path / "RESULTS.md").read_text()
+    assert summary["sweep"]["goal_met"] is True and "## rods sweep" in (tmp_path / "RESULTS.md").read_text()
     assert (tmp_path / "work_precision.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert bench_run.bench(tmp_path / "strict", quick=True, strict=True, log=lambda *_: None) == 1
 
@@ -135,3 +139,12 @@ def test_the_stability_row_puts_the_user_path_beside_a_brute_force_that_converge
     assert errors == sorted(errors, reverse=True) and errors[-1] < 1e-3 * reference  # tighter rtol, closer to ours
     goal = stability_bench.goal(rows)
     assert goal["ratio"] == theirs[-1]["seconds"] / ours["seconds"]
+
+
+def test_the_sweep_costs_compare_the_same_points_run_three_ways():
+    from bench import sweep as sweep_bench
+
+    found = sweep_bench.measure(quick=True)
+    assert found["points"] == sweep_bench.POINTS
+    assert found["overhead_ms_per_point"] == 1e3 * (found["in_process_seconds"] - found["direct_seconds"]) / found["points"]
+    assert found["speedup_two_workers"] == found["in_process_seconds"] / found["two_workers_seconds"]
