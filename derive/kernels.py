@@ -10,17 +10,19 @@ from sympy import Abs, Add, Derivative, Symbol, UnevaluatedExpr, expand, sin, sq
 from sympy.codegen.cfunctions import hypot
 from sympy.core.function import AppliedUndef
 
+from .elastica import START_RATES, X, Y, Fx, Fy, v0
 from .jacobi import Fb, Fn
-from .model import A0, B, B0, C, C0, D, K, M3, beta, c, energy, f3, kF, kappa0, lam, s, s0, tau, tau0, w
+from .model import A0, B, B0, C, C0, D, K, M3, beta, c, energy, f3, kF, kappa0, lam, s, s0, tau, tau0, theta, w
 from .registry import result
 from .rewrite import solve_linear
 
 FUNCTION_NAMES = {B: "bending", C: "twisting", kF: "curvature", tau: "torsion", f3: "tension", w: "lancret_w",
-                  Fn: "force_normal", Fb: "force_binormal"}
+                  Fn: "force_normal", Fb: "force_binormal", theta: "turning_angle", X: "position_x", Y: "position_y"}
 SYMBOL_NAMES = {
     s: "s", M3: "torsional_moment", beta: "lancret_ratio", K: "ring_curvature", A0: "ring_a0",
     B0: "ring_b0", C0: "ring_c0", c: "moment_constant", kappa0: "helix_curvature", tau0: "helix_torsion",
     lam: "lancret_lambda", energy: "lancret_energy", D: "lancret_D", s0: "lancret_s0",
+    Fx: "force_x", Fy: "force_y", v0: "moment_at_0", START_RATES[0]: "moment_d1_at_0", START_RATES[1]: "moment_d2_at_0",
 }
 
 
@@ -73,6 +75,7 @@ ORDER = (
     "torsional_moment", "lancret_ratio", "moment_constant", "ring_curvature", "ring_a0", "ring_b0",
     "ring_c0", "helix_curvature", "helix_torsion", "lancret_w", "lancret_w_d1", "lancret_w_d2", "lancret_w_d3",
     "lancret_w_at_0", "lancret_lambda", "lancret_energy", "lancret_D", "lancret_s0", "branch_sign",
+    "turning_angle", "position_x", "position_y", "force_x", "force_y", "moment_at_0", "moment_d1_at_0", "moment_d2_at_0",
 )
 
 
@@ -159,7 +162,23 @@ def kernels():
         kernel("circular_helix_residual", "Blinha", "(dif_1) on a circular helix: -2 k_F tau_F B'.",
                result("Blinha")),
         *lancret_kernels(),
+        *elastica_kernels(),
         *jacobi_kernels(),
+    )
+
+
+def elastica_kernels():
+    """The planar M3 = 0 equilibrium forward (elastica_angle, elastica_tension) and backwards (inverse_*)."""
+    angle = result("elastica_angle")
+    return (
+        kernel("elastica_moment_rate", "elastica_angle", "v' = (B theta')' = F_x sin(theta) - F_y cos(theta).", angle.rhs),
+        kernel("elastica_tension", "elastica_tension", "f3 = F . t = F_x cos(theta) + F_y sin(theta).",
+               result("elastica_tension").rhs),
+        kernel("inverse_stiffness", "inverse_stiffness", "B = (v0 + F_x Y - F_y X) / k_F along a target curve.",
+               result("inverse_stiffness").rhs, "k_F must be nonzero: B = v / k_F."),
+        kernel("inverse_force_x", "inverse_force_x", "F_x = v''(0) / k_F(0), along the start's tangent.",
+               result("inverse_force_x").rhs, "k_F(0) must be nonzero."),
+        kernel("inverse_force_y", "inverse_force_y", "F_y = -v'(0), along the start's normal.", result("inverse_force_y").rhs),
     )
 
 

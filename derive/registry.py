@@ -6,7 +6,7 @@ the paper's `\\label`s; the few steps the paper does in prose carry descriptive 
 from dataclasses import dataclass
 from functools import cache
 
-from . import appendix, frenet, helical, jacobi, lancret, planar, statics
+from . import appendix, elastica, frenet, helical, jacobi, lancret, planar, statics
 
 CHAIN = (
     # Vector statics and the component equations (Sec. II)
@@ -98,6 +98,20 @@ CHAIN = (
     ("lancret_initial_radius", ("helix_axis_angle", "lan2", "lancret_torsion_of_w"),
      "(X0) with tau_F from (lancret_torsion_of_w)", helical.X0),
     ("lancret_untwisted", ("lancret_B",), "M3 = 0", lancret.lancret_untwisted),
+    # The inhomogeneous elastica and inverse design (not in the paper)
+    ("elastica_nleq", ("NLeq",), "v = B k_F, divide by k_F^2", elastica.elastica_nleq),
+    ("elastica_force", ("F2", "f3"), "tau_F = 0, M3 = 0, f3 from (f3)", elastica.elastica_force),
+    ("elastica_first_integral", ("elastica_force", "elastica_nleq"), "|F|^2; its derivative is 2 (v''/k_F) (elastica_nleq)",
+     elastica.elastica_first_integral),
+    ("elastica_angle", ("elastica_force",), "F fixed in the plane, theta' = k_F, normal component", elastica.elastica_angle),
+    ("elastica_tension", ("elastica_force", "elastica_angle"), "tangential component, v'' from (elastica_angle)",
+     elastica.elastica_tension),
+    ("elastica_energy", ("elastica_angle",), "B uniform: multiply by theta', integrate (exact)", elastica.elastica_energy),
+    ("inverse_y_equation", ("elastica_nleq",), "y = v'", elastica.inverse_y_equation),
+    ("inverse_y_solution", ("inverse_y_equation",), "sin(theta), -cos(theta) solve it; Wronskian k_F", elastica.inverse_y_solution),
+    ("inverse_stiffness", ("inverse_y_solution",), "integrate y = v' along the target curve, divide by k_F", elastica.inverse_stiffness),
+    ("inverse_force_x", ("inverse_stiffness",), "v''(0) with theta(0) = 0 at the origin", elastica.inverse_force_x),
+    ("inverse_force_y", ("inverse_stiffness",), "v'(0) with theta(0) = 0 at the origin", elastica.inverse_force_y),
     # The second variation about an equilibrium (not in the paper)
     ("jac_directors", (), "definition: delta d_i = w x d_i, first order in eps", jacobi.jac_directors),
     ("jac_twist", ("jac_directors", "dis"), "perturb (dis), first order in eps, solve for delta k", jacobi.jac_twist),
@@ -125,6 +139,7 @@ PARTS = (
     ("p1", "Planar solutions (Sec. III)", True),
     ("lan2", "Helical solutions (Sec. IV)", True),
     ("lancret_separation", "Beyond the paper: the Lancret branch with (B tau_F)' != 0", False),
+    ("elastica_nleq", "Beyond the paper: the inhomogeneous elastica and inverse design", False),
     ("jac_directors", "Beyond the paper: the second variation (Jacobi equations)", False),
 )
 

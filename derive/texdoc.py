@@ -26,6 +26,7 @@ VECTORS = {  # label: (left side, basis, the components are a residual set to ze
     "F2": (r"\mathbf{F}", FRENET, False),
     "F2_on_helix": (r"\mathbf{F}", FRENET, False),
     "lancret_force": (r"\mathbf{F}", FRENET, False),
+    "elastica_force": (r"\mathbf{F}", FRENET, False),
     "jac_twist": (r"\delta\mathbf{k}", DIRECTORS, False),
     "jac_strain": (r"(\delta k_i)\,\mathbf{d}_i", DIRECTORS, False),
     "jac_moment": (r"\delta\mathbf{M}", DIRECTORS, False),

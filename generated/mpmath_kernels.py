@@ -629,6 +629,61 @@ def lancret_force_magnitude(lancret_ratio, lancret_lambda, lancret_energy, lancr
     return (mpmath.mpf(1)/mpmath.mpf(2))*mpmath.sqrt(lancret_D**2*lancret_lambda**2 + 8*lancret_energy*lancret_ratio**2)
 
 
+def elastica_moment_rate(turning_angle, force_x, force_y):
+    """v' = (B theta')' = F_x sin(theta) - F_y cos(theta).
+
+    From (elastica_angle).
+    """
+    turning_angle = mpmath.mpmathify(turning_angle)
+    force_x = mpmath.mpmathify(force_x)
+    force_y = mpmath.mpmathify(force_y)
+    return force_x*mpmath.sin(turning_angle) - force_y*mpmath.cos(turning_angle)
+
+
+def elastica_tension(turning_angle, force_x, force_y):
+    """f3 = F . t = F_x cos(theta) + F_y sin(theta).
+
+    From (elastica_tension).
+    """
+    turning_angle = mpmath.mpmathify(turning_angle)
+    force_x = mpmath.mpmathify(force_x)
+    force_y = mpmath.mpmathify(force_y)
+    return force_x*mpmath.cos(turning_angle) + force_y*mpmath.sin(turning_angle)
+
+
+def inverse_stiffness(curvature, position_x, position_y, force_x, force_y, moment_at_0):
+    """B = (v0 + F_x Y - F_y X) / k_F along a target curve.
+
+    From (inverse_stiffness). k_F must be nonzero: B = v / k_F.
+    """
+    curvature = mpmath.mpmathify(curvature)
+    position_x = mpmath.mpmathify(position_x)
+    position_y = mpmath.mpmathify(position_y)
+    force_x = mpmath.mpmathify(force_x)
+    force_y = mpmath.mpmathify(force_y)
+    moment_at_0 = mpmath.mpmathify(moment_at_0)
+    return (force_x*position_y - force_y*position_x + moment_at_0)/curvature
+
+
+def inverse_force_x(curvature_at_0, moment_d2_at_0):
+    """F_x = v''(0) / k_F(0), along the start's tangent.
+
+    From (inverse_force_x). k_F(0) must be nonzero.
+    """
+    curvature_at_0 = mpmath.mpmathify(curvature_at_0)
+    moment_d2_at_0 = mpmath.mpmathify(moment_d2_at_0)
+    return moment_d2_at_0/curvature_at_0
+
+
+def inverse_force_y(moment_d1_at_0):
+    """F_y = -v'(0), along the start's normal.
+
+    From (inverse_force_y).
+    """
+    moment_d1_at_0 = mpmath.mpmathify(moment_d1_at_0)
+    return -moment_d1_at_0
+
+
 def jacobi_matrix(bending, twisting, curvature, torsion, force_normal, force_binormal, tension, torsional_moment):
     """A(s) of Y' = A Y, Y = (w, delta x, delta F, delta M) on (n, b, t): (12, 12).
 
@@ -718,6 +773,11 @@ ARGUMENTS = {
     'lancret_initial_radius': ('curvature_at_0', 'lancret_w_at_0', 'lancret_lambda'),
     'lancret_half_width': ('torsional_moment', 'lancret_ratio', 'lancret_lambda', 'lancret_energy'),
     'lancret_force_magnitude': ('lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_D'),
+    'elastica_moment_rate': ('turning_angle', 'force_x', 'force_y'),
+    'elastica_tension': ('turning_angle', 'force_x', 'force_y'),
+    'inverse_stiffness': ('curvature', 'position_x', 'position_y', 'force_x', 'force_y', 'moment_at_0'),
+    'inverse_force_x': ('curvature_at_0', 'moment_d2_at_0'),
+    'inverse_force_y': ('moment_d1_at_0',),
     'jacobi_matrix': ('bending', 'twisting', 'curvature', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
     'jacobi_matrix_straight': ('bending', 'twisting', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
 }
@@ -772,6 +832,11 @@ SOURCES = {
     'lancret_initial_radius': 'lancret_initial_radius',
     'lancret_half_width': 'lancret_admissible',
     'lancret_force_magnitude': 'lancret_force_magnitude',
+    'elastica_moment_rate': 'elastica_angle',
+    'elastica_tension': 'elastica_tension',
+    'inverse_stiffness': 'inverse_stiffness',
+    'inverse_force_x': 'inverse_force_x',
+    'inverse_force_y': 'inverse_force_y',
     'jacobi_matrix': 'jac_frenet',
     'jacobi_matrix_straight': 'jac_straight',
 }

@@ -743,6 +743,71 @@ def lancret_force_magnitude(lancret_ratio, lancret_lambda, lancret_energy, lancr
     return _shaped(value, lancret_ratio, lancret_lambda, lancret_energy, lancret_D)
 
 
+def elastica_moment_rate(turning_angle, force_x, force_y):
+    """v' = (B theta')' = F_x sin(theta) - F_y cos(theta).
+
+    From (elastica_angle).
+    """
+    turning_angle = numpy.asarray(turning_angle, dtype=numpy.float64)
+    force_x = numpy.asarray(force_x, dtype=numpy.float64)
+    force_y = numpy.asarray(force_y, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = force_x*numpy.sin(turning_angle) - force_y*numpy.cos(turning_angle)
+    return _shaped(value, turning_angle, force_x, force_y)
+
+
+def elastica_tension(turning_angle, force_x, force_y):
+    """f3 = F . t = F_x cos(theta) + F_y sin(theta).
+
+    From (elastica_tension).
+    """
+    turning_angle = numpy.asarray(turning_angle, dtype=numpy.float64)
+    force_x = numpy.asarray(force_x, dtype=numpy.float64)
+    force_y = numpy.asarray(force_y, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = force_x*numpy.cos(turning_angle) + force_y*numpy.sin(turning_angle)
+    return _shaped(value, turning_angle, force_x, force_y)
+
+
+def inverse_stiffness(curvature, position_x, position_y, force_x, force_y, moment_at_0):
+    """B = (v0 + F_x Y - F_y X) / k_F along a target curve.
+
+    From (inverse_stiffness). k_F must be nonzero: B = v / k_F.
+    """
+    curvature = numpy.asarray(curvature, dtype=numpy.float64)
+    position_x = numpy.asarray(position_x, dtype=numpy.float64)
+    position_y = numpy.asarray(position_y, dtype=numpy.float64)
+    force_x = numpy.asarray(force_x, dtype=numpy.float64)
+    force_y = numpy.asarray(force_y, dtype=numpy.float64)
+    moment_at_0 = numpy.asarray(moment_at_0, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = (force_x*position_y - force_y*position_x + moment_at_0)/curvature
+    return _shaped(value, curvature, position_x, position_y, force_x, force_y, moment_at_0)
+
+
+def inverse_force_x(curvature_at_0, moment_d2_at_0):
+    """F_x = v''(0) / k_F(0), along the start's tangent.
+
+    From (inverse_force_x). k_F(0) must be nonzero.
+    """
+    curvature_at_0 = numpy.asarray(curvature_at_0, dtype=numpy.float64)
+    moment_d2_at_0 = numpy.asarray(moment_d2_at_0, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = moment_d2_at_0/curvature_at_0
+    return _shaped(value, curvature_at_0, moment_d2_at_0)
+
+
+def inverse_force_y(moment_d1_at_0):
+    """F_y = -v'(0), along the start's normal.
+
+    From (inverse_force_y).
+    """
+    moment_d1_at_0 = numpy.asarray(moment_d1_at_0, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -moment_d1_at_0
+    return _shaped(value, moment_d1_at_0)
+
+
 def jacobi_matrix(bending, twisting, curvature, torsion, force_normal, force_binormal, tension, torsional_moment):
     """A(s) of Y' = A Y, Y = (w, delta x, delta F, delta M) on (n, b, t): (12, 12).
 
@@ -836,6 +901,11 @@ ARGUMENTS = {
     'lancret_initial_radius': ('curvature_at_0', 'lancret_w_at_0', 'lancret_lambda'),
     'lancret_half_width': ('torsional_moment', 'lancret_ratio', 'lancret_lambda', 'lancret_energy'),
     'lancret_force_magnitude': ('lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_D'),
+    'elastica_moment_rate': ('turning_angle', 'force_x', 'force_y'),
+    'elastica_tension': ('turning_angle', 'force_x', 'force_y'),
+    'inverse_stiffness': ('curvature', 'position_x', 'position_y', 'force_x', 'force_y', 'moment_at_0'),
+    'inverse_force_x': ('curvature_at_0', 'moment_d2_at_0'),
+    'inverse_force_y': ('moment_d1_at_0',),
     'jacobi_matrix': ('bending', 'twisting', 'curvature', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
     'jacobi_matrix_straight': ('bending', 'twisting', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
 }
@@ -890,6 +960,11 @@ SOURCES = {
     'lancret_initial_radius': 'lancret_initial_radius',
     'lancret_half_width': 'lancret_admissible',
     'lancret_force_magnitude': 'lancret_force_magnitude',
+    'elastica_moment_rate': 'elastica_angle',
+    'elastica_tension': 'elastica_tension',
+    'inverse_stiffness': 'inverse_stiffness',
+    'inverse_force_x': 'inverse_force_x',
+    'inverse_force_y': 'inverse_force_y',
     'jacobi_matrix': 'jac_frenet',
     'jacobi_matrix_straight': 'jac_straight',
 }

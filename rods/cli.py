@@ -134,9 +134,13 @@ def _scene(args):
     from simulate.scene import load
 
     status, stems = 0, {}
+    command = getattr(args, "command", "scene")
     for path in args.files:
         try:
             scene = load(path)
+            if command == "design" and scene.family != "design":
+                raise SceneError(f"scene {path}: [solution] family", f"rods design runs family = \"design\" scenes; this one "
+                                                                     f"is {scene.family!r} (run it with rods scene)")
             if scene.name in stems:
                 raise SceneError(f"scene {path}", f"has the stem {scene.name!r} of {stems[scene.name]}, given earlier in this "
                                                   "call; both would write one folder (rename one)")
@@ -147,7 +151,7 @@ def _scene(args):
                 continue
             code, summary = run(scene, args.out, strict=args.strict)
         except SceneError as error:
-            print(f"rods scene: {error}", file=sys.stderr)
+            print(f"rods {command}: {error}", file=sys.stderr)
             status = max(status, 3)
             continue
         except OSError as error:
@@ -198,7 +202,7 @@ def _reproduce(args):
     studies = [path for path in scenes if "[sweep]" in path.read_text(encoding="utf-8")]
     for path in studies:
         print(f"== rods sweep {path.name}")
-        status = max(status, min(1, _sweep(argparse.Namespace(file=path, vary=[], workers=None, scheduler=None,
+        status = max(status, min(1, _sweep(argparse.Namespace(file=path, vary=[], workers=None, scheduler=None, quiet=True,
                                                                out=str(Path(args.out) / "sweeps"), keep_points=False))))
     print("reproduce:", "ok" if status == 0 else "FAILED")
     return status
@@ -248,9 +252,11 @@ def _sweep(args):
 
     try:
         the_study = study(args.file, args.vary)
-        names = ", ".join(f"{a.name} ({len(a.values)})" for a in the_study.axes)
-        print(f"sweep {the_study.name}: {names}")
-        table, resumed = run_sweep(the_study, args.out, args.workers, args.scheduler, args.keep_points, _progress())
+        quiet = getattr(args, "quiet", False)  # rods reproduce: the closing line only
+        if not quiet:
+            print(f"sweep {the_study.name}: " + ", ".join(f"{a.name} ({len(a.values)})" for a in the_study.axes))
+        progress = None if quiet else _progress()
+        table, resumed = run_sweep(the_study, args.out, args.workers, args.scheduler, args.keep_points, progress)
     except SceneError as error:
         print(f"error: {error}", file=sys.stderr)
         return 101
@@ -303,6 +309,15 @@ def parser():
     scene.add_argument("--plan", action="store_true", help="print the plan of each scene; compute nothing")
     scene.add_argument("--strict", action="store_true", help="exit 1 when a tolerance cannot be met")
     scene.set_defaults(run=_scene)
+
+    design = commands.add_parser("design", help="run inverse-design scenes: the stiffness that makes a target curve an equilibrium",
+                                 description="The same as rods scene for scenes of family = \"design\"; writes stiffness.csv "
+                                             "(s,B,kF), the centerline and a figure of the target curvature beside the designed B.")
+    design.add_argument("files", nargs="+", metavar="FILE", help="design scene files (TOML)")
+    design.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
+    design.add_argument("--plan", action="store_true", help="print the plan of each scene; compute nothing")
+    design.add_argument("--strict", action="store_true", help="exit 1 when a tolerance cannot be met")
+    design.set_defaults(run=_scene)
 
     sweep = commands.add_parser("sweep", help="run a scene over a grid of its numbers (a parameter study)",
                                 description="Each point is an ordinary scene run; rows go to DIR/<stem>/sweep.csv and "

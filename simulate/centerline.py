@@ -58,6 +58,8 @@ def rate_kind(scene):
 
 def curve(scene, fields):
     """The turning angle and canonical centerline of the scene, with method and error estimate."""
+    if fields.curve is not None:  # the family integrated them itself (elastica, design)
+        return fields.curve
     alpha, x0, length = fields.axis_angle, fields.initial_radius, scene.length
     sa, ca = math.sin(alpha), math.cos(alpha)
     kind, line = rate_kind(scene)

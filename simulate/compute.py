@@ -176,6 +176,12 @@ def residual(state):
     return "generated kernels (dif_1)-(dif_3)", None, s.size
 
 
+def stiffness(state):
+    s = state.s
+    state.table("stiffness", ["s", "B", "kF"], [s, state.fields.bending(s), state.fields.curvature(s)])
+    return "(inverse_stiffness) along the target curve", None, s.size
+
+
 def stability(state):
     scene = state.scene
     found = critical_length(jacobi_matrix(scene, state.fields), scene.length, whole_rod="figure" in scene.want)
@@ -195,6 +201,12 @@ def figure(state):
     if "stability" in state.values:
         state.values["stability_figure"] = stability_png(state.scene, state.values["stability"])
     points = state.values["centerline"]
+    if state.scene.family == "design":
+        from .figures import design_png
+
+        state.values["figure"] = design_png(state.scene, state.s, points.T, state.values["curvature"],
+                                            state.fields.bending(state.s))
+        return "matplotlib", None, None
     axis = None
     if state.scene.family in ("generalized-helix", "circular-helix", "lancret"):
         rotation, offset = state.values["placement"]
@@ -206,7 +218,7 @@ def figure(state):
 QUANTITIES = {"equilibrium": equilibrium, "curvature": curvature, "torsion": torsion, "turning-angle": turning_angle,
               "frenet-frame": frenet_frame, "centerline": centerline, "twist-density": twist_density,
               "twist-angle": twist_angle, "material-frame": material_frame, "force": force, "moment": moment,
-              "residual": residual, "stability": stability, "figure": figure}
+              "residual": residual, "stiffness": stiffness, "stability": stability, "figure": figure}
 assert set(QUANTITIES) == set(GRAPH)
 
 
@@ -235,7 +247,7 @@ def validate(scene):
         raise SceneError(f"{label}: [output] samples", f"{scene.samples} samples x {columns} columns exceed the memory budget "
                                                        f"of {MAX_SAMPLE_VALUES:.0e} values")
     # B is proved positive and smooth enough here; a family that brings its own B proves it in family_fields
-    bending = ring_profile(scene) if scene.family == "ring" else None if scene.family == "lancret" else scene.bending
+    bending = ring_profile(scene) if scene.family == "ring" else None if scene.family in ("lancret", "design") else scene.bending
     if bending is not None:
         bending.check_positive(scene.length)
     for quantity in quantities:
@@ -247,7 +259,7 @@ def validate(scene):
     return quantities, family_fields(scene)
 
 
-_COLUMNS = {"curvature": "k", "torsion": "t", "frenet-frame": "t" * 9, "centerline": "xyz", "twist-density": "kx",
+_COLUMNS = {"stiffness": "Bk", "curvature": "k", "torsion": "t", "frenet-frame": "t" * 9, "centerline": "xyz", "twist-density": "kx",
             "material-frame": "d" * 9, "force": "ntb", "moment": "xyz", "residual": "123"}
 
 
@@ -321,7 +333,7 @@ def _summary(state, quantities, seconds):
     if scene.family in ("generalized-helix", "circular-helix", "lancret") and "placement" in values:
         rotation, offset = values["placement"]
         summary["helix_axis"] = {"point": [float(x) for x in offset], "direction": [float(x) for x in rotation[:, 2]]}
-    if scene.settings.get("closed") and "centerline" in values:
+    if scene.settings.get("closed") is True and "centerline" in values:
         points = values["centerline"]
         summary["closure_gap"] = float(numpy.linalg.norm(points[:, -1] - points[:, 0]))
         summary["total_turning"] = float(values["theta"][-1] - values["theta"][0])

@@ -8,7 +8,7 @@ import ast
 import math
 
 import numpy
-from sympy import Abs, Float, Integer, Rational, Symbol, cos, cosh, count_ops, exp, lambdify, log, sin, sinh, sqrt, tan, tanh
+from sympy import Abs, Float, Integer, Rational, Symbol, cos, cosh, count_ops, exp, lambdify, log, pi, sin, sinh, sqrt, tan, tanh
 
 from .errors import SceneError
 from .intervals import NotEnclosable, compile_interval, pieces_for, prove
@@ -16,6 +16,7 @@ from .intervals import NotEnclosable, compile_interval, pieces_for, prove
 S = Symbol("s", real=True)
 FUNCTIONS = {"sin": sin, "cos": cos, "tan": tan, "exp": exp, "log": log, "sqrt": sqrt,
              "sinh": sinh, "cosh": cosh, "tanh": tanh, "abs": Abs}
+CONSTANTS = {"pi": pi}
 MAX_LENGTH = 2000
 MAX_EXPONENT = 64
 MAX_DEPTH = 60  # nesting of the expression's syntax tree
@@ -45,7 +46,9 @@ def _convert(node, parameters, where):
             return S
         if node.id in parameters:
             return parameters[node.id]
-        raise SceneError(where, f"unknown name {node.id!r} (use s, a declared parameter or one of {', '.join(FUNCTIONS)})")
+        if node.id in CONSTANTS:
+            return CONSTANTS[node.id]
+        raise SceneError(where, f"unknown name {node.id!r} (use s, pi, a declared parameter or one of {', '.join(FUNCTIONS)})")
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
         operand = _convert(node.operand, parameters, where)
         return -operand if isinstance(node.op, ast.USub) else operand

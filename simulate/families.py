@@ -29,6 +29,7 @@ class Fields:
     equilibrium_residual: Callable = None  # the residual that decides a family that may fail
     equilibrium_source: str = ""
     admissible: list = None  # where the family's own B is positive, when the family brings B
+    curve: object = None  # the turning angle and canonical centerline, when the family computes them itself
 
 
 def _zeros(points):
@@ -206,8 +207,123 @@ def lancret(scene):
     )
 
 
+def _planar_curve(angle, position, method, error, evaluations, converged=True, note=""):
+    from .centerline import Curve
+
+    return Curve(angle, position, method, error, evaluations, converged, note)
+
+
+def _elastica_fields(scene, bending, moment, angle, fx, fy):
+    """Curvature, its derivatives and the force of a planar M3 = 0 curve with v = B k_F and theta given."""
+    rate = lambda x: kernels.elastica_moment_rate(angle(x), fx, fy)  # v'
+    curvature = lambda x: moment(x) / bending(x)
+    curvature_d1 = lambda x: (rate(x) - bending(x, 1) * curvature(x)) / bending(x)
+    tension = lambda x: kernels.elastica_tension(angle(x), fx, fy)
+    second = lambda x: curvature(x) * tension(x)  # v'' = k_F F . t
+    return dict(
+        curvature=curvature, curvature_d1=curvature_d1,
+        curvature_d2=lambda x: (second(x) - bending(x, 2) * curvature(x) - 2 * bending(x, 1) * curvature_d1(x)) / bending(x),
+        torsion=_zeros, torsion_d1=_zeros, tension=tension, tension_d1=lambda x: -curvature(x) * rate(x),
+        bending=bending, turning_rate=curvature, axis_angle=math.pi / 2)
+
+
+def elastica(scene):
+    from .elastica import forward, start_force
+
+    B, settings = scene.bending, scene.settings
+    k0 = settings["initial_curvature"]
+    if "force" in settings:
+        fx, fy = settings["force"]
+    else:
+        at0 = numpy.array([0.0])
+        fx, fy = start_force([float(B(at0, k)[0]) for k in range(3)],
+                             (k0, settings["initial_curvature_d1"], settings["initial_curvature_d2"]))
+    path = forward(B, k0, fx, fy, scene.length, scene.tolerance, scene.samples)
+    v0 = float(B(numpy.array([0.0]))[0]) * k0
+    x, y = path.state[2], path.state[3]
+    balance = float(numpy.max(numpy.abs(path.state[1] - kernels.inverse_stiffness(1.0, x, y, fx, fy, v0))))
+    def position(points):
+        across, along = path.position(points)
+        return numpy.stack([-along, across, numpy.zeros_like(across)])  # start at the origin, t0 = y, n0 = -x
+    note = "" if path.converged else f"the step budget ({path.steps} steps) was reached"
+    shape = _planar_curve(path.angle, position, "Runge-Kutta 4 on (elastica_angle), mesh doubled to tolerance",
+                          path.error, 4 * path.steps, path.converged, note)
+    return Fields(**_elastica_fields(scene, B, path.moment, path.angle, fx, fy), initial_radius=0.0,
+                  constants={"force_x": fx, "force_y": fy, "moment_at_0": v0, "force_magnitude": math.hypot(fx, fy),
+                             "moment_balance_residual": balance, "steps": path.steps},
+                  curve=shape)
+
+
+def design(scene):
+    from .centerline import spectral_curve
+    from .elastica import closest_to_uniform, design_basis, fit_target, start_force
+
+    settings, length = scene.settings, scene.length
+    where = f"scene {scene.path.name}: [solution]"
+    target = settings["target"]
+    constants = {}
+    if isinstance(target, tuple):  # samples from a CSV file
+        target = fit_target(target, length, 1e-3 * scene.tolerance ** 0.5)
+        constants.update({"fit_residual": target.residual, "fit_degree": target.degree})
+    else:
+        target.check_positive(length)
+    dense = numpy.linspace(0.0, length, max(4001, 4 * scene.samples))
+    if not numpy.all(target(dense) > 0):
+        first = dense[numpy.argmax(~(target(dense) > 0))]
+        raise SceneError(f"{where} {'target_csv' if 'target_csv' in settings else 'target_curvature'}",
+                         f"the target curvature must be positive: k_F = {float(target(numpy.array([first]))[0]):.6g} at s = {first:.6g}")
+    x0 = 1.0 / float(target(numpy.array([0.0]))[0])
+    shape = spectral_curve(target, math.pi / 2, x0, length, scene.tolerance, scene.max_nodes)
+    angle = shape.angle
+
+    def coordinates(points):
+        canonical = shape.position(points)
+        return canonical[1], x0 - canonical[0]  # X along t0 = y, Y along n0 = -x
+
+    basis = lambda points: design_basis(target(points), coordinates(points))
+    if settings["member"] == "initial":
+        at0 = numpy.array([0.0])
+        b0, b1, b2 = settings["B0"], settings["B0_d1"], settings["B0_d2"]
+        k = [float(target(at0, order)[0]) for order in range(3)]
+        fx, fy = start_force((b0, b1, b2), k)
+        v0 = b0 * k[0]
+    else:
+        value = settings.get("uniform_value", 1.0)
+        v0, fx, fy = (float(c) for c in closest_to_uniform(basis(dense), numpy.ones_like(dense), value))
+    moment = lambda x: kernels.inverse_stiffness(1.0, *coordinates(x), fx, fy, v0)
+    rate = lambda x: kernels.elastica_moment_rate(angle(x), fx, fy)
+
+    def bending(x, order=0):
+        x = numpy.asarray(x, dtype=float)
+        k = target(x)
+        value = moment(x) / k
+        if order == 0:
+            return value
+        first = (rate(x) - value * target(x, 1)) / k
+        if order == 1:
+            return first
+        second = k * kernels.elastica_tension(angle(x), fx, fy)  # v''
+        return (second - 2 * first * target(x, 1) - value * target(x, 2)) / k
+
+    designed = bending(dense)
+    if not numpy.all(designed > 0):
+        first = dense[numpy.argmax(~(designed > 0))]
+        raise SceneError(f"{where} member", f"the {settings['member']} member B = (v0 + F_x Y - F_y X) / k_F is not positive: "
+                                            f"B = {float(bending(numpy.array([first]))[0]):.6g} at s = {first:.6g}; the member "
+                                            "with F = 0, B = v0 / k_F, is positive for every positive target")
+    constants.update({"moment_at_0": v0, "force_x": fx, "force_y": fy, "force_magnitude": math.hypot(fx, fy),
+                      "stiffness_min": float(designed.min()), "stiffness_max": float(designed.max())})
+    fields = _elastica_fields(scene, bending, moment, angle, fx, fy)
+    fields["curvature"] = lambda x: target(x)
+    fields["curvature_d1"] = lambda x: target(x, 1)
+    fields["curvature_d2"] = lambda x: target(x, 2)
+    fields["turning_rate"] = fields["curvature"]
+    return Fields(**fields, initial_radius=x0, constants=constants, curve=shape)
+
+
 FAMILIES = {"generalized-helix": generalized_helix, "planar": planar, "ring": ring,
-            "circular-helix": circular_helix, "straight": straight, "lancret": lancret}
+            "circular-helix": circular_helix, "straight": straight, "lancret": lancret, "elastica": elastica,
+            "design": design}
 
 
 def fields(scene):

@@ -111,3 +111,28 @@ def sweep_png(name, axes, table):
     fig.savefig(buffer, format="png")
     plt.close(fig)
     return buffer.getvalue()
+
+
+def design_png(scene, s, centerline, curvature, bending):
+    """PNG bytes of an inverse design: the target curvature and the designed B side by side, and the curve."""
+    fig, (left, middle, right) = plt.subplots(1, 3, figsize=(13, 4), dpi=100)
+    left.plot(s, curvature, color="C0")
+    left.set_xlabel("s")
+    left.set_ylabel("target curvature $k_F$")
+    middle.plot(s, bending, color="C3")
+    middle.set_xlabel("s")
+    middle.set_ylabel("designed stiffness $B$")
+    segments = numpy.stack([centerline[:-1, :2], centerline[1:, :2]], axis=1)
+    lines = LineCollection(segments, array=bending[:-1], cmap="viridis", linewidth=2)
+    right.add_collection(lines)
+    fig.colorbar(lines, ax=right, label="B")
+    right.set_aspect("equal")
+    right.autoscale()
+    right.set_xlabel("x")
+    right.set_ylabel("y")
+    fig.suptitle(f"{scene.name}: the stiffness that makes the target curve an equilibrium")
+    fig.tight_layout()
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    plt.close(fig)
+    return buffer.getvalue()

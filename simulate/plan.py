@@ -14,6 +14,7 @@ GRAPH = {
     "force": (("curvature", "torsion"), ("B", "B'", "B''")),
     "moment": (("frenet-frame", "curvature"), ("B",)),
     "residual": (("curvature", "torsion", "force"), ("B", "B'", "B''", "B'''")),
+    "stiffness": ((), ("B",)),
     "stability": ((), ("B", "B'", "B''", "C")),
     "figure": (("centerline", "curvature"), ()),
 }
@@ -49,7 +50,7 @@ def inputs(scene, quantities):
         for item in GRAPH[quantity][1]:
             if item not in needed:
                 needed.append(item)
-    if scene.family in ("ring", "lancret"):
+    if scene.family in ("ring", "lancret", "design"):
         own = f"B ({scene.family})"
         needed = [item.replace("B", own) for item in needed if item.startswith("B")] + [i for i in needed if i == "C"]
     return needed

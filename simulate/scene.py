@@ -17,12 +17,17 @@ FAMILIES = {
     "circular-helix": {"curvature", "torsion"},
     "straight": set(),
     "lancret": {"lambda", "energy", "D", "s0", "lancret_ratio", "branch"},
+    "elastica": {"initial_curvature", "force", "initial_curvature_d1", "initial_curvature_d2"},
+    "design": {"target_curvature", "target_csv", "member", "uniform_value", "B0", "B0_d1", "B0_d2", "closed"},
 }
+NON_NUMBERS = {"closed", "branch", "force", "target_curvature", "target_csv", "member"}  # [solution] keys read by the family
+MEMBERS = ("uniform", "initial")
 BRINGS_ITS_OWN_B = {"ring": "(ring): give curvature, a0, b0, c0 in [solution]",
-                    "lancret": "(lancret_B_of_w): give lambda, energy, D, s0, lancret_ratio in [solution]"}
+                    "lancret": "(lancret_B_of_w): give lambda, energy, D, s0, lancret_ratio in [solution]",
+                    "design": "(inverse_stiffness): give target_curvature or target_csv in [solution]"}
 COMMON_SOLUTION_KEYS = {"family", "expect", "initial_frame", "initial_position"}
 WANTS = ("curvature", "torsion", "centerline", "frenet-frame", "material-frame", "twist-density", "force",
-         "moment", "residual", "stability", "figure")
+         "moment", "residual", "stiffness", "stability", "figure")
 TABLES = {
     "rod": {"length", "bending", "twisting", "torsional_moment"},
     "parameters": None,  # any identifier
@@ -155,8 +160,8 @@ def from_document(data, path="scene.toml"):
     parameters = {}
     for key, value in data.get("parameters", {}).items():
         where = f"{label}: [parameters] {key}"
-        if not key.isidentifier() or key == "s" or key in FUNCTIONS:
-            raise SceneError(where, "a parameter name must be an identifier other than s and the function names")
+        if not key.isidentifier() or key in ("s", "pi") or key in FUNCTIONS:
+            raise SceneError(where, "a parameter name must be an identifier other than s, pi and the function names")
         parameters[key] = exact_number(_number(where, value), where)
 
     rod, solution, output = data["rod"], data["solution"], data["output"]
@@ -192,7 +197,7 @@ def from_document(data, path="scene.toml"):
     for key in FAMILIES[family]:
         if key in solution:
             value = solution[key]
-            settings[key] = value if key in ("closed", "branch") else float(_number(f"{label}: [solution] {key}", value))
+            settings[key] = value if key in NON_NUMBERS else float(_number(f"{label}: [solution] {key}", value))
     expect = solution.get("expect", "equilibrium")
     if not isinstance(expect, str) or expect not in EXPECTATIONS:
         raise SceneError(f"{label}: [solution] expect", f"must be one of {', '.join(EXPECTATIONS)}, got {expect!r}")
@@ -240,7 +245,7 @@ def from_document(data, path="scene.toml"):
 
 def closes(scene):
     """The centerline is closed: a planar closed = true rod, or a ring whose length is whole turns."""
-    if scene.family == "planar":
+    if scene.family in ("planar", "design"):
         return scene.settings.get("closed") is True
     if scene.family == "ring":
         turns = scene.length * scene.settings["curvature"] / (2 * math.pi)
@@ -297,9 +302,97 @@ def _validate_family(scene, label):
             raise SceneError(f"{where} branch", f"expected 'inner' (0 < w < M3) or 'outer' (w < 0), got {branch!r}")
         if branch == "inner" and not scene.torsional_moment > 0:
             raise SceneError(f"{where} branch", "the inner branch 0 < u < M3 needs M3 > 0")
+    if scene.family == "elastica":
+        _validate_elastica(scene, where, label)
+    if scene.family == "design":
+        _validate_design(scene, where, label)
+    if "stiffness" in scene.want and scene.family != "design":
+        raise SceneError(f"{label}: [output] want", "'stiffness' is the designed B of the design family")
     if scene.family == "circular-helix":
         for key in ("curvature", "torsion"):
             if key not in settings:
                 raise SceneError(where, f"missing key {key!r}")
             if settings[key] == 0:
                 raise SceneError(f"{where} {key}", "must be nonzero for a circular helix")
+
+
+def _validate_elastica(scene, where, label):
+    settings = scene.settings
+    if scene.torsional_moment != 0:
+        raise SceneError(f"{label}: [rod] torsional_moment", f"the elastica has M3 = 0 ((p1): M3 k_F' = 0), got {scene.torsional_moment!r}")
+    if "initial_curvature" not in settings:
+        raise SceneError(where, "missing key 'initial_curvature' (k_F(0))")
+    rates = {"initial_curvature_d1", "initial_curvature_d2"} & set(settings)
+    if ("force" in settings) == bool(rates) or rates and len(rates) != 2:
+        raise SceneError(where, "give either force = [F . t, F . n] at s = 0, or both initial_curvature_d1 and initial_curvature_d2")
+    if "force" in settings:
+        force = settings["force"]
+        if not isinstance(force, list) or len(force) != 2:
+            raise SceneError(f"{where} force", f"expected [F . t, F . n] (two numbers), got {force!r}")
+        settings["force"] = tuple(float(_number(f"{where} force", x)) for x in force)
+
+
+def _validate_design(scene, where, label):
+    settings = scene.settings
+    given = {"target_curvature", "target_csv"} & set(settings)
+    if len(given) != 1:
+        raise SceneError(where, "give exactly one of target_curvature (an expression in s) and target_csv (a file of s,kF)")
+    if scene.torsional_moment != 0:
+        raise SceneError(f"{label}: [rod] torsional_moment", "inverse design is for the planar M3 = 0 equilibrium (elastica)")
+    member = settings.setdefault("member", "uniform")
+    if member not in MEMBERS:
+        raise SceneError(f"{where} member", f"expected one of {', '.join(MEMBERS)}, got {member!r}{_nearest(str(member), MEMBERS)}")
+    initial = {"B0", "B0_d1", "B0_d2"} & set(settings)
+    if member == "initial" and len(initial) != 3:
+        raise SceneError(where, "member = 'initial' needs B0, B0_d1 and B0_d2 (B, B' and B'' at s = 0)")
+    if member == "uniform" and initial:
+        raise SceneError(f"{where} {sorted(initial)[0]}", "B0, B0_d1, B0_d2 pick the 'initial' member; member is 'uniform'")
+    if "uniform_value" in settings:
+        if member != "uniform":
+            raise SceneError(f"{where} uniform_value", "belongs to member = 'uniform'")
+        _number(f"{where} uniform_value", settings["uniform_value"], positive=True)
+    if "B0" in settings:
+        _number(f"{where} B0", settings["B0"], positive=True)
+    closed = settings.get("closed", False)
+    if not isinstance(closed, bool):
+        raise SceneError(f"{where} closed", f"expected true or false, got {closed!r}")
+    if "target_curvature" in settings:
+        text = settings["target_curvature"]
+        settings["target"] = Profile(parse(text, scene.parameters, f"{where} target_curvature"), str(text),
+                                     f"{where} target_curvature", orders=3, symbol="k_F")
+    else:
+        settings["target"] = _csv_target(scene, f"{where} target_csv", settings["target_csv"])
+
+
+def _csv_target(scene, where, name):
+    """The samples s,kF of a CSV file (beside the scene file), as numbers; nothing in it is evaluated."""
+    if not isinstance(name, str) or not name:
+        raise SceneError(where, f"expected a file name, got {name!r}")
+    path = Path(name) if Path(name).is_absolute() else scene.path.parent / name
+    text = _read(path, where)
+    rows = [line.split(",") for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")]
+    if rows and not _is_number(rows[0][0]):
+        header, rows = rows[0], rows[1:]
+        if [h.strip() for h in header][:2] != ["s", "kF"]:
+            raise SceneError(where, f"the header must be s,kF, got {','.join(header)!r}")
+    samples = []
+    for number, row in enumerate(rows, 1):
+        if len(row) != 2 or not all(_is_number(x) for x in row):
+            raise SceneError(where, f"row {number}: expected two numbers s,kF, got {','.join(row)!r}")
+        samples.append((float(row[0]), float(row[1])))
+    if len(samples) < 8:
+        raise SceneError(where, f"{len(samples)} samples: at least 8 are needed for a fit")
+    s_values = [a for a, _ in samples]
+    if any(b <= a for a, b in zip(s_values, s_values[1:])):
+        raise SceneError(where, "s must increase from row to row")
+    if s_values[0] > 0 or s_values[-1] < scene.length:
+        raise SceneError(where, f"the samples cover [{s_values[0]:g}, {s_values[-1]:g}], not the rod [0, {scene.length:g}]")
+    return tuple(samples)
+
+
+def _is_number(text):
+    try:
+        value = float(text)
+    except ValueError:
+        return False
+    return math.isfinite(value)

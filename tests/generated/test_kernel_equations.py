@@ -75,7 +75,9 @@ def _draw(rng):
             "tension_d1": rng.uniform(-1, 1), "bending_at_0": rng.uniform(0.3, 3), "curvature_at_0": rng.uniform(0.1, 2),
             "s": rng.uniform(0, 10), "lancret_w": rng.choice((-1, 1)) * rng.uniform(0.01, 1),
             "lancret_w_d1": rng.uniform(-1, 1), "lancret_w_d2": rng.uniform(-1, 1), "lancret_w_d3": rng.uniform(-1, 1),
-            "lancret_w_at_0": rng.uniform(0.01, 1),
+            "lancret_w_at_0": rng.uniform(0.01, 1), "turning_angle": rng.uniform(-7, 7), "position_x": rng.uniform(-5, 5),
+            "position_y": rng.uniform(-5, 5), "force_x": rng.uniform(-2, 2), "force_y": rng.uniform(-2, 2),
+            "moment_at_0": rng.uniform(-2, 2), "moment_d1_at_0": rng.uniform(-1, 1), "moment_d2_at_0": rng.uniform(-1, 1),
             **{k: v if k in FIXED else v * rng.uniform(0.5, 2) for k, v in CONSTANTS.items()}}
 
 
@@ -137,6 +139,13 @@ ORACLES = {
                                                                        + (v["lancret_lambda"] * v["lancret_w_at_0"] ** 2) ** -2),
     "lancret_half_width": lambda v, f: f ** 2 - (v["torsional_moment"] ** 2 - _lancret_square({**v, "s": v["lancret_s0"]}))
     / (2 * v["lancret_energy"]),
+    # the inhomogeneous elastica: (B theta')' = F . (sin, -cos), f3 = F . t, B k_F affine in the position
+    "elastica_moment_rate": lambda v, f: f - (v["force_x"] * math.sin(v["turning_angle"]) - v["force_y"] * math.cos(v["turning_angle"])),
+    "elastica_tension": lambda v, f: f - (v["force_x"] * math.cos(v["turning_angle"]) + v["force_y"] * math.sin(v["turning_angle"])),
+    "inverse_stiffness": lambda v, f: f * v["curvature"] - (v["moment_at_0"] + v["force_x"] * v["position_y"]
+                                                           - v["force_y"] * v["position_x"]),
+    "inverse_force_x": lambda v, f: f * v["curvature_at_0"] - v["moment_d2_at_0"],
+    "inverse_force_y": lambda v, f: f + v["moment_d1_at_0"],
     "lancret_force_magnitude": lambda v, f: f ** 2 - (2 * v["lancret_energy"] * v["lancret_ratio"] ** 2
                                                       + v["lancret_lambda"] ** 2 * v["lancret_D"] ** 2 / 4),
 }

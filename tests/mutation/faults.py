@@ -29,6 +29,7 @@ LANCRET_DERIVE = "tests/derive/test_lancret.py"
 LANCRET_CHECKS = "tests/checks/test_lancret.py"
 LANCRET_SCENES = "tests/simulate/test_lancret_scenes.py"
 JACOBI_KERNELS = "tests/generated/test_jacobi_kernels.py"
+ELASTICA = "tests/simulate/test_elastica.py"
 STABILITY = "tests/simulate/test_stability.py"
 
 FAULTS = (
@@ -136,6 +137,14 @@ FAULTS = (
           "simulate/stability.py", "(numpy.abs(steps.imag) <= 0.3 * numpy.abs(steps))", "(steps.imag == 0)", (STABILITY,)),
     Fault("stability-no-rounding", "the critical length's estimate without its rounding term", "simulate/stability.py",
           "+ ROUNDING * steps ** 0.5 * first", "+ 0.0", (STABILITY,)),
+    Fault("elastica-simpson-weights", "the position step with Simpson's weights on the two middle stages merged wrongly",
+          "simulate/elastica.py", "x += h / 6 * (cos(theta) + 2 * cos(t2) + 2 * cos(t3) + cos(t4))",
+          "x += h / 6 * (cos(theta) + 4 * cos(t3) + cos(t4))", (ELASTICA,)),
+    Fault("elastica-richardson", "the forward estimate divided by 150 instead of 15", "simulate/elastica.py",
+          "error = float(numpy.max(numpy.abs(fine[2:, ::2] - coarse[2:]))) / 15",
+          "error = float(numpy.max(numpy.abs(fine[2:, ::2] - coarse[2:]))) / 150", (ELASTICA,)),
+    Fault("design-normal-flipped", "the target's coordinate along the start's normal taken with the wrong sign",
+          "simulate/families.py", "return canonical[1], x0 - canonical[0]", "return canonical[1], canonical[0] - x0", (ELASTICA,)),
     Fault("stability-straight-full", "the straight rod tested on the full, degenerate system", "simulate/stability.py",
           'if scene.family == "straight":', "if False:", (STABILITY,)),
 )

@@ -1,0 +1,153 @@
+"""The inhomogeneous elastica forward (elastica_angle) and the stiffness that makes a curve one (inverse_*).
+
+Forward: theta' = v / B, v' = F_x sin(theta) - F_y cos(theta) (the generated kernel), X' = cos(theta),
+Y' = sin(theta), with F = (F_x, F_y) along the start's tangent and normal, by classical
+Runge-Kutta steps on a uniform mesh that holds the samples; the mesh is doubled until the
+Richardson estimate |x_h - x_{h/2}| / 15 of the position meets the tolerance. Between nodes the
+state is a cubic Hermite interpolant whose slopes are the right-hand side itself.
+
+Backwards: for a target curvature k_F(s) > 0 the moment v = B k_F is v0 + F_x Y - F_y X
+(inverse_stiffness), a three-parameter family; the position (X, Y) of the target comes from the
+toolkit's adaptive spectral integrals of theta' = k_F.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy
+
+from generated import numpy_kernels as kernels
+
+MAX_STEPS = 1 << 20
+FIRST_STEP = 0.05  # h max|theta'| of the first mesh
+
+
+@dataclass
+class Path:
+    """A forward solution on its mesh; callable pieces for any s in [0, L]."""
+    nodes: numpy.ndarray
+    state: numpy.ndarray  # (4, n): theta, v, X, Y
+    rates: numpy.ndarray  # (4, n): their derivatives at the nodes
+    error: float
+    steps: int
+    converged: bool
+
+    def _hermite(self, row, s):
+        s = numpy.asarray(s, dtype=float)
+        h = self.nodes[1] - self.nodes[0]
+        k = numpy.clip(numpy.floor(s / h).astype(int), 0, self.nodes.size - 2)
+        t = (s - self.nodes[k]) / h
+        y0, y1 = self.state[row, k], self.state[row, k + 1]
+        d0, d1 = self.rates[row, k] * h, self.rates[row, k + 1] * h
+        return ((2 * t ** 3 - 3 * t ** 2 + 1) * y0 + (t ** 3 - 2 * t ** 2 + t) * d0
+                + (-2 * t ** 3 + 3 * t ** 2) * y1 + (t ** 3 - t ** 2) * d1)
+
+    def angle(self, s):
+        return self._hermite(0, s)
+
+    def moment(self, s):
+        return self._hermite(1, s)
+
+    def position(self, s):
+        return self._hermite(2, s), self._hermite(3, s)
+
+
+def _rates(theta, v, bending, fx, fy):
+    return (v / bending, float(kernels.elastica_moment_rate(theta, fx, fy)), math.cos(theta), math.sin(theta))
+
+
+def _march(bending, v0, fx, fy, length, steps):
+    """Classical RK4 from theta = 0, v = v0 at the origin; the state at every node (4, steps + 1)."""
+    h = length / steps
+    stiff = bending(numpy.arange(2 * steps + 1) * (h / 2))  # B at the nodes and the midpoints
+    state = numpy.empty((4, steps + 1))
+    theta, v, x, y = 0.0, v0, 0.0, 0.0
+    state[:, 0] = theta, v, x, y
+    sin, cos = math.sin, math.cos
+    for k in range(steps):
+        b0, bm, b1 = stiff[2 * k], stiff[2 * k + 1], stiff[2 * k + 2]
+        a1, m1 = v / b0, fx * sin(theta) - fy * cos(theta)
+        t2, v2 = theta + h / 2 * a1, v + h / 2 * m1
+        a2, m2 = v2 / bm, fx * sin(t2) - fy * cos(t2)
+        t3, v3 = theta + h / 2 * a2, v + h / 2 * m2
+        a3, m3 = v3 / bm, fx * sin(t3) - fy * cos(t3)
+        t4, v4 = theta + h * a3, v + h * m3
+        a4, m4 = v4 / b1, fx * sin(t4) - fy * cos(t4)
+        x += h / 6 * (cos(theta) + 2 * cos(t2) + 2 * cos(t3) + cos(t4))
+        y += h / 6 * (sin(theta) + 2 * sin(t2) + 2 * sin(t3) + sin(t4))
+        theta += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
+        v += h / 6 * (m1 + 2 * m2 + 2 * m3 + m4)
+        state[:, k + 1] = theta, v, x, y
+    return state, stiff[::2]
+
+
+def forward(bending, curvature0, fx, fy, length, tolerance, samples):
+    """The elastica from k_F(0) and F, to `tolerance` on the position (the mesh holds the samples)."""
+    v0 = float(bending(numpy.array([0.0]))[0]) * curvature0
+    largest = max(abs(curvature0), math.sqrt(abs(fx) + abs(fy)) + 1e-300, 1.0 / length)
+    per_sample = max(1, math.ceil(length * largest / FIRST_STEP / (samples - 1)))
+    steps = per_sample * (samples - 1)
+    coarse, _ = _march(bending, v0, fx, fy, length, steps)
+    while True:
+        fine, stiff = _march(bending, v0, fx, fy, length, 2 * steps)
+        error = float(numpy.max(numpy.abs(fine[2:, ::2] - coarse[2:]))) / 15
+        steps *= 2
+        if error <= tolerance or 2 * steps > MAX_STEPS:
+            break
+        coarse = fine
+    nodes = numpy.linspace(0.0, length, steps + 1)
+    rates = numpy.stack([fine[1] / stiff, kernels.elastica_moment_rate(fine[0], fx, fy), numpy.cos(fine[0]), numpy.sin(fine[0])])
+    return Path(nodes, fine, rates, error, steps, error <= tolerance)
+
+
+def start_force(bending, curvature):
+    """(F_x, F_y) from B, B', B'' and k_F, k_F', k_F'' at s = 0 (inverse_force_x, inverse_force_y)."""
+    b, b1, b2 = bending
+    k, k1, k2 = curvature
+    first = b1 * k + b * k1  # v'(0)
+    second = b2 * k + 2 * b1 * k1 + b * k2  # v''(0)
+    return (float(kernels.inverse_force_x(curvature_at_0=k, moment_d2_at_0=second)),
+            float(kernels.inverse_force_y(moment_d1_at_0=first)))
+
+
+def design_basis(curvature, positions):
+    """The family's three members B = (v0, F_x, F_y) . (1, Y, -X) / k_F at the points: (3, n)."""
+    x, y = positions
+    one, zero = numpy.ones_like(curvature), numpy.zeros_like(curvature)
+    return numpy.stack([kernels.inverse_stiffness(curvature, x, y, zero, zero, one),
+                        kernels.inverse_stiffness(curvature, x, y, one, zero, zero),
+                        kernels.inverse_stiffness(curvature, x, y, zero, one, zero)])
+
+
+def closest_to_uniform(basis, weights, value):
+    """Coefficients (v0, F_x, F_y) of the member nearest B = value in the weighted least-squares sense."""
+    root = numpy.sqrt(weights)
+    coefficients, *_ = numpy.linalg.lstsq((basis * root).T, value * root, rcond=None)
+    return coefficients
+
+
+@dataclass
+class Fit:
+    """A Chebyshev series through the target's samples, and how far it misses them."""
+    series: object
+    residual: float
+    degree: int
+
+    def __call__(self, points, order=0):
+        points = numpy.asarray(points, dtype=float)
+        series = self.series.deriv(order) if order else self.series
+        return series(points)
+
+
+def fit_target(samples, length, tolerance):
+    """The lowest-degree Chebyshev least-squares fit on [0, L] within `tolerance` of every sample
+    (or the best one up to degree n/2 when none is): a smooth k_F with derivatives."""
+    s, k = (numpy.array(c, dtype=float) for c in zip(*samples))
+    best = None
+    for degree in range(4, min(len(s) // 2, 400) + 1, 2):
+        series = numpy.polynomial.Chebyshev.fit(s, k, degree, domain=[0.0, length])
+        residual = float(numpy.max(numpy.abs(series(s) - k)))
+        if best is None or residual < best.residual * 0.5:
+            best = Fit(series, residual, degree)
+        if residual <= tolerance:
+            return Fit(series, residual, degree)
+    return best

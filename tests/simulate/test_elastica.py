@@ -1,0 +1,181 @@
+"""The elastica family against Euler's closed form, and inverse design round trips."""
+import math
+from pathlib import Path
+
+import mpmath
+import numpy
+import pytest
+
+import rods
+from rods.cli import main
+from simulate.compute import validate
+from simulate.elastica import forward
+from simulate.errors import SceneError
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+ELASTICA = """
+[rod]
+length = {length}
+bending = "{bending}"
+
+[solution]
+family = "elastica"
+initial_curvature = {k0}
+{force}
+
+[output]
+want = ["curvature", "centerline", "force", "residual"]
+samples = 401
+tolerance = 1e-10
+"""
+
+
+def _elastica(length=20, bending="1", k0=0.8, force="force = [-0.5, 0.0]"):
+    return rods.loads(ELASTICA.format(length=length, bending=bending, k0=k0, force=force), "elastica.toml")
+
+
+def test_uniform_b_is_eulers_elastica_in_jacobi_elliptic_functions():
+    """B theta'' = -P sin(theta), theta(0) = 0, theta'(0) = k0: sin(theta/2) = k sn(lambda s | k^2), k = k0 / (2 lambda)."""
+    result = rods.compute(_elastica())
+    P, k0 = 0.5, 0.8
+    lam = math.sqrt(P)
+    k = k0 / (2 * lam)
+    theta = lambda x: 2 * mpmath.asin(k * mpmath.ellipfun("sn", lam * x, m=k * k))
+    exact_curvature = [float(2 * k * lam * mpmath.ellipfun("cn", lam * x, m=k * k)) for x in result.s]
+    assert numpy.max(numpy.abs(result["curvature"] - exact_curvature)) < 1e-9
+    with mpmath.workdps(25):
+        along = float(mpmath.quad(lambda x: mpmath.cos(theta(x)), numpy.linspace(0, 20, 9).tolist()))
+        across = float(mpmath.quad(lambda x: mpmath.sin(theta(x)), numpy.linspace(0, 20, 9).tolist()))
+    end = result["centerline"][-1]  # the start's tangent is +y, its normal -x (the canonical planar frame)
+    error = math.hypot(end[1] - along, -end[0] - across)
+    estimate = result.summary["computed"]["centerline"]["error_estimate"]
+    assert error <= estimate <= 1e-10
+
+
+def test_initial_curvature_derivatives_give_the_same_rod_as_the_force_they_imply():
+    by_force = rods.compute(_elastica(bending="1 + 0.3*sin(0.2*s)", force="force = [0.2, -0.1]"))
+    # F . n = -(B k_F)'(0) and F . t = (B k_F)''(0) / k_F(0): here B(0) = 1, B'(0) = 0.06, B''(0) = 0
+    k0, b1 = 0.8, 0.06
+    k1 = (0.1 - b1 * k0)  # -(B'k + B k') = F . n = -0.1
+    k2 = (0.2 * k0 - 2 * b1 * k1)  # B''k + 2B'k' + B k'' = k0 F . t
+    by_rates = rods.compute(_elastica(bending="1 + 0.3*sin(0.2*s)", force=f"initial_curvature_d1 = {k1!r}\ninitial_curvature_d2 = {k2!r}"))
+    assert numpy.max(numpy.abs(by_force["centerline"] - by_rates["centerline"])) < 1e-9
+
+
+def test_an_inhomogeneous_elastica_holds_the_full_equations_and_a_constant_force():
+    summary = rods.compute(rods.load(SCENES / "elastica.toml")).summary
+    assert summary["residual_max"] < 1e-12  # (dif_1)-(dif_3) with the family's derivatives
+    assert summary["force_magnitude_spread"] < 1e-12 and summary["constants"]["moment_balance_residual"] < 1e-9
+    assert summary["computed"]["centerline"]["error_estimate"] <= 1e-10
+
+
+def test_the_elastica_refuses_a_torsional_moment_and_a_half_given_start():
+    text = ELASTICA.format(length=5, bending="1", k0=0.5, force="force = [0.1, 0]")
+    with pytest.raises(SceneError, match="M3 = 0"):
+        rods.loads(text.replace('bending = "1"', 'bending = "1"\ntorsional_moment = 0.1'), "e.toml")
+    with pytest.raises(SceneError, match="either force"):
+        rods.loads(text.replace("force = [0.1, 0]", "initial_curvature_d1 = 0.1"), "e.toml")
+    with pytest.raises(SceneError, match=r"\[F . t, F . n\]"):
+        rods.loads(text.replace("force = [0.1, 0]", "force = [0.1]"), "e.toml")
+
+
+def _design(name, member="member = \"uniform\"", target='target_curvature = "0.3 + 0.1*cos(2*pi*s/10.5)"', length=40):
+    text = f"""
+[rod]
+length = {length}
+
+[solution]
+family = "design"
+{target}
+{member}
+
+[output]
+want = ["stiffness", "centerline"]
+samples = 801
+tolerance = 1e-10
+"""
+    return rods.loads(text, f"{name}.toml")
+
+
+@pytest.mark.parametrize("member", ['member = "uniform"', 'member = "initial"\nB0 = 1.2\nB0_d1 = 0.002\nB0_d2 = 0.1'])
+def test_the_designed_stiffness_fed_forward_reproduces_the_target_curve(member):
+    scene = _design("round", member)
+    result = rods.compute(scene)
+    fields = validate(scene)[1]
+    constants = result.summary["constants"]
+    k0 = float(fields.curvature(numpy.array([0.0]))[0])
+    path = forward(fields.bending, k0, constants["force_x"], constants["force_y"], scene.length, 1e-11, 801)
+    along, across = path.position(result.s)
+    target = result["centerline"]
+    x0 = 1 / k0
+    assert numpy.max(numpy.hypot(target[:, 1] - along, (x0 - target[:, 0]) - across)) < 1e-8
+    assert numpy.max(numpy.abs(path.moment(result.s) / fields.bending(result.s) - result["stiffness"][:, 1])) < 1e-8
+    if "initial" in member:
+        at0 = numpy.array([0.0])
+        assert [float(fields.bending(at0, k)[0]) for k in range(3)] == pytest.approx([1.2, 0.002, 0.1], rel=1e-9, abs=1e-12)
+
+
+def test_a_member_that_is_not_positive_is_refused_with_the_member_that_always_is():
+    scene = _design("negative", 'member = "initial"\nB0 = 0.2\nB0_d1 = -0.3\nB0_d2 = 0')
+    with pytest.raises(SceneError, match=r"member.*not positive: B = .* at s = .*B = v0 / k_F, is positive"):
+        rods.compute(scene)
+
+
+def test_a_target_that_is_not_positive_is_refused():
+    with pytest.raises(SceneError, match="target_curvature"):
+        rods.compute(_design("bent", target='target_curvature = "0.1*cos(s)"'))
+
+
+def test_a_csv_target_is_fitted_and_gives_the_expression_design(tmp_path):
+    s = numpy.linspace(0, 40, 401)
+    kF = 0.3 + 0.1 * numpy.cos(2 * numpy.pi * s / 10.5)
+    csv = tmp_path / "target.csv"
+    csv.write_text("s,kF\n" + "".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(s, kF)))
+    result = rods.compute(rods.loads(_scene_text(40), tmp_path / "csv.toml"))
+    assert result.summary["constants"]["fit_residual"] < 1e-8
+    expression = rods.compute(_design("expr"))
+    assert numpy.max(numpy.abs(result["stiffness"][:, 0] - expression["stiffness"][:, 0])) < 1e-6
+
+
+def _scene_text(length):
+    return f"""
+[rod]
+length = {length!r}
+
+[solution]
+family = "design"
+target_csv = "target.csv"
+
+[output]
+want = ["stiffness", "centerline"]
+samples = 801
+tolerance = 1e-10
+"""
+
+
+def test_a_csv_target_is_read_as_data_and_checked(tmp_path):
+    scene_text = _scene_text(40)
+    for content, message in (("s,kF\n0,1\n1,x\n", "row 2"), ("a,b\n0,1\n", "header must be s,kF"),
+                             ("s,kF\n" + "".join(f"{k},0.3\n" for k in range(9)), "not the rod"),
+                             ("s,kF\n0,1\n", "at least 8")):
+        (tmp_path / "target.csv").write_text(content)
+        with pytest.raises(SceneError, match=message):
+            rods.loads(scene_text, tmp_path / "bad.toml")
+
+
+def test_rods_design_runs_the_shipped_designs_and_refuses_other_families(tmp_path, capsys):
+    assert main(["design", str(SCENES / "inverse-ring-defects.toml"), "--out", str(tmp_path)]) == 0
+    header = (tmp_path / "inverse-ring-defects" / "stiffness.csv").read_text().splitlines()[0]
+    assert header == "s,B,kF"
+    assert (tmp_path / "inverse-ring-defects" / "figure.png").read_bytes().startswith(b"\x89PNG")
+    assert main(["design", str(SCENES / "fig1.toml"), "--out", str(tmp_path)]) == 3
+    assert "rods design runs family" in capsys.readouterr().err
+
+
+def test_the_ring_with_bumps_is_designed_with_stiffness_drops_at_the_bumps():
+    result = rods.compute(rods.load(SCENES / "inverse-ring-defects.toml"))
+    B, kF = result["stiffness"][:, 0], result["stiffness"][:, 1]
+    assert result.summary["closure_gap"] < 1e-10
+    bumps = [0, 400, 800]  # s = 0, L/3, 2L/3 of 1201 samples: the three curvature maxima
+    assert numpy.allclose(kF[bumps], kF.max(), rtol=1e-12) and numpy.allclose(B[bumps], B.min(), rtol=1e-3)
+    assert numpy.corrcoef(B, kF)[0, 1] < -0.99  # softer where the ring bends more
