@@ -6,7 +6,7 @@ the caller passes B, B', B'', ... at its points.
 """
 from dataclasses import dataclass
 
-from sympy import Abs, Add, Derivative, Symbol, UnevaluatedExpr, expand, sin, sqrt
+from sympy import Abs, Add, Derivative, Rational, Symbol, UnevaluatedExpr, expand, sin, sqrt
 from sympy.codegen.cfunctions import hypot
 from sympy.core.function import AppliedUndef
 
@@ -163,8 +163,33 @@ def kernels():
                result("Blinha")),
         *lancret_kernels(),
         *elastica_kernels(),
+        *helix_design_kernels(),
         *jacobi_kernels(),
     )
+
+
+def helix_design_kernels():
+    """B of a target generalized helix (inverse_helix_*), in tau_F and its derivatives (q = tau_F^(-1/2))."""
+    from .inverse import q
+
+    free = result("inverse_helix_free").rhs
+    lancret_b = result("inverse_helix_stiffness").rhs.subs(q(s), tau(s) ** Rational(-1, 2))
+    energy_relation = result("inverse_helix_energy")
+    residual = (energy_relation.lhs - energy_relation.rhs).subs(q(s), tau(s) ** Rational(-1, 2))
+    found = [kernel("inverse_helix_free_stiffness", "inverse_helix_free", "B = M3 / tau_F on the free-standing branch.",
+                    free, "tau_F must be nonzero.")]
+    found += [kernel(f"inverse_helix_free_stiffness_d{n}", "inverse_helix_free", f"Derivative {n} of B = M3 / tau_F.",
+                     free.diff(s, n), "tau_F must be nonzero.") for n in (1, 2, 3)]
+    found.append(kernel("inverse_helix_lancret_stiffness", "inverse_helix_stiffness",
+                        "B = M3 q^2 - q^3 / sqrt(lambda), q = tau_F^(-1/2), on the Lancret branch.", lancret_b,
+                        "tau_F must be positive."))
+    found += [kernel(f"inverse_helix_lancret_stiffness_d{n}", "inverse_helix_stiffness",
+                     f"Derivative {n} of B on the Lancret branch.", expand(lancret_b.diff(s, n)), "tau_F must be positive.")
+              for n in (1, 2, 3)]
+    found.append(kernel("inverse_helix_energy_residual", "inverse_helix_energy",
+                        "q^2 q'^2 - 2 E lambda q^2 - D lambda^(3/2) q + 1 + beta^2 with q = tau_F^(-1/2): zero on the family.",
+                        expand(residual.doit()), "tau_F must be positive."))
+    return found
 
 
 def elastica_kernels():

@@ -6,7 +6,7 @@ the paper's `\\label`s; the few steps the paper does in prose carry descriptive 
 from dataclasses import dataclass
 from functools import cache
 
-from . import appendix, elastica, frenet, helical, jacobi, lancret, planar, statics
+from . import appendix, elastica, frenet, helical, inverse, jacobi, lancret, planar, statics
 
 CHAIN = (
     # Vector statics and the component equations (Sec. II)
@@ -112,6 +112,10 @@ CHAIN = (
     ("inverse_stiffness", ("inverse_y_solution",), "integrate y = v' along the target curve, divide by k_F", elastica.inverse_stiffness),
     ("inverse_force_x", ("inverse_stiffness",), "v''(0) with theta(0) = 0 at the origin", elastica.inverse_force_x),
     ("inverse_force_y", ("inverse_stiffness",), "v'(0) with theta(0) = 0 at the origin", elastica.inverse_force_y),
+    ("inverse_helix_free", ("tf_1",), "solve for B", inverse.inverse_helix_free),
+    ("inverse_helix_energy", ("lancret_energy", "lancret_torsion_of_w"), "w = q / sqrt(lambda), q = tau_F^(-1/2); times lambda q^2",
+     inverse.inverse_helix_energy),
+    ("inverse_helix_stiffness", ("lancret_B_of_w", "lancret_torsion_of_w"), "w = q / sqrt(lambda)", inverse.inverse_helix_stiffness),
     # The second variation about an equilibrium (not in the paper)
     ("jac_directors", (), "definition: delta d_i = w x d_i, first order in eps", jacobi.jac_directors),
     ("jac_twist", ("jac_directors", "dis"), "perturb (dis), first order in eps, solve for delta k", jacobi.jac_twist),

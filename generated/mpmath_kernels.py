@@ -684,6 +684,120 @@ def inverse_force_y(moment_d1_at_0):
     return -moment_d1_at_0
 
 
+def inverse_helix_free_stiffness(torsion, torsional_moment):
+    """B = M3 / tau_F on the free-standing branch.
+
+    From (inverse_helix_free). tau_F must be nonzero.
+    """
+    torsion = mpmath.mpmathify(torsion)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    return torsional_moment/torsion
+
+
+def inverse_helix_free_stiffness_d1(torsion, torsion_d1, torsional_moment):
+    """Derivative 1 of B = M3 / tau_F.
+
+    From (inverse_helix_free). tau_F must be nonzero.
+    """
+    torsion = mpmath.mpmathify(torsion)
+    torsion_d1 = mpmath.mpmathify(torsion_d1)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    return -torsion_d1*torsional_moment/torsion**2
+
+
+def inverse_helix_free_stiffness_d2(torsion, torsion_d1, torsion_d2, torsional_moment):
+    """Derivative 2 of B = M3 / tau_F.
+
+    From (inverse_helix_free). tau_F must be nonzero.
+    """
+    torsion = mpmath.mpmathify(torsion)
+    torsion_d1 = mpmath.mpmathify(torsion_d1)
+    torsion_d2 = mpmath.mpmathify(torsion_d2)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    return -torsion_d2*torsional_moment/torsion**2 + 2*torsion_d1**2*torsional_moment/torsion**3
+
+
+def inverse_helix_free_stiffness_d3(torsion, torsion_d1, torsion_d2, torsion_d3, torsional_moment):
+    """Derivative 3 of B = M3 / tau_F.
+
+    From (inverse_helix_free). tau_F must be nonzero.
+    """
+    torsion = mpmath.mpmathify(torsion)
+    torsion_d1 = mpmath.mpmathify(torsion_d1)
+    torsion_d2 = mpmath.mpmathify(torsion_d2)
+    torsion_d3 = mpmath.mpmathify(torsion_d3)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    return -torsion_d3*torsional_moment/torsion**2 + 6*torsion_d1*torsion_d2*torsional_moment/torsion**3 - 6*torsion_d1**3*torsional_moment/torsion**4
+
+
+def inverse_helix_lancret_stiffness(torsion, torsional_moment, lancret_lambda):
+    """B = M3 q^2 - q^3 / sqrt(lambda), q = tau_F^(-1/2), on the Lancret branch.
+
+    From (inverse_helix_stiffness). tau_F must be positive.
+    """
+    torsion = mpmath.mpmathify(torsion)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    return torsional_moment/torsion - 1/(mpmath.sqrt(lancret_lambda)*torsion**(mpmath.mpf(3)/mpmath.mpf(2)))
+
+
+def inverse_helix_lancret_stiffness_d1(torsion, torsion_d1, torsional_moment, lancret_lambda):
+    """Derivative 1 of B on the Lancret branch.
+
+    From (inverse_helix_stiffness). tau_F must be positive.
+    """
+    torsion = mpmath.mpmathify(torsion)
+    torsion_d1 = mpmath.mpmathify(torsion_d1)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    return -torsion_d1*torsional_moment/torsion**2 + (mpmath.mpf(3)/mpmath.mpf(2))*torsion_d1/(mpmath.sqrt(lancret_lambda)*torsion**(mpmath.mpf(5)/mpmath.mpf(2)))
+
+
+def inverse_helix_lancret_stiffness_d2(torsion, torsion_d1, torsion_d2, torsional_moment, lancret_lambda):
+    """Derivative 2 of B on the Lancret branch.
+
+    From (inverse_helix_stiffness). tau_F must be positive.
+    """
+    torsion = mpmath.mpmathify(torsion)
+    torsion_d1 = mpmath.mpmathify(torsion_d1)
+    torsion_d2 = mpmath.mpmathify(torsion_d2)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    common_0 = 1/mpmath.sqrt(lancret_lambda)
+    common_1 = torsion_d1**2
+    return -mpmath.mpf(15)/mpmath.mpf(4)*common_0*common_1/torsion**(mpmath.mpf(7)/mpmath.mpf(2)) + (mpmath.mpf(3)/mpmath.mpf(2))*common_0*torsion_d2/torsion**(mpmath.mpf(5)/mpmath.mpf(2)) + 2*common_1*torsional_moment/torsion**3 - torsion_d2*torsional_moment/torsion**2
+
+
+def inverse_helix_lancret_stiffness_d3(torsion, torsion_d1, torsion_d2, torsion_d3, torsional_moment, lancret_lambda):
+    """Derivative 3 of B on the Lancret branch.
+
+    From (inverse_helix_stiffness). tau_F must be positive.
+    """
+    torsion = mpmath.mpmathify(torsion)
+    torsion_d1 = mpmath.mpmathify(torsion_d1)
+    torsion_d2 = mpmath.mpmathify(torsion_d2)
+    torsion_d3 = mpmath.mpmathify(torsion_d3)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    common_0 = 1/mpmath.sqrt(lancret_lambda)
+    common_1 = torsion_d1**3
+    return (mpmath.mpf(105)/mpmath.mpf(8))*common_0*common_1/torsion**(mpmath.mpf(9)/mpmath.mpf(2)) + (mpmath.mpf(3)/mpmath.mpf(2))*common_0*torsion_d3/torsion**(mpmath.mpf(5)/mpmath.mpf(2)) - mpmath.mpf(45)/mpmath.mpf(4)*common_0*torsion_d1*torsion_d2/torsion**(mpmath.mpf(7)/mpmath.mpf(2)) - 6*common_1*torsional_moment/torsion**4 - torsion_d3*torsional_moment/torsion**2 + 6*torsion_d1*torsion_d2*torsional_moment/torsion**3
+
+
+def inverse_helix_energy_residual(torsion, torsion_d1, lancret_ratio, lancret_lambda, lancret_energy, lancret_D):
+    """q^2 q'^2 - 2 E lambda q^2 - D lambda^(3/2) q + 1 + beta^2 with q = tau_F^(-1/2): zero on the family.
+
+    From (inverse_helix_energy). tau_F must be positive.
+    """
+    torsion = mpmath.mpmathify(torsion)
+    torsion_d1 = mpmath.mpmathify(torsion_d1)
+    lancret_ratio = mpmath.mpmathify(lancret_ratio)
+    lancret_lambda = mpmath.mpmathify(lancret_lambda)
+    lancret_energy = mpmath.mpmathify(lancret_energy)
+    lancret_D = mpmath.mpmathify(lancret_D)
+    return -lancret_D*lancret_lambda**(mpmath.mpf(3)/mpmath.mpf(2))/mpmath.sqrt(torsion) - 2*lancret_energy*lancret_lambda/torsion + lancret_ratio**2 + 1 + (mpmath.mpf(1)/mpmath.mpf(4))*torsion_d1**2/torsion**4
+
+
 def jacobi_matrix(bending, twisting, curvature, torsion, force_normal, force_binormal, tension, torsional_moment):
     """A(s) of Y' = A Y, Y = (w, delta x, delta F, delta M) on (n, b, t): (12, 12).
 
@@ -778,6 +892,15 @@ ARGUMENTS = {
     'inverse_stiffness': ('curvature', 'position_x', 'position_y', 'force_x', 'force_y', 'moment_at_0'),
     'inverse_force_x': ('curvature_at_0', 'moment_d2_at_0'),
     'inverse_force_y': ('moment_d1_at_0',),
+    'inverse_helix_free_stiffness': ('torsion', 'torsional_moment'),
+    'inverse_helix_free_stiffness_d1': ('torsion', 'torsion_d1', 'torsional_moment'),
+    'inverse_helix_free_stiffness_d2': ('torsion', 'torsion_d1', 'torsion_d2', 'torsional_moment'),
+    'inverse_helix_free_stiffness_d3': ('torsion', 'torsion_d1', 'torsion_d2', 'torsion_d3', 'torsional_moment'),
+    'inverse_helix_lancret_stiffness': ('torsion', 'torsional_moment', 'lancret_lambda'),
+    'inverse_helix_lancret_stiffness_d1': ('torsion', 'torsion_d1', 'torsional_moment', 'lancret_lambda'),
+    'inverse_helix_lancret_stiffness_d2': ('torsion', 'torsion_d1', 'torsion_d2', 'torsional_moment', 'lancret_lambda'),
+    'inverse_helix_lancret_stiffness_d3': ('torsion', 'torsion_d1', 'torsion_d2', 'torsion_d3', 'torsional_moment', 'lancret_lambda'),
+    'inverse_helix_energy_residual': ('torsion', 'torsion_d1', 'lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_D'),
     'jacobi_matrix': ('bending', 'twisting', 'curvature', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
     'jacobi_matrix_straight': ('bending', 'twisting', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
 }
@@ -837,6 +960,15 @@ SOURCES = {
     'inverse_stiffness': 'inverse_stiffness',
     'inverse_force_x': 'inverse_force_x',
     'inverse_force_y': 'inverse_force_y',
+    'inverse_helix_free_stiffness': 'inverse_helix_free',
+    'inverse_helix_free_stiffness_d1': 'inverse_helix_free',
+    'inverse_helix_free_stiffness_d2': 'inverse_helix_free',
+    'inverse_helix_free_stiffness_d3': 'inverse_helix_free',
+    'inverse_helix_lancret_stiffness': 'inverse_helix_stiffness',
+    'inverse_helix_lancret_stiffness_d1': 'inverse_helix_stiffness',
+    'inverse_helix_lancret_stiffness_d2': 'inverse_helix_stiffness',
+    'inverse_helix_lancret_stiffness_d3': 'inverse_helix_stiffness',
+    'inverse_helix_energy_residual': 'inverse_helix_energy',
     'jacobi_matrix': 'jac_frenet',
     'jacobi_matrix_straight': 'jac_straight',
 }

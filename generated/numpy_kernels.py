@@ -808,6 +808,138 @@ def inverse_force_y(moment_d1_at_0):
     return _shaped(value, moment_d1_at_0)
 
 
+def inverse_helix_free_stiffness(torsion, torsional_moment):
+    """B = M3 / tau_F on the free-standing branch.
+
+    From (inverse_helix_free). tau_F must be nonzero.
+    """
+    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = torsional_moment/torsion
+    return _shaped(value, torsion, torsional_moment)
+
+
+def inverse_helix_free_stiffness_d1(torsion, torsion_d1, torsional_moment):
+    """Derivative 1 of B = M3 / tau_F.
+
+    From (inverse_helix_free). tau_F must be nonzero.
+    """
+    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -torsion_d1*torsional_moment/torsion**2
+    return _shaped(value, torsion, torsion_d1, torsional_moment)
+
+
+def inverse_helix_free_stiffness_d2(torsion, torsion_d1, torsion_d2, torsional_moment):
+    """Derivative 2 of B = M3 / tau_F.
+
+    From (inverse_helix_free). tau_F must be nonzero.
+    """
+    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
+    torsion_d2 = numpy.asarray(torsion_d2, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -torsion_d2*torsional_moment/torsion**2 + 2*torsion_d1**2*torsional_moment/torsion**3
+    return _shaped(value, torsion, torsion_d1, torsion_d2, torsional_moment)
+
+
+def inverse_helix_free_stiffness_d3(torsion, torsion_d1, torsion_d2, torsion_d3, torsional_moment):
+    """Derivative 3 of B = M3 / tau_F.
+
+    From (inverse_helix_free). tau_F must be nonzero.
+    """
+    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
+    torsion_d2 = numpy.asarray(torsion_d2, dtype=numpy.float64)
+    torsion_d3 = numpy.asarray(torsion_d3, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -torsion_d3*torsional_moment/torsion**2 + 6*torsion_d1*torsion_d2*torsional_moment/torsion**3 - 6*torsion_d1**3*torsional_moment/torsion**4
+    return _shaped(value, torsion, torsion_d1, torsion_d2, torsion_d3, torsional_moment)
+
+
+def inverse_helix_lancret_stiffness(torsion, torsional_moment, lancret_lambda):
+    """B = M3 q^2 - q^3 / sqrt(lambda), q = tau_F^(-1/2), on the Lancret branch.
+
+    From (inverse_helix_stiffness). tau_F must be positive.
+    """
+    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = torsional_moment/torsion - 1/(numpy.sqrt(lancret_lambda)*torsion**(3/2))
+    return _shaped(value, torsion, torsional_moment, lancret_lambda)
+
+
+def inverse_helix_lancret_stiffness_d1(torsion, torsion_d1, torsional_moment, lancret_lambda):
+    """Derivative 1 of B on the Lancret branch.
+
+    From (inverse_helix_stiffness). tau_F must be positive.
+    """
+    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -torsion_d1*torsional_moment/torsion**2 + (3/2)*torsion_d1/(numpy.sqrt(lancret_lambda)*torsion**(5/2))
+    return _shaped(value, torsion, torsion_d1, torsional_moment, lancret_lambda)
+
+
+def inverse_helix_lancret_stiffness_d2(torsion, torsion_d1, torsion_d2, torsional_moment, lancret_lambda):
+    """Derivative 2 of B on the Lancret branch.
+
+    From (inverse_helix_stiffness). tau_F must be positive.
+    """
+    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
+    torsion_d2 = numpy.asarray(torsion_d2, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = 1/numpy.sqrt(lancret_lambda)
+        common_1 = torsion_d1**2
+        value = -15/4*common_0*common_1/torsion**(7/2) + (3/2)*common_0*torsion_d2/torsion**(5/2) + 2*common_1*torsional_moment/torsion**3 - torsion_d2*torsional_moment/torsion**2
+    return _shaped(value, torsion, torsion_d1, torsion_d2, torsional_moment, lancret_lambda)
+
+
+def inverse_helix_lancret_stiffness_d3(torsion, torsion_d1, torsion_d2, torsion_d3, torsional_moment, lancret_lambda):
+    """Derivative 3 of B on the Lancret branch.
+
+    From (inverse_helix_stiffness). tau_F must be positive.
+    """
+    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
+    torsion_d2 = numpy.asarray(torsion_d2, dtype=numpy.float64)
+    torsion_d3 = numpy.asarray(torsion_d3, dtype=numpy.float64)
+    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        common_0 = 1/numpy.sqrt(lancret_lambda)
+        common_1 = torsion_d1**3
+        value = (105/8)*common_0*common_1/torsion**(9/2) + (3/2)*common_0*torsion_d3/torsion**(5/2) - 45/4*common_0*torsion_d1*torsion_d2/torsion**(7/2) - 6*common_1*torsional_moment/torsion**4 - torsion_d3*torsional_moment/torsion**2 + 6*torsion_d1*torsion_d2*torsional_moment/torsion**3
+    return _shaped(value, torsion, torsion_d1, torsion_d2, torsion_d3, torsional_moment, lancret_lambda)
+
+
+def inverse_helix_energy_residual(torsion, torsion_d1, lancret_ratio, lancret_lambda, lancret_energy, lancret_D):
+    """q^2 q'^2 - 2 E lambda q^2 - D lambda^(3/2) q + 1 + beta^2 with q = tau_F^(-1/2): zero on the family.
+
+    From (inverse_helix_energy). tau_F must be positive.
+    """
+    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
+    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
+    lancret_D = numpy.asarray(lancret_D, dtype=numpy.float64)
+    with numpy.errstate(divide='ignore', invalid='ignore'):
+        value = -lancret_D*lancret_lambda**(3/2)/numpy.sqrt(torsion) - 2*lancret_energy*lancret_lambda/torsion + lancret_ratio**2 + 1 + (1/4)*torsion_d1**2/torsion**4
+    return _shaped(value, torsion, torsion_d1, lancret_ratio, lancret_lambda, lancret_energy, lancret_D)
+
+
 def jacobi_matrix(bending, twisting, curvature, torsion, force_normal, force_binormal, tension, torsional_moment):
     """A(s) of Y' = A Y, Y = (w, delta x, delta F, delta M) on (n, b, t): (12, 12).
 
@@ -906,6 +1038,15 @@ ARGUMENTS = {
     'inverse_stiffness': ('curvature', 'position_x', 'position_y', 'force_x', 'force_y', 'moment_at_0'),
     'inverse_force_x': ('curvature_at_0', 'moment_d2_at_0'),
     'inverse_force_y': ('moment_d1_at_0',),
+    'inverse_helix_free_stiffness': ('torsion', 'torsional_moment'),
+    'inverse_helix_free_stiffness_d1': ('torsion', 'torsion_d1', 'torsional_moment'),
+    'inverse_helix_free_stiffness_d2': ('torsion', 'torsion_d1', 'torsion_d2', 'torsional_moment'),
+    'inverse_helix_free_stiffness_d3': ('torsion', 'torsion_d1', 'torsion_d2', 'torsion_d3', 'torsional_moment'),
+    'inverse_helix_lancret_stiffness': ('torsion', 'torsional_moment', 'lancret_lambda'),
+    'inverse_helix_lancret_stiffness_d1': ('torsion', 'torsion_d1', 'torsional_moment', 'lancret_lambda'),
+    'inverse_helix_lancret_stiffness_d2': ('torsion', 'torsion_d1', 'torsion_d2', 'torsional_moment', 'lancret_lambda'),
+    'inverse_helix_lancret_stiffness_d3': ('torsion', 'torsion_d1', 'torsion_d2', 'torsion_d3', 'torsional_moment', 'lancret_lambda'),
+    'inverse_helix_energy_residual': ('torsion', 'torsion_d1', 'lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_D'),
     'jacobi_matrix': ('bending', 'twisting', 'curvature', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
     'jacobi_matrix_straight': ('bending', 'twisting', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
 }
@@ -965,6 +1106,15 @@ SOURCES = {
     'inverse_stiffness': 'inverse_stiffness',
     'inverse_force_x': 'inverse_force_x',
     'inverse_force_y': 'inverse_force_y',
+    'inverse_helix_free_stiffness': 'inverse_helix_free',
+    'inverse_helix_free_stiffness_d1': 'inverse_helix_free',
+    'inverse_helix_free_stiffness_d2': 'inverse_helix_free',
+    'inverse_helix_free_stiffness_d3': 'inverse_helix_free',
+    'inverse_helix_lancret_stiffness': 'inverse_helix_stiffness',
+    'inverse_helix_lancret_stiffness_d1': 'inverse_helix_stiffness',
+    'inverse_helix_lancret_stiffness_d2': 'inverse_helix_stiffness',
+    'inverse_helix_lancret_stiffness_d3': 'inverse_helix_stiffness',
+    'inverse_helix_energy_residual': 'inverse_helix_energy',
     'jacobi_matrix': 'jac_frenet',
     'jacobi_matrix_straight': 'jac_straight',
 }

@@ -254,7 +254,67 @@ def elastica(scene):
                   curve=shape)
 
 
+def _helix_design(scene):
+    """B for a target generalized helix: M3 / tau_F (free standing), or the Lancret family when tau_F fits it."""
+    settings, M3, length = scene.settings, scene.torsional_moment, scene.length
+    where = f"scene {scene.path.name}: [solution]"
+    torsion, ratio = settings["target"], settings["lancret_ratio"]
+    dense = numpy.linspace(0.0, length, max(4001, 4 * scene.samples))
+    values = torsion(dense)
+    if not numpy.all(values > 0):
+        first = dense[numpy.argmax(~(values > 0))]
+        raise SceneError(f"{where} target_torsion", f"must be positive: tau_F = {float(torsion(numpy.array([first]))[0]):.6g} "
+                                                    f"at s = {first:.6g}")
+    constants = {"lancret_ratio": ratio, "torsional_moment": M3}
+    if settings["branch"] == "free":
+        names, extra = "inverse_helix_free_stiffness", {}
+    else:
+        lam = settings["lambda"]
+        names, extra = "inverse_helix_lancret_stiffness", {"lancret_lambda": lam}
+        residual = lambda energy_, d: _kernel("inverse_helix_energy_residual", {
+            "torsion": values, "torsion_d1": torsion(dense, 1), "lancret_ratio": ratio, "lancret_lambda": lam,
+            "lancret_energy": energy_, "lancret_D": d})
+        base = residual(0.0, 0.0)  # affine in (E, D): the columns are the differences
+        design_matrix = numpy.stack([residual(1.0, 0.0) - base, residual(0.0, 1.0) - base], axis=1)
+        (energy_, d), *_ = numpy.linalg.lstsq(design_matrix, -base, rcond=None)
+        misfit = float(numpy.max(numpy.abs(residual(energy_, d)))) / (1 + ratio ** 2)
+        if not misfit <= 1e-8:
+            raise SceneError(f"{where} branch", f"the target torsion is not on the Lancret family: (inverse_helix_energy) "
+                                                f"misses by {misfit:.3g} (relative to 1 + beta^2) at its best E, D; "
+                                                "branch = 'free' (B = M3 / tau_F) fits every torsion")
+        constants.update({"energy": float(energy_), "D": float(d), "lambda": lam, "energy_fit_residual": misfit})
+
+    def bending(x, order=0):
+        x = numpy.asarray(x, dtype=float)
+        arguments = {"torsion": torsion(x), "torsional_moment": M3, **extra}
+        arguments.update({f"torsion_d{k}": torsion(x, k) for k in range(1, order + 1)})
+        return _kernel(names if order == 0 else f"{names}_d{order}", arguments)
+
+    designed = bending(dense)
+    if not numpy.all(designed > 0):
+        first = dense[numpy.argmax(~(designed > 0))]
+        raise SceneError(f"{where} branch", f"B = {float(bending(numpy.array([first]))[0]):.6g} at s = {first:.6g} is not positive")
+    constants.update({"stiffness_min": float(designed.min()), "stiffness_max": float(designed.max())})
+    alpha = float(kernels.axis_angle(ratio))
+    curvature = lambda x: ratio * torsion(x)
+    at0 = numpy.array([0.0])
+    kappa0, tau0 = float(curvature(at0)[0]), float(torsion(at0)[0])
+    return Fields(
+        curvature=curvature, curvature_d1=lambda x: ratio * torsion(x, 1), curvature_d2=lambda x: ratio * torsion(x, 2),
+        torsion=lambda x: torsion(x), torsion_d1=lambda x: torsion(x, 1),
+        tension=lambda x: kernels.helical_tension(bending(x), bending(x, 1), bending(x, 2), torsion(x), torsion(x, 1), torsion(x, 2), M3),
+        tension_d1=lambda x: kernels.helical_tension_d1(bending(x), bending(x, 1), bending(x, 2), bending(x, 3), torsion(x),
+                                                        torsion(x, 1), torsion(x, 2), torsion(x, 3), M3),
+        bending=bending, turning_rate=lambda x: curvature(x) / math.sin(alpha), axis_angle=alpha,
+        # (lancret_initial_radius), k_F(0) / (k_F(0)^2 + tau_F(0)^2), with lambda w(0)^2 = 1 / tau_F(0)
+        initial_radius=float(_kernel("lancret_initial_radius", {"curvature_at_0": kappa0, "lancret_w_at_0": tau0 ** -0.5,
+                                                                 "lancret_lambda": 1.0})),
+        constants=constants)
+
+
 def design(scene):
+    if "target_torsion" in scene.settings:
+        return _helix_design(scene)
     from .centerline import spectral_curve
     from .elastica import closest_to_uniform, design_basis, fit_target, start_force
 

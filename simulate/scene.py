@@ -18,9 +18,10 @@ FAMILIES = {
     "straight": set(),
     "lancret": {"lambda", "energy", "D", "s0", "lancret_ratio", "branch"},
     "elastica": {"initial_curvature", "force", "initial_curvature_d1", "initial_curvature_d2"},
-    "design": {"target_curvature", "target_csv", "member", "uniform_value", "B0", "B0_d1", "B0_d2", "closed"},
+    "design": {"target_curvature", "target_csv", "member", "uniform_value", "B0", "B0_d1", "B0_d2", "closed",
+               "target_torsion", "lancret_ratio", "branch", "lambda"},
 }
-NON_NUMBERS = {"closed", "branch", "force", "target_curvature", "target_csv", "member"}  # [solution] keys read by the family
+NON_NUMBERS = {"closed", "branch", "force", "target_curvature", "target_csv", "target_torsion", "member"}  # [solution] keys read by the family
 MEMBERS = ("uniform", "initial")
 BRINGS_ITS_OWN_B = {"ring": "(ring): give curvature, a0, b0, c0 in [solution]",
                     "lancret": "(lancret_B_of_w): give lambda, energy, D, s0, lancret_ratio in [solution]",
@@ -334,9 +335,16 @@ def _validate_elastica(scene, where, label):
 
 def _validate_design(scene, where, label):
     settings = scene.settings
-    given = {"target_curvature", "target_csv"} & set(settings)
+    given = {"target_curvature", "target_csv", "target_torsion"} & set(settings)
     if len(given) != 1:
-        raise SceneError(where, "give exactly one of target_curvature (an expression in s) and target_csv (a file of s,kF)")
+        raise SceneError(where, "give exactly one of target_curvature (an expression in s), target_csv (a file of s,kF) "
+                                "and target_torsion (a generalized helix, with lancret_ratio)")
+    helix_keys = {"lancret_ratio", "branch", "lambda"} & set(settings)
+    if "target_torsion" in settings:
+        _validate_helix_design(scene, where, label)
+        return
+    if helix_keys:
+        raise SceneError(f"{where} {sorted(helix_keys)[0]}", "belongs to a helix design (target_torsion)")
     if scene.torsional_moment != 0:
         raise SceneError(f"{label}: [rod] torsional_moment", "inverse design is for the planar M3 = 0 equilibrium (elastica)")
     member = settings.setdefault("member", "uniform")
@@ -362,6 +370,34 @@ def _validate_design(scene, where, label):
                                      f"{where} target_curvature", orders=3, symbol="k_F")
     else:
         settings["target"] = _csv_target(scene, f"{where} target_csv", settings["target_csv"])
+
+
+HELIX_BRANCHES = ("free", "lancret")
+
+
+def _validate_helix_design(scene, where, label):
+    settings = scene.settings
+    for key in ("member", "uniform_value", "B0", "B0_d1", "B0_d2", "closed"):
+        if key in settings:
+            raise SceneError(f"{where} {key}", "belongs to a planar design (target_curvature or target_csv)")
+    if "lancret_ratio" not in settings:
+        raise SceneError(where, "a helix design needs lancret_ratio (beta = k_F / tau_F)")
+    _number(f"{where} lancret_ratio", settings["lancret_ratio"], positive=True)  # k_F = beta tau_F > 0 with tau_F > 0
+    branch = settings.setdefault("branch", "free")
+    if branch not in HELIX_BRANCHES:
+        raise SceneError(f"{where} branch", f"expected one of {', '.join(HELIX_BRANCHES)}, got {branch!r}{_nearest(str(branch), HELIX_BRANCHES)}")
+    if branch == "lancret":
+        if "lambda" not in settings:
+            raise SceneError(where, "branch = 'lancret' needs lambda (B = lambda (M3 - w) w^2)")
+        _number(f"{where} lambda", settings["lambda"], positive=True)
+    elif "lambda" in settings:
+        raise SceneError(f"{where} lambda", "belongs to branch = 'lancret'")
+    elif not scene.torsional_moment > 0:
+        raise SceneError(f"{label}: [rod] torsional_moment", "the free-standing helix has B = M3 / tau_F with tau_F > 0: "
+                                                            f"M3 must be positive, got {scene.torsional_moment!r}")
+    text = settings["target_torsion"]
+    settings["target"] = Profile(parse(text, scene.parameters, f"{where} target_torsion"), str(text),
+                                 f"{where} target_torsion", orders=3, symbol="tau_F")
 
 
 def _csv_target(scene, where, name):

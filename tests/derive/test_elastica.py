@@ -70,3 +70,22 @@ def test_a_wrong_solution_of_the_y_equation_is_refused():
         assert "does not solve" in str(error)
     else:
         raise AssertionError("a wrong equation was accepted")
+
+
+def test_the_helix_design_energy_vanishes_on_the_lancret_closed_form():
+    from sympy import sqrt
+
+    from derive.inverse import q
+    from derive.model import D, lam
+
+    square = result("lancret_closed_form").rhs  # w^2 on the D = 0 closed form
+    torsion = 1 / (lam * square)  # (lancret_torsion_of_w)
+    relation = result("inverse_helix_energy")
+    value = (relation.lhs - relation.rhs).subs(q(s), 1 / sqrt(torsion)).subs(D, 0).doit()
+    assert simplify(value) == 0
+
+
+def test_the_free_standing_design_is_tf_1_read_backwards():
+    from derive.model import M3, tau
+
+    assert result("inverse_helix_free").rhs == M3 / tau(s)

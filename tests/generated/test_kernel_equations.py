@@ -57,6 +57,7 @@ DERIVATIVES = [n for n in NAMES if n[-3:-1] == "_d" and n[-1].isdigit()]
 @pytest.mark.parametrize("name", DERIVATIVES)
 def test_a_derivative_kernel_is_the_derivative_of_the_kernel_below_it(name):
     base, h = _base(name), 1e-4
+    assert PROFILES["torsion"][0] > PROFILES["torsion"][1]  # tau_F stays positive for the tau_F^(-1/2) kernels
     for s in (0.3, 2.1, 5.7):
         difference = (_call(base, s + h) - _call(base, s - h)) / (2 * h)
         assert abs(_call(name, s) - difference) <= 1e-6 * max(1.0, abs(difference)), (name, s)
@@ -85,6 +86,15 @@ def _lancret_square(v):
     """w^2 on the D = 0 closed form, as the branch's integration gives it."""
     return (1 + v["lancret_ratio"] ** 2) / (2 * v["lancret_energy"] * v["lancret_lambda"] ** 2) \
         + 2 * v["lancret_energy"] * (v["s"] - v["lancret_s0"]) ** 2
+
+
+def _w_of(v, order=0):
+    """w = 1 / sqrt(lambda tau_F) (inner branch) and w' from tau_F, tau_F'."""
+    w = 1 / math.sqrt(v["lancret_lambda"] * v["torsion"])
+    return w if order == 0 else -w * v["torsion_d1"] / (2 * v["torsion"])
+
+
+POSITIVE_TORSION = ("inverse_helix_lancret", "inverse_helix_energy")  # tau_F^(-1/2): drawn positive
 
 
 def _ring_stiffness(v):
@@ -146,6 +156,12 @@ ORACLES = {
                                                            - v["force_y"] * v["position_x"]),
     "inverse_force_x": lambda v, f: f * v["curvature_at_0"] - v["moment_d2_at_0"],
     "inverse_force_y": lambda v, f: f + v["moment_d1_at_0"],
+    # a target helix backwards: (tf_1) B tau_F = M3; B = lambda (M3 - w) w^2 with tau_F = 1/(lambda w^2), w > 0
+    "inverse_helix_free_stiffness": lambda v, f: f * v["torsion"] - v["torsional_moment"],
+    "inverse_helix_lancret_stiffness": lambda v, f: f - v["lancret_lambda"] * (v["torsional_moment"] - _w_of(v)) * _w_of(v) ** 2,
+    "inverse_helix_energy_residual": lambda v, f: f - (v["lancret_lambda"] * _w_of(v)) ** 2 * (
+        _w_of(v, 1) ** 2 - 2 * v["lancret_energy"] - v["lancret_D"] / _w_of(v)
+        + (1 + v["lancret_ratio"] ** 2) / (v["lancret_lambda"] * _w_of(v)) ** 2),  # (lancret_energy) times lambda q^2
     "lancret_force_magnitude": lambda v, f: f ** 2 - (2 * v["lancret_energy"] * v["lancret_ratio"] ** 2
                                                       + v["lancret_lambda"] ** 2 * v["lancret_D"] ** 2 / 4),
 }
@@ -166,6 +182,8 @@ def test_a_kernel_solves_the_equation_it_comes_from(name):
     rng = random.Random(name)
     for _ in range(25):
         values = _draw(rng)
+        if name.startswith(POSITIVE_TORSION):
+            values["torsion"] = abs(values["torsion"])
         residual = oracle(values, _value(name, **values))
         scale = 1 + sum(abs(x) for x in values.values())
         assert abs(residual) <= 1e-12 * scale ** 4, (name, values, residual)

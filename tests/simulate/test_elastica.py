@@ -179,3 +179,58 @@ def test_the_ring_with_bumps_is_designed_with_stiffness_drops_at_the_bumps():
     bumps = [0, 400, 800]  # s = 0, L/3, 2L/3 of 1201 samples: the three curvature maxima
     assert numpy.allclose(kF[bumps], kF.max(), rtol=1e-12) and numpy.allclose(B[bumps], B.min(), rtol=1e-3)
     assert numpy.corrcoef(B, kF)[0, 1] < -0.99  # softer where the ring bends more
+
+
+HELIX = """
+[rod]
+length = 40
+torsional_moment = 0.05
+
+[solution]
+family = "design"
+target_torsion = "{torsion}"
+lancret_ratio = 2
+{branch}
+
+[output]
+want = ["stiffness", "force", "residual"]
+samples = 401
+"""
+
+
+def test_a_free_standing_helix_design_is_b_equal_m3_over_tau():
+    scene = rods.loads(HELIX.format(torsion="0.05/(1 + 0.007*s)", branch=""), "free.toml")
+    result = rods.compute(scene)
+    assert numpy.max(numpy.abs(result["stiffness"][:, 0] - (1 + 0.007 * result.s))) < 1e-14
+    assert result.summary["force_max"] < 1e-15 and result.summary["residual_max"] < 1e-15
+
+
+def test_the_lancret_design_recovers_the_branch_it_came_from():
+    scene = rods.load(SCENES / "inverse-helix.toml")
+    result = rods.compute(scene, want=["stiffness", "force", "residual"])
+    constants = result.summary["constants"]
+    assert constants["energy"] == pytest.approx(1e-6, rel=1e-9) and abs(constants["D"]) < 1e-15
+    original = validate(rods.load(SCENES / "lancret-nonfree.toml"))[1]
+    assert numpy.max(numpy.abs(result["stiffness"][:, 0] - original.bending(result.s))) < 1e-12
+    assert result.summary["residual_max"] < 1e-14
+    assert result.summary["force_max"] == pytest.approx(math.sqrt(2 * 1e-6 * 4), rel=1e-9)  # |F|^2 = 2 E beta^2
+
+
+def test_a_torsion_off_the_lancret_family_is_refused_and_the_free_branch_named():
+    text = HELIX.format(torsion="0.05*(1 + 0.1*sin(s))", branch='branch = "lancret"\nlambda = 3e5')
+    with pytest.raises(SceneError, match="not on the Lancret family.*branch = 'free'"):
+        rods.compute(rods.loads(text, "off.toml"))
+
+
+@pytest.mark.parametrize("change, message", [
+    (("lancret_ratio = 2\n", ""), "needs lancret_ratio"),
+    (("{branch}", 'branch = "lancert"'), "did you mean 'lancret'"),
+    (("{branch}", "lambda = 3"), "belongs to branch = 'lancret'"),
+    (("{branch}", 'branch = "lancret"'), "needs lambda"),
+    (("{branch}", 'member = "uniform"'), "belongs to a planar design"),
+    (("torsional_moment = 0.05", "torsional_moment = -0.05"), "M3 must be positive"),
+])
+def test_helix_designs_name_what_is_missing_or_misplaced(change, message):
+    text = HELIX.replace(*change).format(torsion="0.05", branch="")
+    with pytest.raises(SceneError, match=message):
+        rods.loads(text, "bad.toml")
