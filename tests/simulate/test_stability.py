@@ -163,3 +163,48 @@ def test_a_rigid_rotation_of_the_equilibrium_solves_the_jacobi_equations(name, t
     rate = (y[:-4] - 8 * y[1:-3] + 8 * y[3:-1] - y[4:]) / (12 * h)  # fourth-order central differences
     residual = rate - numpy.einsum("kij,kj->ki", matrix[2:-2], y[2:-2])
     assert numpy.max(numpy.abs(residual)) <= 1e-6 * (1 + numpy.max(numpy.abs(y))), numpy.max(numpy.abs(residual), axis=0)
+
+
+from hypothesis import given, strategies as st  # noqa: E402
+
+
+@given(curvature=st.floats(0.05, 0.5), moment=st.floats(0.01, 0.2), bending=st.floats(0.5, 2.0), twisting=st.floats(0.3, 3.0))
+def test_homogeneous_helices_agree_with_the_exponential_of_their_constant_matrix(curvature, moment, bending, twisting):
+    """Any free-standing homogeneous helix (tau_F = M3 / B, F = 0): the first conjugate point from the
+    Magnus search is a root of det of the kinematic block of expm(A s) (SciPy), and nothing earlier is."""
+    from scipy.linalg import expm
+    from scipy.optimize import brentq
+
+    matrix = numpy_kernels.jacobi_matrix(bending, twisting, curvature, moment / bending, 0.0, 0.0, 0.0, moment)
+    search = lambda points: numpy.broadcast_to(matrix, (numpy.size(points), 12, 12)).copy()
+    length = 40.0 / numpy.hypot(curvature, moment / bending)
+    found = stability.critical_length(search, length)
+
+    def measure(s):
+        clamped = expm(matrix * s)[:, 6:]
+        return numpy.linalg.det(clamped[:6]) / numpy.sqrt(numpy.linalg.det(clamped.T @ clamped))
+
+    grid = numpy.linspace(length / 40, length, 400)  # below L/40 the measure is rounding-sized (the clamped zero)
+    values = numpy.array([measure(s) for s in grid])
+    changes = numpy.nonzero(numpy.diff(numpy.sign(values)))[0]
+    if found.critical_length is None:
+        assert changes.size == 0
+        return
+    first = grid[changes[0]] if changes.size else None
+    assert first is not None and first >= found.critical_length - 2 * (grid[1] - grid[0])  # no earlier sign change
+    root = brentq(measure, found.critical_length * (1 - 1e-6), found.critical_length * (1 + 1e-6), xtol=1e-15)
+    assert abs(root - found.critical_length) <= 1e-9 * root
+
+
+@given(amplitude=st.floats(0.0, 0.6), scale=st.floats(0.3, 4.0))
+def test_scaling_b_c_and_m3_together_leaves_the_critical_length_unchanged(amplitude, scale):
+    """B, C, M3 -> lambda B, lambda C, lambda M3 with beta fixed is the same equilibrium, moments scaled: A's
+    kinematic rows scale by 1/lambda against delta M, so the conjugate points stay where they are."""
+    text = (SCENES / "fig2c.toml").read_text().replace('bending = "1 + 0.1*sin(0.04*s + 2)"', f'bending = "{scale!r}*(1 + {amplitude!r}*sin(0.04*s + 2))"')
+    text = text.replace('twisting = "1"', f'twisting = "{scale!r}"').replace("torsional_moment = 0.05", f"torsional_moment = {0.05 * scale!r}")
+    text = text.replace("initial_curvature = 0.22", "lancret_ratio = 4.8")
+    base = (SCENES / "fig2c.toml").read_text().replace('bending = "1 + 0.1*sin(0.04*s + 2)"', f'bending = "1 + {amplitude!r}*sin(0.04*s + 2)"')
+    base = base.replace("initial_curvature = 0.22", "lancret_ratio = 4.8")
+    scaled = rods.compute(rods.loads(text, "scaled"), want=["stability"]).summary
+    plain = rods.compute(rods.loads(base, "plain"), want=["stability"]).summary
+    assert abs(scaled["critical_length"] - plain["critical_length"]) <= 1e-9 * plain["critical_length"]
