@@ -208,3 +208,26 @@ def test_scaling_b_c_and_m3_together_leaves_the_critical_length_unchanged(amplit
     scaled = rods.compute(rods.loads(text, "scaled"), want=["stability"]).summary
     plain = rods.compute(rods.loads(base, "plain"), want=["stability"]).summary
     assert abs(scaled["critical_length"] - plain["critical_length"]) <= 1e-9 * plain["critical_length"]
+
+
+def test_a_ring_arc_and_a_circular_helix_of_uniform_b_report_their_critical_lengths():
+    arc = (SCENES / "twisted_ring.toml").read_text().replace("length = 25.132741228718345", "length = 20")
+    ring = rods.compute(rods.loads(arc, "arc"), want=["stability"]).summary
+    helix = rods.compute(rods.loads("""
+[rod]
+length = 80
+bending = "1"
+twisting = "1.3"
+torsional_moment = 0.05
+[solution]
+family = "circular-helix"
+curvature = 0.24
+torsion = 0.05
+[output]
+want = ["stability"]
+""", "uniform_helix"), want=["stability"]).summary
+    for summary in (ring, helix):
+        assert summary["verdict"] == "equilibrium" and summary["clamped_stable"] is (summary["critical_length"] is None)
+    assert helix["critical_length"] is not None and helix["critical_length_error"] <= 1e-10 * helix["critical_length"]
+    same = stability.critical_length(_helix_matrix(1.3), 80.0).critical_length  # tau_F = M3 / B: the free-standing helix
+    assert abs(helix["critical_length"] - same) <= 1e-10 * same

@@ -135,3 +135,12 @@ def test_the_shipped_study_varies_the_amplitude_and_the_initial_curvature():
     assert names["eps"][0] == 0 and names["eps"][-1] == 0.5
     assert names["solution.initial_curvature"][0] == 0.1 and names["solution.initial_curvature"][-1] == pytest.approx(0.4)
     assert "stability" in the_study.want
+
+
+def test_keep_points_writes_each_points_folder_under_its_hash(tmp_path):
+    the_study = sweep.study(_study(tmp_path), ["amp=0,0.2"])
+    table, _ = sweep.run_sweep(the_study, tmp_path / "kept", workers=1, keep_points=True)
+    for row in table:
+        assert (tmp_path / "kept" / "twisted" / "point-tables" / row["point"] / "summary.json").is_file()
+    plain, _ = sweep.run_sweep(the_study, tmp_path / "plain", workers=1)
+    assert not (tmp_path / "plain" / "twisted" / "point-tables").exists()
