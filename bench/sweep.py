@@ -30,19 +30,21 @@ def _study():
                        ("stability",))
 
 
-def _seconds(call, repeats):
-    times = []
+def _interleaved(calls, repeats):
+    """Median seconds of each call, the calls taking turns so that the machine's load drifts over all alike."""
+    times = [[] for _ in calls]
     for _ in range(repeats):
-        started = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - started)
-    return statistics.median(times)
+        for call, found in zip(calls, times):
+            started = time.perf_counter()
+            call()
+            found.append(time.perf_counter() - started)
+    return [statistics.median(found) for found in times]
 
 
 def measure(quick):
     the_study = _study()
     documents = [document for _, document in sweep.grid(the_study.document, the_study.axes, "bench")]
-    repeats = 3 if quick else 5
+    repeats = 5 if quick else 9
 
     def direct():
         for document in documents:
@@ -54,9 +56,8 @@ def measure(quick):
                 sweep.run_sweep(the_study, Path(folder), workers=workers)
         return call
 
-    plain = _seconds(direct, repeats)
-    one = _seconds(swept(1), repeats)
-    two = _seconds(swept(2), repeats)
+    direct()  # warm: imports and the generated kernels
+    plain, one, two = _interleaved([direct, swept(1), swept(2)], repeats)
     overhead_ms = 1e3 * (one - plain) / POINTS
     return {"points": POINTS, "direct_seconds": plain, "in_process_seconds": one, "two_workers_seconds": two,
             "overhead_ms_per_point": overhead_ms, "goal_ms": GOAL_MS, "goal_met": overhead_ms <= GOAL_MS,
