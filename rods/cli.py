@@ -303,21 +303,12 @@ def parser():
     check.add_argument("--write-baseline", metavar="FILE", help="record the verdicts as a baseline")
     check.set_defaults(run=_check)
 
-    scene = commands.add_parser("scene", help="compute what scene files ask for")
-    scene.add_argument("files", nargs="+", metavar="FILE", help="scene files (TOML)")
-    scene.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
-    scene.add_argument("--plan", action="store_true", help="print the plan of each scene; compute nothing")
-    scene.add_argument("--strict", action="store_true", help="exit 1 when a tolerance cannot be met")
-    scene.set_defaults(run=_scene)
-
-    design = commands.add_parser("design", help="run inverse-design scenes: the stiffness that makes a target curve an equilibrium",
-                                 description="The same as rods scene for scenes of family = \"design\"; writes stiffness.csv "
-                                             "(s,B,kF), the centerline and a figure of the target curvature beside the designed B.")
-    design.add_argument("files", nargs="+", metavar="FILE", help="design scene files (TOML)")
-    design.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
-    design.add_argument("--plan", action="store_true", help="print the plan of each scene; compute nothing")
-    design.add_argument("--strict", action="store_true", help="exit 1 when a tolerance cannot be met")
-    design.set_defaults(run=_scene)
+    _scene_command(commands.add_parser("scene", help="compute what scene files ask for"), "scene files (TOML)")
+    _scene_command(commands.add_parser("design", help="run inverse-design scenes: the stiffness that makes a target curve an "
+                                                      "equilibrium",
+                                       description="The same as rods scene for scenes of family = \"design\"; writes "
+                                                   "stiffness.csv (s,B,kF), the centerline and a figure of the target "
+                                                   "curvature beside the designed B."), "design scene files (TOML)")
 
     sweep = commands.add_parser("sweep", help="run a scene over a grid of its numbers (a parameter study)",
                                 description="Each point is an ordinary scene run; rows go to DIR/<stem>/sweep.csv and "
@@ -343,6 +334,15 @@ def parser():
     reproduce.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
     reproduce.set_defaults(run=_reproduce)
     return top
+
+
+def _scene_command(command, files):
+    """The arguments `rods scene` and its alias `rods design` share."""
+    command.add_argument("files", nargs="+", metavar="FILE", help=files)
+    command.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
+    command.add_argument("--plan", action="store_true", help="print the plan of each scene; compute nothing")
+    command.add_argument("--strict", action="store_true", help="exit 1 when a tolerance cannot be met")
+    command.set_defaults(run=_scene)
 
 
 def main(argv=None):

@@ -9,6 +9,14 @@ import numpy  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 
+def _png(fig):
+    """The figure as PNG bytes; the figure is closed."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
+    plt.close(fig)
+    return buffer.getvalue()
+
+
 def _equal_3d(axes, points):
     centre = points.mean(axis=0)
     radius = numpy.max(numpy.ptp(points, axis=0)) / 2 or 1.0
@@ -46,10 +54,7 @@ def figure_png(scene, s, centerline, curvature, axis=None):
         _equal_3d(axes, centerline)
         axes.legend(loc="upper left")
     axes.set_title(f"{scene.name}: {scene.family}, L = {scene.length:g}")
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png")
-    plt.close(fig)
-    return buffer.getvalue()
+    return _png(fig)
 
 
 def stability_png(scene, found):
@@ -66,10 +71,7 @@ def stability_png(scene, found):
     axes.set_title(f"{scene.name}: {critical}")
     axes.legend(loc="upper right")
     fig.tight_layout()
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png")
-    plt.close(fig)
-    return buffer.getvalue()
+    return _png(fig)
 
 
 def _plotted(axes, table):
@@ -107,10 +109,7 @@ def sweep_png(name, axes, table):
         panels[0][0].text(0.5, 0.5, "no scalar varies", ha="center", va="center")
     fig.suptitle(f"{name}: {len(table)} points")
     fig.tight_layout()
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png")
-    plt.close(fig)
-    return buffer.getvalue()
+    return _png(fig)
 
 
 def design_png(scene, s, centerline, curvature, bending):
@@ -132,7 +131,4 @@ def design_png(scene, s, centerline, curvature, bending):
     right.set_ylabel("y")
     fig.suptitle(f"{scene.name}: the stiffness that makes the target curve an equilibrium")
     fig.tight_layout()
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png")
-    plt.close(fig)
-    return buffer.getvalue()
+    return _png(fig)
