@@ -14,7 +14,7 @@ from . import costs
 from . import stability as stability_bench
 from . import sweep as sweep_bench
 from .figure import work_precision_png
-from .user_path import estimate_factors, user_path, worst_ratio
+from .user_path import estimate_factors, startup, user_path, worst_ratio
 from .work_precision import as_rows, cases, headline, sweep, table, unvouched
 
 GOAL = 100.0  # headline ratio the toolkit aims for
@@ -53,11 +53,17 @@ def _markdown(records, summary):
         "`rods.compute(scene, want=['centerline'])` (the whole path a user runs) against DOP853 with a hand-written "
         "scalar right-hand side built once, asked for the same samples, at the loosest rtol whose end point meets the "
         "scene's tolerance; loop medians.", "",
-        "| scene | L | samples | rods.compute (s) | error | estimate | DOP853 (s) | DOP853 rtol | ratio |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| scene | L | samples | rods.compute (s) | error | estimate | DOP853 (s) | DOP853 rtol | ratio | nested quad (s) | its epsabs |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
         *[f"| {r['scene']} | {r['length']:g} | {r['samples']} | {r['ours_seconds']:.3g} | {r['ours_error']:.2g} | "
           f"{r['ours_estimate']:.2g} | {r['dop853_seconds'] or float('nan'):.3g} | {r['dop853_rtol'] or float('nan'):.2g} | "
-          f"{r['ratio'] or float('nan'):.1f} |" for r in summary["user_path"]], "",
+          f"{r['ratio'] or float('nan'):.1f} | {r.get('quad_seconds') or float('nan'):.3g} | {r.get('quad_epsabs') or float('nan'):.0e} |"
+          for r in summary["user_path"]], "",
+        "Nested quad: x(L) alone (not the samples) by scipy.integrate.quad over theta(s), itself a quad, at the "
+        "loosest decade of epsabs that meets the tolerance (short rods only: its cost grows with the square of L).", "",
+        f"Start-up, whole processes (medians): `rods scene` on a centerline-only fig2c {summary['startup']['rods_scene_seconds']:.3g} s, "
+        f"the minimal SciPy script writing the same samples {summary['startup']['scipy_script_seconds']:.3g} s: "
+        f"{summary['startup']['ratio']:.2f}x (goal: at most 1x).", "",
         "## Stability: the critical length of fig2b", "",
         f"Goal: 1e-10 relative in at most {summary['stability']['goal']['goal_seconds'] * 1e3:g} ms through rods.compute "
         f"({'met' if summary['stability']['goal']['goal_met'] else 'NOT met'}); reference {summary['stability']['reference']!r} "
@@ -116,6 +122,10 @@ def bench(out, quick=False, strict=False, log=print):
     kernel_rhs = headline(records, baseline="DOP853")[0]
     log("user path (rods.compute against DOP853 with the same samples):")
     path_rows = user_path(quick, log=log)
+    log("start-up (whole processes, centerline-only fig2c):")
+    start_up = startup(repeats=3 if quick else 5)
+    log(f"  rods scene {start_up['rods_scene_seconds']:.3g} s, the minimal SciPy script {start_up['scipy_script_seconds']:.3g} s: "
+        f"{start_up['ratio']:.2f}x (samples agree to {start_up['samples_agree_to']:.2g})")
     log("critical length of fig2b (rods.compute against DOP853 shooting):")
     reference, stability_rows = stability_bench.rows(quick)
     stability_rows = [{k: (float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else v) for k, v in r.items()}
@@ -140,7 +150,7 @@ def bench(out, quick=False, strict=False, log=print):
     summary = {"user_path": path_rows, "user_path_ratio": worst_ratio(path_rows),
                "user_path_estimate_factors": estimate_factors(path_rows),
                "stability": {"scene": "fig2b", "reference": float(reference), "rows": stability_rows, "goal": stability_goal},
-               "sweep": sweep_costs,
+               "sweep": sweep_costs, "startup": start_up,
                "headline": worse, "headline_by_scene": by_scene, "headline_kernel_rhs": kernel_rhs, "goal": GOAL,
                "goal_met": worst_ratio(path_rows) is not None and worst_ratio(path_rows) >= GOAL, "quick": quick,
                "phases": phases, "throughput": rates, "references": references, "machine": machine(),

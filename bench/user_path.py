@@ -10,7 +10,11 @@ five repeats). Error: max over components of |x(L) - x_ref(L)| against a mpmath 
 import dataclasses
 import math
 import statistics
+import subprocess
+import sys
+import tempfile
 import timeit
+from pathlib import Path
 
 import numpy
 
@@ -49,6 +53,26 @@ def dop853_sampled(problem_, samples, rtol):
     return solve
 
 
+EPSABS = [10.0 ** -k for k in range(6, 15)]
+
+
+def nested_quad(problem_, epsabs):
+    """x(L) the way a careful user writes it without an ODE solver: theta(s) by quad inside quad."""
+    from scipy.integrate import quad
+
+    rhs, start = _scalar_system(problem_)
+    rate = lambda s: rhs(s, (0.0,))[0]  # theta'
+    sa, ca = math.sin(problem_.axis_angle), math.cos(problem_.axis_angle)
+    length = problem_.length
+
+    def solve():
+        theta = lambda s: quad(rate, 0.0, s, epsabs=epsabs, epsrel=0.0, limit=500)[0]
+        sine = quad(lambda s: math.sin(theta(s)), 0.0, length, epsabs=epsabs, epsrel=0.0, limit=500)[0]
+        cosine = quad(lambda s: math.cos(theta(s)), 0.0, length, epsabs=epsabs, epsrel=0.0, limit=500)[0]
+        return [start[1] - sa * sine, sa * cosine, ca * length]
+    return solve
+
+
 def row(name, length, digits=25, points=28):
     """One scene at one length: ours and DOP853 to the scene's tolerance, with the same samples."""
     scene = rods.load(SCENES / f"{name}.toml")
@@ -72,7 +96,15 @@ def row(name, length, digits=25, points=28):
             theirs = {"rtol": rtol, "seconds": loop_seconds(solve, repeats=3), "error": error}
             break
     ratio = theirs["seconds"] / ours_seconds if theirs["seconds"] else None
-    return {"scene": name, "length": float(length), "samples": int(samples.size), "tolerance": scene.tolerance,
+    careful = {"epsabs": None, "seconds": None, "error": None}
+    if length <= 1e3:  # nested quad costs the square of the panels: only the short rod
+        for epsabs in EPSABS:
+            solve = nested_quad(problem(scene), epsabs)
+            error = error_of(solve())
+            if error <= scene.tolerance:
+                careful = {"epsabs": epsabs, "seconds": loop_seconds(solve, repeats=3), "error": error}
+                break
+    return {"quad_seconds": careful["seconds"], "quad_error": careful["error"], "quad_epsabs": careful["epsabs"],"scene": name, "length": float(length), "samples": int(samples.size), "tolerance": scene.tolerance,
             "ours_seconds": ours_seconds, "ours_error": ours_error, "ours_estimate": estimate,
             "dop853_seconds": theirs["seconds"], "dop853_error": theirs["error"], "dop853_rtol": theirs["rtol"],
             "ratio": ratio, "reference_error": exact.error}
@@ -89,7 +121,9 @@ def user_path(quick, log=print):
         log(f"  user path fig2c L = {length:g}, {found['samples']} samples: rods.compute {found['ours_seconds'] * 1e3:.3g} ms "
             f"(error {found['ours_error']:.2g}, estimate {found['ours_estimate']:.2g}); DOP853 "
             + (f"{found['dop853_seconds'] * 1e3:.3g} ms at rtol {found['dop853_rtol']:.2g}" if found["dop853_seconds"] else "-")
-            + f": {ratio}")
+            + f": {ratio}"
+            + (f"; nested quad {found['quad_seconds'] * 1e3:.3g} ms at epsabs {found['quad_epsabs']:.0e} (error {found['quad_error']:.2g})"
+               if found["quad_seconds"] else ""))
     return rows
 
 
@@ -101,3 +135,46 @@ def worst_ratio(rows):
 def estimate_factors(rows):
     """estimate / true error of our runs (>= 1 for an honest estimate)."""
     return [r["ours_estimate"] / r["ours_error"] if r["ours_error"] > 0 else math.inf for r in rows]
+
+
+STARTUP_SCRIPT = """
+import numpy
+from scipy.integrate import solve_ivp
+
+strength, b0, b1, sa, ca, x0, length = {constants}
+def rhs(s, y):
+    return [strength / (b0 + b1 * numpy.sin(0.04 * s + 2)), -sa * numpy.sin(y[0]), sa * numpy.cos(y[0]), ca]
+samples = numpy.linspace(0.0, length, 1301)
+solution = solve_ivp(rhs, (0.0, length), [0.0, x0, 0.0, 0.0], method="DOP853", rtol=3.2e-10, atol=3.2e-10 * x0, t_eval=samples)
+numpy.savetxt("{out}", numpy.column_stack([samples, *solution.y[1:]]), delimiter=",", header="s,x,y,z", comments="")
+"""
+
+
+def startup(repeats=5):
+    """Whole processes: `rods scene` on a centerline-only fig2c against the minimal SciPy script that
+    writes the same 1301 samples (DOP853 at the rtol the user path needs); medians of `repeats` runs."""
+    scene = rods.load(SCENES / "fig2c.toml")
+    fields = problem(dataclasses.replace(scene, want=("centerline",)))
+    b0, b1 = 1.0, 0.1  # fig2c: B = 1 + 0.1 sin(0.04 s + 2)
+    strength = float(fields.turning_rate(numpy.array([0.0]))[0]) * float(scene.bending(numpy.array([0.0]))[0])
+    constants = (strength, b0, b1, math.sin(fields.axis_angle), math.cos(fields.axis_angle), fields.initial_radius, scene.length)
+    text = (SCENES / "fig2c.toml").read_text().replace('want = ["curvature", "torsion", "centerline", "force", "residual", "stability", "figure"]',
+                                                      'want = ["centerline"]')
+    with tempfile.TemporaryDirectory() as folder:
+        folder = Path(folder)
+        (folder / "fig2c.toml").write_text(text)
+        (folder / "script.py").write_text(STARTUP_SCRIPT.format(constants=repr(constants), out=str(folder / "scipy.csv")))
+        commands = {"rods scene": [sys.executable, "-m", "rods", "scene", str(folder / "fig2c.toml"), "--out", str(folder / "out")],
+                    "SciPy script": [sys.executable, str(folder / "script.py")]}
+        times = {name: [] for name in commands}
+        for _ in range(repeats):
+            for name, command in commands.items():
+                started = timeit.default_timer()
+                subprocess.run(command, check=True, capture_output=True)
+                times[name].append(timeit.default_timer() - started)
+        ours = numpy.loadtxt(folder / "out" / "fig2c" / "centerline.csv", delimiter=",", skiprows=1)
+        theirs = numpy.loadtxt(folder / "scipy.csv", delimiter=",", skiprows=1)
+    seconds = {name: statistics.median(found) for name, found in times.items()}
+    return {"rods_scene_seconds": seconds["rods scene"], "scipy_script_seconds": seconds["SciPy script"],
+            "ratio": seconds["rods scene"] / seconds["SciPy script"],
+            "samples_agree_to": float(numpy.max(numpy.abs(ours - theirs)))}

@@ -101,6 +101,8 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
             {"method": "DOP853 shooting (finite differences)", "setting": 1e-8, "seconds": 0.5, "critical_length": 30.1,
              "estimate": None, "error": 0.1}]
     monkeypatch.setattr(bench_run.stability_bench, "rows", lambda quick: (30.0, fake))
+    monkeypatch.setattr(bench_run, "startup", lambda repeats: {"rods_scene_seconds": 0.7, "scipy_script_seconds": 0.6,
+                                                              "ratio": 0.7 / 0.6, "samples_agree_to": 1e-11})
     monkeypatch.setattr(bench_run.sweep_bench, "measure", lambda quick: {
         "points": 4, "direct_seconds": 1.0, "in_process_seconds": 1.004, "two_workers_seconds": 0.6,
         "overhead_ms_per_point": 1.0, "goal_ms": 5.0, "goal_met": True, "speedup_two_workers": 1.67})
@@ -125,6 +127,7 @@ def test_the_user_path_times_rods_compute_against_dop853_with_the_same_samples()
     assert found["samples"] == 1301 and found["ours_error"] <= found["tolerance"] <= 1e-10
     assert found["dop853_error"] <= found["tolerance"] and found["ratio"] == found["dop853_seconds"] / found["ours_seconds"]
     assert found["ours_estimate"] >= found["ours_error"]  # an upper bound (how tight is reported, not asserted)
+    assert found["quad_error"] <= found["tolerance"] and found["quad_seconds"] > 0
     solution = dop853_sampled(shipped("fig2c"), numpy.linspace(0, 130, 7), 1e-8)()
     assert solution.shape == (4, 7)
 
@@ -148,3 +151,11 @@ def test_the_sweep_costs_compare_the_same_points_run_three_ways():
     assert found["points"] == sweep_bench.POINTS
     assert found["overhead_ms_per_point"] == 1e3 * (found["in_process_seconds"] - found["direct_seconds"]) / found["points"]
     assert found["speedup_two_workers"] == found["in_process_seconds"] / found["two_workers_seconds"]
+
+
+def test_start_up_runs_both_processes_and_they_write_the_same_samples():
+    from bench.user_path import startup
+
+    found = startup(repeats=1)
+    assert found["ratio"] == found["rods_scene_seconds"] / found["scipy_script_seconds"]
+    assert found["samples_agree_to"] < 1e-8  # the two processes wrote the same centerline
