@@ -9,6 +9,7 @@ five repeats). Error: max over components of |x(L) - x_ref(L)| against a mpmath 
 """
 import dataclasses
 import math
+import re
 import statistics
 import subprocess
 import sys
@@ -158,8 +159,9 @@ def startup(repeats=5):
     b0, b1 = 1.0, 0.1  # fig2c: B = 1 + 0.1 sin(0.04 s + 2)
     strength = float(fields.turning_rate(numpy.array([0.0]))[0]) * float(scene.bending(numpy.array([0.0]))[0])
     constants = (strength, b0, b1, math.sin(fields.axis_angle), math.cos(fields.axis_angle), fields.initial_radius, scene.length)
-    text = (SCENES / "fig2c.toml").read_text().replace('want = ["curvature", "torsion", "centerline", "force", "residual", "stability", "figure"]',
-                                                      'want = ["centerline"]')
+    text, count = re.subn(r"(?m)^want = \[.*\]$", 'want = ["centerline"]', (SCENES / "fig2c.toml").read_text())
+    if count != 1:
+        raise ValueError("fig2c.toml has no single `want = [...]` line to replace")
     with tempfile.TemporaryDirectory() as folder:
         folder = Path(folder)
         (folder / "fig2c.toml").write_text(text)

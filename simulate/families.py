@@ -7,6 +7,7 @@ import numpy
 
 from generated import numpy_kernels as kernels
 
+from .centerline import Curve
 from .errors import SceneError
 from .features import breakpoints
 from .spectral import antiderivative
@@ -207,12 +208,6 @@ def lancret(scene):
     )
 
 
-def _planar_curve(angle, position, method, error, evaluations, converged=True, note=""):
-    from .centerline import Curve
-
-    return Curve(angle, position, method, error, evaluations, converged, note)
-
-
 def _elastica_fields(scene, bending, moment, angle, fx, fy):
     """Curvature, its derivatives and the force of a planar M3 = 0 curve with v = B k_F and theta given."""
     rate = lambda x: kernels.elastica_moment_rate(angle(x), fx, fy)  # v'
@@ -246,7 +241,7 @@ def elastica(scene):
         across, along = path.position(points)
         return numpy.stack([-along, across, numpy.zeros_like(across)])  # start at the origin, t0 = y, n0 = -x
     note = "" if path.converged else f"the step budget ({path.steps} steps) was reached"
-    shape = _planar_curve(path.angle, position, "Runge-Kutta 4 on (elastica_angle), mesh doubled to tolerance",
+    shape = Curve(path.angle, position, "Runge-Kutta 4 on (elastica_angle), mesh doubled to tolerance",
                           path.error, 4 * path.steps, path.converged, note)
     return Fields(**_elastica_fields(scene, B, path.moment, path.angle, fx, fy), initial_radius=0.0,
                   constants={"force_x": fx, "force_y": fy, "moment_at_0": v0, "force_magnitude": math.hypot(fx, fy),
@@ -259,12 +254,9 @@ def _helix_design(scene):
     settings, M3, length = scene.settings, scene.torsional_moment, scene.length
     where = f"scene {scene.path.name}: [solution]"
     torsion, ratio = settings["target"], settings["lancret_ratio"]
+    torsion.check_positive(length)  # proved on [0, L], as every stiffness is
     dense = numpy.linspace(0.0, length, max(4001, 4 * scene.samples))
     values = torsion(dense)
-    if not numpy.all(values > 0):
-        first = dense[numpy.argmax(~(values > 0))]
-        raise SceneError(f"{where} target_torsion", f"must be positive: tau_F = {float(torsion(numpy.array([first]))[0]):.6g} "
-                                                    f"at s = {first:.6g}")
     constants = {"lancret_ratio": ratio, "torsional_moment": M3}
     if settings["branch"] == "free":
         names, extra = "inverse_helix_free_stiffness", {}

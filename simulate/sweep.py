@@ -7,6 +7,7 @@ cluster; both call `run_point`, so their rows agree except for the timings.
 """
 import copy
 import csv
+import dataclasses
 import difflib
 import hashlib
 import io
@@ -16,7 +17,6 @@ import os
 import time
 import tomllib
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import SceneError
@@ -27,7 +27,7 @@ TIMINGS = ("seconds",)  # columns that differ from run to run
 FIXED_COLUMNS = ("status", "message", "verdict", "warnings", "seconds")
 
 
-@dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True)
 class Axis:
     name: str
     values: tuple
@@ -176,8 +176,6 @@ def run_point(document, name, keep=None):
 
 def _without_figure(scene):
     """A sweep draws its own figure: the points skip theirs (and stability stops at the first root)."""
-    import dataclasses
-
     want = tuple(w for w in scene.want if w != "figure") or scene.want
     return dataclasses.replace(scene, want=want)
 
@@ -186,7 +184,7 @@ def failed(row):
     return row["status"] not in ("ok",)
 
 
-@dataclass
+@dataclasses.dataclass
 class Study:
     name: str
     document: dict

@@ -7,6 +7,7 @@ right-hand side, moved back to director components. In the Frenet frame (xi = 0 
 the frame turns slower than the directors by xi' = M3 / C - tau_F about t.
 """
 import random
+import sys
 
 import numpy
 import pytest
@@ -98,14 +99,11 @@ def test_the_mpmath_matrix_equals_the_numpy_matrix():
     assert numpy.max(numpy.abs(numpy.array(high.tolist(), dtype=float) - low)) < 1e-15
 
 
-def test_a_wrong_sign_in_the_statics_is_seen():
+def test_a_wrong_sign_in_the_statics_is_seen(monkeypatch):
     """The oracle is sharp: F x d3 replaced by d3 x F in the moment balance moves A."""
     values = _draw(random.Random(5))
     right = _oracle(values)
-    global _rates
     original = _rates
-    try:
-        _rates = lambda R, f, m, b, c: (lambda k, x, df, dm: (k, x, df, -dm))(*original(R, f, m, b, c))
-        assert numpy.max(numpy.abs(_oracle(values) - right)) > 1e-3
-    finally:
-        _rates = original
+    flipped = lambda R, f, m, b, c: (lambda k, x, df, dm: (k, x, df, -dm))(*original(R, f, m, b, c))
+    monkeypatch.setattr(sys.modules[__name__], "_rates", flipped)
+    assert numpy.max(numpy.abs(_oracle(values) - right)) > 1e-3
