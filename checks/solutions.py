@@ -84,6 +84,33 @@ def on_first_integral(expr, highest=5):
     return expr
 
 
+def inverse_design():
+    """The family (inverse_stiffness) for any target k_F(s): M3 = 0, tau_F = 0, f3 from (elastica_force)."""
+    return Solution("inverse design", "(inverse_stiffness) B = (v0 + F_x Y - F_y X) / k_F for any k_F, f3 = v''/k_F "
+                    "from (elastica_force), M3 = 0", "planar", kF(s), S.Zero, result("elastica_force")[2], S.Zero,
+                    result("inverse_stiffness").rhs)
+
+
+def on_target_curve(expr, rounds=6):
+    """X' = cos(theta), Y' = sin(theta), theta' = k_F (the target's own position and turning) until none is left."""
+    from derive.elastica import X, Y
+
+    geometry = {Derivative(X(s), s): cos(theta(s)), Derivative(Y(s), s): sin(theta(s)), Derivative(theta(s), s): kF(s)}
+    for _ in range(rounds):
+        expr = expr.doit().subs(geometry)
+    if expr.has(Derivative(X(s), s)) or expr.has(Derivative(Y(s), s)):
+        raise ValueError("derivatives of the target's position survive")
+    return expr
+
+
+def check_inverse_design():
+    """(a)-(f) on the designed stiffness, the target k_F left arbitrary."""
+    solution = inverse_design()
+    row = verdict(f"{solution.name}: (a)-(f)", [on_target_curve(r) for r in component_residuals(solution)])
+    row["detail"] = solution.description + "; k_F, X, Y, theta unknown, related by the target's geometry"
+    return row
+
+
 def beyond_paper_solutions():
     return (lancret_nonfree(),)
 
@@ -195,6 +222,7 @@ def check_solutions(solutions=None):
         rows.append(check_integrated(solution))
     if solutions is None:
         rows.append(check_any_D())
+        rows.append(check_inverse_design())
     return rows
 
 

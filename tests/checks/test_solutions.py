@@ -48,3 +48,17 @@ def test_check_writes_solutions_and_theorems_to_the_json(tmp_path):
     for row in report["solutions"] + report["theorems"]:
         assert set(row) == {"name", "status", "method", "max_residual", "detail"}
         assert row["status"] == "verified"
+
+
+def test_the_inverse_design_row_verifies_the_family_and_fails_a_wrong_one():
+    import dataclasses
+
+    from derive.elastica import Fx, Fy, X, Y, v0
+    from checks.solutions import (FAILED, VERIFIED, check_inverse_design, component_residuals, inverse_design,
+                                  on_target_curve, verdict)
+    from derive.model import kF, s
+
+    assert check_inverse_design()["status"] == VERIFIED
+    # (Fy -> -Fy would stay inside the family: the slip that leaves it adds F_y to B rather than to B k_F)
+    wrong = dataclasses.replace(inverse_design(), stiffness=(v0 + Fx * Y(s) - Fy * X(s)) / kF(s) + Fy)
+    assert verdict("wrong", [on_target_curve(r) for r in component_residuals(wrong)])["status"] == FAILED
