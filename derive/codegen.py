@@ -26,10 +26,18 @@ NUMPY_PREAMBLE = [
     "import numpy",
     "",
     "",
+    "def _real(x):",
+    '    """x as a float64 array, or as it is when it is in extended precision (numpy.longdouble)."""',
+    "    if getattr(x, 'dtype', None) == numpy.longdouble:",
+    "        return x",
+    "    return numpy.asarray(x, dtype=numpy.float64)",
+    "",
+    "",
     "def _shaped(value, *inputs):",
-    '    """value as a new float64 array of the broadcast shape of the inputs (never one of the inputs)."""',
-    "    value = numpy.asarray(value, dtype=numpy.float64)",
-    "    shape = numpy.broadcast_shapes(*(numpy.shape(x) for x in inputs))",
+    '    """value as a new array (float64, or longdouble if an input is) of the broadcast shape of the inputs',
+    '    (never one of the inputs)."""',
+    "    value = numpy.asarray(value, dtype=numpy.result_type(numpy.float64, *inputs))",
+    "    shape = numpy.broadcast(*inputs).shape",
     "    if value.shape == shape and not any(value is x for x in inputs):",
     "        return value",
     "    return numpy.broadcast_to(value, shape).copy()",
@@ -68,14 +76,15 @@ def _module(kernels, printer, preamble, convert, body):
 
 
 def numpy_module(kernels):
-    """Vectorised float64 kernels; numpy's inf/nan semantics where a denominator vanishes."""
+    """Vectorised float64 kernels (longdouble in, longdouble out); numpy's inf/nan semantics where a
+    denominator vanishes."""
     def body(lines, value, names, matrix):
         shaped = "_matrix" if matrix else "_shaped"
         return (["    with numpy.errstate(divide='ignore', invalid='ignore'):"] + ["    " + line for line in lines]
                 + [f"        value = {value}", f"    return {shaped}(value, {', '.join(names)})"])
 
     printer = NumPyPrinter({"strict": True, "fully_qualified_modules": True})
-    return _module(kernels, printer, NUMPY_PREAMBLE, "numpy.asarray({name}, dtype=numpy.float64)", body)
+    return _module(kernels, printer, NUMPY_PREAMBLE, "_real({name})", body)
 
 
 def mpmath_module(kernels):

@@ -3,10 +3,18 @@
 import numpy
 
 
+def _real(x):
+    """x as a float64 array, or as it is when it is in extended precision (numpy.longdouble)."""
+    if getattr(x, 'dtype', None) == numpy.longdouble:
+        return x
+    return numpy.asarray(x, dtype=numpy.float64)
+
+
 def _shaped(value, *inputs):
-    """value as a new float64 array of the broadcast shape of the inputs (never one of the inputs)."""
-    value = numpy.asarray(value, dtype=numpy.float64)
-    shape = numpy.broadcast_shapes(*(numpy.shape(x) for x in inputs))
+    """value as a new array (float64, or longdouble if an input is) of the broadcast shape of the inputs
+    (never one of the inputs)."""
+    value = numpy.asarray(value, dtype=numpy.result_type(numpy.float64, *inputs))
+    shape = numpy.broadcast(*inputs).shape
     if value.shape == shape and not any(value is x for x in inputs):
         return value
     return numpy.broadcast_to(value, shape).copy()
@@ -27,9 +35,9 @@ def generalized_helix_curvature(bending, torsional_moment, lancret_ratio):
 
     From (kf_1). B must be positive; B = 0 gives an infinite curvature.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    bending = _real(bending)
+    torsional_moment = _real(torsional_moment)
+    lancret_ratio = _real(lancret_ratio)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = lancret_ratio*torsional_moment/bending
     return _shaped(value, bending, torsional_moment, lancret_ratio)
@@ -40,10 +48,10 @@ def generalized_helix_curvature_d1(bending, bending_d1, torsional_moment, lancre
 
     From (kf_1). B must be positive.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    torsional_moment = _real(torsional_moment)
+    lancret_ratio = _real(lancret_ratio)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -bending_d1*lancret_ratio*torsional_moment/bending**2
     return _shaped(value, bending, bending_d1, torsional_moment, lancret_ratio)
@@ -54,11 +62,11 @@ def generalized_helix_curvature_d2(bending, bending_d1, bending_d2, torsional_mo
 
     From (kf_1). B must be positive.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    bending_d2 = numpy.asarray(bending_d2, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    bending_d2 = _real(bending_d2)
+    torsional_moment = _real(torsional_moment)
+    lancret_ratio = _real(lancret_ratio)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -bending_d2*lancret_ratio*torsional_moment/bending**2 + 2*bending_d1**2*lancret_ratio*torsional_moment/bending**3
     return _shaped(value, bending, bending_d1, bending_d2, torsional_moment, lancret_ratio)
@@ -69,9 +77,9 @@ def generalized_helix_torsion_d1(bending, bending_d1, torsional_moment):
 
     From (tf_1). B must be positive.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -bending_d1*torsional_moment/bending**2
     return _shaped(value, bending, bending_d1, torsional_moment)
@@ -82,8 +90,8 @@ def generalized_helix_torsion(bending, torsional_moment):
 
     From (tf_1). B must be positive; B = 0 gives an infinite torsion.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    bending = _real(bending)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = torsional_moment/bending
     return _shaped(value, bending, torsional_moment)
@@ -94,9 +102,9 @@ def generalized_helix_turning_rate(bending, torsional_moment, lancret_ratio):
 
     From (kf_1, helix_axis_angle). B must be positive.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    bending = _real(bending)
+    torsional_moment = _real(torsional_moment)
+    lancret_ratio = _real(lancret_ratio)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = torsional_moment*numpy.sqrt(lancret_ratio**2 + 1)/bending
     return _shaped(value, bending, torsional_moment, lancret_ratio)
@@ -107,7 +115,7 @@ def axis_angle(lancret_ratio):
 
     From (helix_axis_angle).
     """
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
+    lancret_ratio = _real(lancret_ratio)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = numpy.arctan(lancret_ratio)
     return _shaped(value, lancret_ratio)
@@ -118,9 +126,9 @@ def initial_radius(bending_at_0, curvature_at_0, torsional_moment):
 
     From (X0). The denominator vanishes only when M3 = 0 and k_F(0) B(0) = 0 (a straight rod): then the radius is undefined and the value is nan.
     """
-    bending_at_0 = numpy.asarray(bending_at_0, dtype=numpy.float64)
-    curvature_at_0 = numpy.asarray(curvature_at_0, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    bending_at_0 = _real(bending_at_0)
+    curvature_at_0 = _real(curvature_at_0)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = numpy.hypot(torsional_moment, bending_at_0*curvature_at_0)**(-1.0)
         value = common_0*(bending_at_0**2*common_0*curvature_at_0)
@@ -132,8 +140,8 @@ def lancret_ratio_of(curvature, torsion):
 
     From (lan2). tau_F = 0 (a planar curve) gives an infinite ratio, +-inf by the sign of k_F.
     """
-    curvature = numpy.asarray(curvature, dtype=numpy.float64)
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
+    curvature = _real(curvature)
+    torsion = _real(torsion)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = curvature/torsion
     return _shaped(value, curvature, torsion)
@@ -144,8 +152,8 @@ def twist_density(twisting, torsional_moment):
 
     From (k3). C must be positive; C = 0 gives an infinite twist density.
     """
-    twisting = numpy.asarray(twisting, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    twisting = _real(twisting)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = torsional_moment/twisting
     return _shaped(value, twisting, torsional_moment)
@@ -156,9 +164,9 @@ def twist_rate(twisting, torsion, torsional_moment):
 
     From (twist_rate). C must be positive.
     """
-    twisting = numpy.asarray(twisting, dtype=numpy.float64)
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    twisting = _real(twisting)
+    torsion = _real(torsion)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -torsion + torsional_moment/twisting
     return _shaped(value, twisting, torsion, torsional_moment)
@@ -169,8 +177,8 @@ def planar_curvature(bending, moment_constant):
 
     From (solk_F). B must be positive.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    moment_constant = numpy.asarray(moment_constant, dtype=numpy.float64)
+    bending = _real(bending)
+    moment_constant = _real(moment_constant)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = moment_constant/bending
     return _shaped(value, bending, moment_constant)
@@ -181,9 +189,9 @@ def planar_curvature_d1(bending, bending_d1, moment_constant):
 
     From (solk_F). B must be positive.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    moment_constant = numpy.asarray(moment_constant, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    moment_constant = _real(moment_constant)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -bending_d1*moment_constant/bending**2
     return _shaped(value, bending, bending_d1, moment_constant)
@@ -194,10 +202,10 @@ def planar_curvature_d2(bending, bending_d1, bending_d2, moment_constant):
 
     From (solk_F). B must be positive.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    bending_d2 = numpy.asarray(bending_d2, dtype=numpy.float64)
-    moment_constant = numpy.asarray(moment_constant, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    bending_d2 = _real(bending_d2)
+    moment_constant = _real(moment_constant)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -bending_d2*moment_constant/bending**2 + 2*bending_d1**2*moment_constant/bending**3
     return _shaped(value, bending, bending_d1, bending_d2, moment_constant)
@@ -208,11 +216,11 @@ def ring_stiffness(s, ring_curvature, ring_a0, ring_b0, ring_c0):
 
     From (ring). K must be positive; C0 / K^2 is infinite at K = 0.
     """
-    s = numpy.asarray(s, dtype=numpy.float64)
-    ring_curvature = numpy.asarray(ring_curvature, dtype=numpy.float64)
-    ring_a0 = numpy.asarray(ring_a0, dtype=numpy.float64)
-    ring_b0 = numpy.asarray(ring_b0, dtype=numpy.float64)
-    ring_c0 = numpy.asarray(ring_c0, dtype=numpy.float64)
+    s = _real(s)
+    ring_curvature = _real(ring_curvature)
+    ring_a0 = _real(ring_a0)
+    ring_b0 = _real(ring_b0)
+    ring_c0 = _real(ring_c0)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = ring_curvature*s
         value = ring_a0*numpy.cos(common_0) + ring_b0*numpy.sin(common_0) + ring_c0/ring_curvature**2
@@ -224,10 +232,10 @@ def ring_stiffness_d1(s, ring_curvature, ring_a0, ring_b0):
 
     From (ring).
     """
-    s = numpy.asarray(s, dtype=numpy.float64)
-    ring_curvature = numpy.asarray(ring_curvature, dtype=numpy.float64)
-    ring_a0 = numpy.asarray(ring_a0, dtype=numpy.float64)
-    ring_b0 = numpy.asarray(ring_b0, dtype=numpy.float64)
+    s = _real(s)
+    ring_curvature = _real(ring_curvature)
+    ring_a0 = _real(ring_a0)
+    ring_b0 = _real(ring_b0)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = ring_curvature*s
         value = -ring_a0*ring_curvature*numpy.sin(common_0) + ring_b0*ring_curvature*numpy.cos(common_0)
@@ -239,10 +247,10 @@ def ring_stiffness_d2(s, ring_curvature, ring_a0, ring_b0):
 
     From (ring).
     """
-    s = numpy.asarray(s, dtype=numpy.float64)
-    ring_curvature = numpy.asarray(ring_curvature, dtype=numpy.float64)
-    ring_a0 = numpy.asarray(ring_a0, dtype=numpy.float64)
-    ring_b0 = numpy.asarray(ring_b0, dtype=numpy.float64)
+    s = _real(s)
+    ring_curvature = _real(ring_curvature)
+    ring_a0 = _real(ring_a0)
+    ring_b0 = _real(ring_b0)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = ring_curvature*s
         value = -ring_curvature**2*(ring_a0*numpy.cos(common_0) + ring_b0*numpy.sin(common_0))
@@ -254,10 +262,10 @@ def ring_tension(s, ring_curvature, ring_a0, ring_b0):
 
     From (f3per).
     """
-    s = numpy.asarray(s, dtype=numpy.float64)
-    ring_curvature = numpy.asarray(ring_curvature, dtype=numpy.float64)
-    ring_a0 = numpy.asarray(ring_a0, dtype=numpy.float64)
-    ring_b0 = numpy.asarray(ring_b0, dtype=numpy.float64)
+    s = _real(s)
+    ring_curvature = _real(ring_curvature)
+    ring_a0 = _real(ring_a0)
+    ring_b0 = _real(ring_b0)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = ring_curvature*s
         value = -ring_curvature**2*(ring_a0*numpy.cos(common_0) + ring_b0*numpy.sin(common_0))
@@ -269,10 +277,10 @@ def ring_tension_d1(s, ring_curvature, ring_a0, ring_b0):
 
     From (f3per).
     """
-    s = numpy.asarray(s, dtype=numpy.float64)
-    ring_curvature = numpy.asarray(ring_curvature, dtype=numpy.float64)
-    ring_a0 = numpy.asarray(ring_a0, dtype=numpy.float64)
-    ring_b0 = numpy.asarray(ring_b0, dtype=numpy.float64)
+    s = _real(s)
+    ring_curvature = _real(ring_curvature)
+    ring_a0 = _real(ring_a0)
+    ring_b0 = _real(ring_b0)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = ring_curvature*s
         value = -ring_curvature**2*(-ring_a0*ring_curvature*numpy.sin(common_0) + ring_b0*ring_curvature*numpy.cos(common_0))
@@ -284,12 +292,12 @@ def planar_tension(bending, bending_d1, bending_d2, curvature, curvature_d1, cur
 
     From (f3). k_F must be nonzero: a straight piece leaves f3 undetermined by (f3).
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    bending_d2 = numpy.asarray(bending_d2, dtype=numpy.float64)
-    curvature = numpy.asarray(curvature, dtype=numpy.float64)
-    curvature_d1 = numpy.asarray(curvature_d1, dtype=numpy.float64)
-    curvature_d2 = numpy.asarray(curvature_d2, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    bending_d2 = _real(bending_d2)
+    curvature = _real(curvature)
+    curvature_d1 = _real(curvature_d1)
+    curvature_d2 = _real(curvature_d2)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = curvature**(-1.0)
         value = bending*common_0*curvature_d2 + 2*bending_d1*common_0*curvature_d1 + bending_d2
@@ -301,13 +309,13 @@ def helical_tension(bending, bending_d1, bending_d2, torsion, torsion_d1, torsio
 
     From (f3_2). tau_F must be nonzero.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    bending_d2 = numpy.asarray(bending_d2, dtype=numpy.float64)
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
-    torsion_d2 = numpy.asarray(torsion_d2, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    bending_d2 = _real(bending_d2)
+    torsion = _real(torsion)
+    torsion_d1 = _real(torsion_d1)
+    torsion_d2 = _real(torsion_d2)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = torsion**(-1.0)
         value = bending*common_0*torsion_d2 - bending*torsion**2 + 2*bending_d1*common_0*torsion_d1 + bending_d2 + torsion*torsional_moment
@@ -319,15 +327,15 @@ def helical_tension_d1(bending, bending_d1, bending_d2, bending_d3, torsion, tor
 
     From (f3_2). tau_F must be nonzero.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    bending_d2 = numpy.asarray(bending_d2, dtype=numpy.float64)
-    bending_d3 = numpy.asarray(bending_d3, dtype=numpy.float64)
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
-    torsion_d2 = numpy.asarray(torsion_d2, dtype=numpy.float64)
-    torsion_d3 = numpy.asarray(torsion_d3, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    bending_d2 = _real(bending_d2)
+    bending_d3 = _real(bending_d3)
+    torsion = _real(torsion)
+    torsion_d1 = _real(torsion_d1)
+    torsion_d2 = _real(torsion_d2)
+    torsion_d3 = _real(torsion_d3)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = 2*torsion_d1
         common_1 = torsion**2
@@ -342,10 +350,10 @@ def force_normal(bending, bending_d1, curvature, curvature_d1):
 
     From (F2).
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    curvature = numpy.asarray(curvature, dtype=numpy.float64)
-    curvature_d1 = numpy.asarray(curvature_d1, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    curvature = _real(curvature)
+    curvature_d1 = _real(curvature_d1)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -bending*curvature_d1 - bending_d1*curvature
     return _shaped(value, bending, bending_d1, curvature, curvature_d1)
@@ -356,10 +364,10 @@ def force_binormal(bending, curvature, torsion, torsional_moment):
 
     From (F2).
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    curvature = numpy.asarray(curvature, dtype=numpy.float64)
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    bending = _real(bending)
+    curvature = _real(curvature)
+    torsion = _real(torsion)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -bending*curvature*torsion + curvature*torsional_moment
     return _shaped(value, bending, curvature, torsion, torsional_moment)
@@ -370,13 +378,13 @@ def residual_dif_1(bending, bending_d1, curvature, curvature_d1, torsion, torsio
 
     From (dif_1).
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    curvature = numpy.asarray(curvature, dtype=numpy.float64)
-    curvature_d1 = numpy.asarray(curvature_d1, dtype=numpy.float64)
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    curvature = _real(curvature)
+    curvature_d1 = _real(curvature_d1)
+    torsion = _real(torsion)
+    torsion_d1 = _real(torsion_d1)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = 2*torsion
         value = -bending*common_0*curvature_d1 - bending*curvature*torsion_d1 - bending_d1*common_0*curvature + curvature_d1*torsional_moment
@@ -388,15 +396,15 @@ def residual_dif_2(bending, bending_d1, bending_d2, curvature, curvature_d1, cur
 
     From (dif_2).
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    bending_d2 = numpy.asarray(bending_d2, dtype=numpy.float64)
-    curvature = numpy.asarray(curvature, dtype=numpy.float64)
-    curvature_d1 = numpy.asarray(curvature_d1, dtype=numpy.float64)
-    curvature_d2 = numpy.asarray(curvature_d2, dtype=numpy.float64)
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    tension = numpy.asarray(tension, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    bending_d2 = _real(bending_d2)
+    curvature = _real(curvature)
+    curvature_d1 = _real(curvature_d1)
+    curvature_d2 = _real(curvature_d2)
+    torsion = _real(torsion)
+    tension = _real(tension)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -bending*curvature*torsion**2 + bending*curvature_d2 + 2*bending_d1*curvature_d1 + bending_d2*curvature - curvature*tension + curvature*torsion*torsional_moment
     return _shaped(value, bending, bending_d1, bending_d2, curvature, curvature_d1, curvature_d2, torsion, tension, torsional_moment)
@@ -407,11 +415,11 @@ def residual_dif_3(bending, bending_d1, curvature, curvature_d1, tension_d1):
 
     From (dif_3).
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    curvature = numpy.asarray(curvature, dtype=numpy.float64)
-    curvature_d1 = numpy.asarray(curvature_d1, dtype=numpy.float64)
-    tension_d1 = numpy.asarray(tension_d1, dtype=numpy.float64)
+    bending = _real(bending)
+    bending_d1 = _real(bending_d1)
+    curvature = _real(curvature)
+    curvature_d1 = _real(curvature_d1)
+    tension_d1 = _real(tension_d1)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = bending*curvature*curvature_d1 + bending_d1*curvature**2 + tension_d1
     return _shaped(value, bending, bending_d1, curvature, curvature_d1, tension_d1)
@@ -422,9 +430,9 @@ def circular_helix_residual(bending_d1, helix_curvature, helix_torsion):
 
     From (Blinha).
     """
-    bending_d1 = numpy.asarray(bending_d1, dtype=numpy.float64)
-    helix_curvature = numpy.asarray(helix_curvature, dtype=numpy.float64)
-    helix_torsion = numpy.asarray(helix_torsion, dtype=numpy.float64)
+    bending_d1 = _real(bending_d1)
+    helix_curvature = _real(helix_curvature)
+    helix_torsion = _real(helix_torsion)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -2*bending_d1*helix_curvature*helix_torsion
     return _shaped(value, bending_d1, helix_curvature, helix_torsion)
@@ -435,12 +443,12 @@ def lancret_w(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, bran
 
     From (lancret_closed_form). E must be positive; branch_sign is +1 (0 < w, the inner branch) or -1.
     """
-    s = numpy.asarray(s, dtype=numpy.float64)
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
-    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
-    lancret_s0 = numpy.asarray(lancret_s0, dtype=numpy.float64)
-    branch_sign = numpy.asarray(branch_sign, dtype=numpy.float64)
+    s = _real(s)
+    lancret_ratio = _real(lancret_ratio)
+    lancret_lambda = _real(lancret_lambda)
+    lancret_energy = _real(lancret_energy)
+    lancret_s0 = _real(lancret_s0)
+    branch_sign = _real(branch_sign)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = branch_sign*numpy.sqrt(2*lancret_energy*(-lancret_s0 + s)**2 + (1/2)*(lancret_ratio**2 + 1)/(lancret_energy*lancret_lambda**2))
     return _shaped(value, s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign)
@@ -451,12 +459,12 @@ def lancret_w_d1(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, b
 
     From (lancret_closed_form). E must be positive.
     """
-    s = numpy.asarray(s, dtype=numpy.float64)
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
-    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
-    lancret_s0 = numpy.asarray(lancret_s0, dtype=numpy.float64)
-    branch_sign = numpy.asarray(branch_sign, dtype=numpy.float64)
+    s = _real(s)
+    lancret_ratio = _real(lancret_ratio)
+    lancret_lambda = _real(lancret_lambda)
+    lancret_energy = _real(lancret_energy)
+    lancret_s0 = _real(lancret_s0)
+    branch_sign = _real(branch_sign)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = branch_sign*lancret_energy*(-2*lancret_s0 + 2*s)/numpy.sqrt(2*lancret_energy*(-lancret_s0 + s)**2 + (1/2)*(lancret_ratio**2 + 1)/(lancret_energy*lancret_lambda**2))
     return _shaped(value, s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, branch_sign)
@@ -467,12 +475,12 @@ def lancret_w_d2(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, b
 
     From (lancret_closed_form). E must be positive.
     """
-    s = numpy.asarray(s, dtype=numpy.float64)
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
-    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
-    lancret_s0 = numpy.asarray(lancret_s0, dtype=numpy.float64)
-    branch_sign = numpy.asarray(branch_sign, dtype=numpy.float64)
+    s = _real(s)
+    lancret_ratio = _real(lancret_ratio)
+    lancret_lambda = _real(lancret_lambda)
+    lancret_energy = _real(lancret_energy)
+    lancret_s0 = _real(lancret_s0)
+    branch_sign = _real(branch_sign)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = lancret_energy*(-lancret_s0 + s)**2
         common_1 = (lancret_ratio**2 + 1)/(lancret_energy*lancret_lambda**2)
@@ -486,12 +494,12 @@ def lancret_w_d3(s, lancret_ratio, lancret_lambda, lancret_energy, lancret_s0, b
 
     From (lancret_closed_form). E must be positive.
     """
-    s = numpy.asarray(s, dtype=numpy.float64)
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
-    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
-    lancret_s0 = numpy.asarray(lancret_s0, dtype=numpy.float64)
-    branch_sign = numpy.asarray(branch_sign, dtype=numpy.float64)
+    s = _real(s)
+    lancret_ratio = _real(lancret_ratio)
+    lancret_lambda = _real(lancret_lambda)
+    lancret_energy = _real(lancret_energy)
+    lancret_s0 = _real(lancret_s0)
+    branch_sign = _real(branch_sign)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = -lancret_s0 + s
         common_1 = common_0**2*lancret_energy
@@ -506,9 +514,9 @@ def lancret_stiffness(torsional_moment, lancret_w, lancret_lambda):
 
     From (lancret_B_of_w).
     """
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    torsional_moment = _real(torsional_moment)
+    lancret_w = _real(lancret_w)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = lancret_lambda*lancret_w**2*(-lancret_w + torsional_moment)
     return _shaped(value, torsional_moment, lancret_w, lancret_lambda)
@@ -519,10 +527,10 @@ def lancret_stiffness_d1(torsional_moment, lancret_w, lancret_w_d1, lancret_lamb
 
     From (lancret_B_of_w).
     """
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    torsional_moment = _real(torsional_moment)
+    lancret_w = _real(lancret_w)
+    lancret_w_d1 = _real(lancret_w_d1)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -3*lancret_lambda*lancret_w**2*lancret_w_d1 + 2*lancret_lambda*lancret_w*lancret_w_d1*torsional_moment
     return _shaped(value, torsional_moment, lancret_w, lancret_w_d1, lancret_lambda)
@@ -533,11 +541,11 @@ def lancret_stiffness_d2(torsional_moment, lancret_w, lancret_w_d1, lancret_w_d2
 
     From (lancret_B_of_w).
     """
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
-    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    torsional_moment = _real(torsional_moment)
+    lancret_w = _real(lancret_w)
+    lancret_w_d1 = _real(lancret_w_d1)
+    lancret_w_d2 = _real(lancret_w_d2)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = lancret_w_d1**2
         value = -6*common_0*lancret_lambda*lancret_w + 2*common_0*lancret_lambda*torsional_moment - 3*lancret_lambda*lancret_w**2*lancret_w_d2 + 2*lancret_lambda*lancret_w*lancret_w_d2*torsional_moment
@@ -549,12 +557,12 @@ def lancret_stiffness_d3(torsional_moment, lancret_w, lancret_w_d1, lancret_w_d2
 
     From (lancret_B_of_w).
     """
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
-    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
-    lancret_w_d3 = numpy.asarray(lancret_w_d3, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    torsional_moment = _real(torsional_moment)
+    lancret_w = _real(lancret_w)
+    lancret_w_d1 = _real(lancret_w_d1)
+    lancret_w_d2 = _real(lancret_w_d2)
+    lancret_w_d3 = _real(lancret_w_d3)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -3*lancret_lambda*lancret_w**2*lancret_w_d3 - 18*lancret_lambda*lancret_w*lancret_w_d1*lancret_w_d2 + 2*lancret_lambda*lancret_w*lancret_w_d3*torsional_moment - 6*lancret_lambda*lancret_w_d1**3 + 6*lancret_lambda*lancret_w_d1*lancret_w_d2*torsional_moment
     return _shaped(value, torsional_moment, lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lancret_lambda)
@@ -565,8 +573,8 @@ def lancret_torsion(lancret_w, lancret_lambda):
 
     From (lancret_torsion_of_w). w = 0 gives an infinite torsion; on the D = 0 closed form |w| >= its turning point.
     """
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_w = _real(lancret_w)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = 1/(lancret_lambda*lancret_w**2)
     return _shaped(value, lancret_w, lancret_lambda)
@@ -577,9 +585,9 @@ def lancret_torsion_d1(lancret_w, lancret_w_d1, lancret_lambda):
 
     From (lancret_torsion_of_w). w must be nonzero.
     """
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_w = _real(lancret_w)
+    lancret_w_d1 = _real(lancret_w_d1)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -2*lancret_w_d1/(lancret_lambda*lancret_w**3)
     return _shaped(value, lancret_w, lancret_w_d1, lancret_lambda)
@@ -590,10 +598,10 @@ def lancret_torsion_d2(lancret_w, lancret_w_d1, lancret_w_d2, lancret_lambda):
 
     From (lancret_torsion_of_w). w must be nonzero.
     """
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
-    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_w = _real(lancret_w)
+    lancret_w_d1 = _real(lancret_w_d1)
+    lancret_w_d2 = _real(lancret_w_d2)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = lancret_lambda**(-1.0)
         value = -2*common_0*lancret_w_d2/lancret_w**3 + 6*common_0*lancret_w_d1**2/lancret_w**4
@@ -605,11 +613,11 @@ def lancret_torsion_d3(lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lanc
 
     From (lancret_torsion_of_w). w must be nonzero.
     """
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
-    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
-    lancret_w_d3 = numpy.asarray(lancret_w_d3, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_w = _real(lancret_w)
+    lancret_w_d1 = _real(lancret_w_d1)
+    lancret_w_d2 = _real(lancret_w_d2)
+    lancret_w_d3 = _real(lancret_w_d3)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = lancret_lambda**(-1.0)
         value = -2*common_0*lancret_w_d3/lancret_w**3 + 18*common_0*lancret_w_d1*lancret_w_d2/lancret_w**4 - 24*common_0*lancret_w_d1**3/lancret_w**5
@@ -621,9 +629,9 @@ def lancret_curvature(lancret_ratio, lancret_w, lancret_lambda):
 
     From (lan2, lancret_torsion_of_w). w must be nonzero.
     """
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_ratio = _real(lancret_ratio)
+    lancret_w = _real(lancret_w)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = lancret_ratio/(lancret_lambda*lancret_w**2)
     return _shaped(value, lancret_ratio, lancret_w, lancret_lambda)
@@ -634,10 +642,10 @@ def lancret_curvature_d1(lancret_ratio, lancret_w, lancret_w_d1, lancret_lambda)
 
     From (lan2, lancret_torsion_of_w). w must be nonzero.
     """
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_ratio = _real(lancret_ratio)
+    lancret_w = _real(lancret_w)
+    lancret_w_d1 = _real(lancret_w_d1)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -2*lancret_ratio*lancret_w_d1/(lancret_lambda*lancret_w**3)
     return _shaped(value, lancret_ratio, lancret_w, lancret_w_d1, lancret_lambda)
@@ -648,11 +656,11 @@ def lancret_curvature_d2(lancret_ratio, lancret_w, lancret_w_d1, lancret_w_d2, l
 
     From (lan2, lancret_torsion_of_w). w must be nonzero.
     """
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
-    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_ratio = _real(lancret_ratio)
+    lancret_w = _real(lancret_w)
+    lancret_w_d1 = _real(lancret_w_d1)
+    lancret_w_d2 = _real(lancret_w_d2)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = lancret_lambda**(-1.0)
         value = -2*common_0*lancret_ratio*lancret_w_d2/lancret_w**3 + 6*common_0*lancret_ratio*lancret_w_d1**2/lancret_w**4
@@ -664,9 +672,9 @@ def lancret_turning_rate(lancret_ratio, lancret_w, lancret_lambda):
 
     From (lan2, lancret_torsion_of_w, helix_axis_angle). w must be nonzero.
     """
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_ratio = _real(lancret_ratio)
+    lancret_w = _real(lancret_w)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = numpy.sqrt(lancret_ratio**2 + 1)/(lancret_lambda*lancret_w**2)
     return _shaped(value, lancret_ratio, lancret_w, lancret_lambda)
@@ -677,9 +685,9 @@ def lancret_tension(lancret_w, lancret_w_d2, lancret_lambda):
 
     From (lancret_force). w must be nonzero.
     """
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_w = _real(lancret_w)
+    lancret_w_d2 = _real(lancret_w_d2)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -lancret_lambda*lancret_w**2*lancret_w_d2 + 1/(lancret_lambda*lancret_w)
     return _shaped(value, lancret_w, lancret_w_d2, lancret_lambda)
@@ -690,11 +698,11 @@ def lancret_tension_d1(lancret_w, lancret_w_d1, lancret_w_d2, lancret_w_d3, lanc
 
     From (lancret_force). w must be nonzero.
     """
-    lancret_w = numpy.asarray(lancret_w, dtype=numpy.float64)
-    lancret_w_d1 = numpy.asarray(lancret_w_d1, dtype=numpy.float64)
-    lancret_w_d2 = numpy.asarray(lancret_w_d2, dtype=numpy.float64)
-    lancret_w_d3 = numpy.asarray(lancret_w_d3, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    lancret_w = _real(lancret_w)
+    lancret_w_d1 = _real(lancret_w_d1)
+    lancret_w_d2 = _real(lancret_w_d2)
+    lancret_w_d3 = _real(lancret_w_d3)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = lancret_w**2
         value = -common_0*lancret_lambda*lancret_w_d3 - 2*lancret_lambda*lancret_w*lancret_w_d1*lancret_w_d2 - lancret_w_d1/(common_0*lancret_lambda)
@@ -706,9 +714,9 @@ def lancret_initial_radius(curvature_at_0, lancret_w_at_0, lancret_lambda):
 
     From (lancret_initial_radius). k_F(0) = 0 and w(0) infinite: undefined.
     """
-    curvature_at_0 = numpy.asarray(curvature_at_0, dtype=numpy.float64)
-    lancret_w_at_0 = numpy.asarray(lancret_w_at_0, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    curvature_at_0 = _real(curvature_at_0)
+    lancret_w_at_0 = _real(lancret_w_at_0)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = lancret_lambda**2*lancret_w_at_0**4
         value = common_0*curvature_at_0/(common_0*curvature_at_0**2 + 1)
@@ -720,10 +728,10 @@ def lancret_half_width(torsional_moment, lancret_ratio, lancret_lambda, lancret_
 
     From (lancret_admissible). 2 E lambda^2 M3^2 < 1 + beta^2: no inner branch (nan).
     """
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
-    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
+    torsional_moment = _real(torsional_moment)
+    lancret_ratio = _real(lancret_ratio)
+    lancret_lambda = _real(lancret_lambda)
+    lancret_energy = _real(lancret_energy)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = (1/2)*numpy.sqrt(2*lancret_energy*lancret_lambda**2*torsional_moment**2 - lancret_ratio**2 - 1)/(lancret_energy*lancret_lambda)
     return _shaped(value, torsional_moment, lancret_ratio, lancret_lambda, lancret_energy)
@@ -734,10 +742,10 @@ def lancret_force_magnitude(lancret_ratio, lancret_lambda, lancret_energy, lancr
 
     From (lancret_force_magnitude).
     """
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
-    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
-    lancret_D = numpy.asarray(lancret_D, dtype=numpy.float64)
+    lancret_ratio = _real(lancret_ratio)
+    lancret_lambda = _real(lancret_lambda)
+    lancret_energy = _real(lancret_energy)
+    lancret_D = _real(lancret_D)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = (1/2)*numpy.sqrt(lancret_D**2*lancret_lambda**2 + 8*lancret_energy*lancret_ratio**2)
     return _shaped(value, lancret_ratio, lancret_lambda, lancret_energy, lancret_D)
@@ -748,9 +756,9 @@ def elastica_moment_rate(turning_angle, force_x, force_y):
 
     From (elastica_angle).
     """
-    turning_angle = numpy.asarray(turning_angle, dtype=numpy.float64)
-    force_x = numpy.asarray(force_x, dtype=numpy.float64)
-    force_y = numpy.asarray(force_y, dtype=numpy.float64)
+    turning_angle = _real(turning_angle)
+    force_x = _real(force_x)
+    force_y = _real(force_y)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = force_x*numpy.sin(turning_angle) - force_y*numpy.cos(turning_angle)
     return _shaped(value, turning_angle, force_x, force_y)
@@ -761,9 +769,9 @@ def elastica_tension(turning_angle, force_x, force_y):
 
     From (elastica_tension).
     """
-    turning_angle = numpy.asarray(turning_angle, dtype=numpy.float64)
-    force_x = numpy.asarray(force_x, dtype=numpy.float64)
-    force_y = numpy.asarray(force_y, dtype=numpy.float64)
+    turning_angle = _real(turning_angle)
+    force_x = _real(force_x)
+    force_y = _real(force_y)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = force_x*numpy.cos(turning_angle) + force_y*numpy.sin(turning_angle)
     return _shaped(value, turning_angle, force_x, force_y)
@@ -774,12 +782,12 @@ def inverse_stiffness(curvature, position_x, position_y, force_x, force_y, momen
 
     From (inverse_stiffness). k_F must be nonzero: B = v / k_F.
     """
-    curvature = numpy.asarray(curvature, dtype=numpy.float64)
-    position_x = numpy.asarray(position_x, dtype=numpy.float64)
-    position_y = numpy.asarray(position_y, dtype=numpy.float64)
-    force_x = numpy.asarray(force_x, dtype=numpy.float64)
-    force_y = numpy.asarray(force_y, dtype=numpy.float64)
-    moment_at_0 = numpy.asarray(moment_at_0, dtype=numpy.float64)
+    curvature = _real(curvature)
+    position_x = _real(position_x)
+    position_y = _real(position_y)
+    force_x = _real(force_x)
+    force_y = _real(force_y)
+    moment_at_0 = _real(moment_at_0)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = (force_x*position_y - force_y*position_x + moment_at_0)/curvature
     return _shaped(value, curvature, position_x, position_y, force_x, force_y, moment_at_0)
@@ -790,8 +798,8 @@ def inverse_force_x(curvature_at_0, moment_d2_at_0):
 
     From (inverse_force_x). k_F(0) must be nonzero.
     """
-    curvature_at_0 = numpy.asarray(curvature_at_0, dtype=numpy.float64)
-    moment_d2_at_0 = numpy.asarray(moment_d2_at_0, dtype=numpy.float64)
+    curvature_at_0 = _real(curvature_at_0)
+    moment_d2_at_0 = _real(moment_d2_at_0)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = moment_d2_at_0/curvature_at_0
     return _shaped(value, curvature_at_0, moment_d2_at_0)
@@ -802,7 +810,7 @@ def inverse_force_y(moment_d1_at_0):
 
     From (inverse_force_y).
     """
-    moment_d1_at_0 = numpy.asarray(moment_d1_at_0, dtype=numpy.float64)
+    moment_d1_at_0 = _real(moment_d1_at_0)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -moment_d1_at_0
     return _shaped(value, moment_d1_at_0)
@@ -813,8 +821,8 @@ def inverse_helix_free_stiffness(torsion, torsional_moment):
 
     From (inverse_helix_free). tau_F must be nonzero.
     """
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    torsion = _real(torsion)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = torsional_moment/torsion
     return _shaped(value, torsion, torsional_moment)
@@ -825,9 +833,9 @@ def inverse_helix_free_stiffness_d1(torsion, torsion_d1, torsional_moment):
 
     From (inverse_helix_free). tau_F must be nonzero.
     """
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    torsion = _real(torsion)
+    torsion_d1 = _real(torsion_d1)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -torsion_d1*torsional_moment/torsion**2
     return _shaped(value, torsion, torsion_d1, torsional_moment)
@@ -838,10 +846,10 @@ def inverse_helix_free_stiffness_d2(torsion, torsion_d1, torsion_d2, torsional_m
 
     From (inverse_helix_free). tau_F must be nonzero.
     """
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
-    torsion_d2 = numpy.asarray(torsion_d2, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    torsion = _real(torsion)
+    torsion_d1 = _real(torsion_d1)
+    torsion_d2 = _real(torsion_d2)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -torsion_d2*torsional_moment/torsion**2 + 2*torsion_d1**2*torsional_moment/torsion**3
     return _shaped(value, torsion, torsion_d1, torsion_d2, torsional_moment)
@@ -852,11 +860,11 @@ def inverse_helix_free_stiffness_d3(torsion, torsion_d1, torsion_d2, torsion_d3,
 
     From (inverse_helix_free). tau_F must be nonzero.
     """
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
-    torsion_d2 = numpy.asarray(torsion_d2, dtype=numpy.float64)
-    torsion_d3 = numpy.asarray(torsion_d3, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    torsion = _real(torsion)
+    torsion_d1 = _real(torsion_d1)
+    torsion_d2 = _real(torsion_d2)
+    torsion_d3 = _real(torsion_d3)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -torsion_d3*torsional_moment/torsion**2 + 6*torsion_d1*torsion_d2*torsional_moment/torsion**3 - 6*torsion_d1**3*torsional_moment/torsion**4
     return _shaped(value, torsion, torsion_d1, torsion_d2, torsion_d3, torsional_moment)
@@ -867,9 +875,9 @@ def inverse_helix_lancret_stiffness(torsion, torsional_moment, lancret_lambda):
 
     From (inverse_helix_stiffness). tau_F must be positive.
     """
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    torsion = _real(torsion)
+    torsional_moment = _real(torsional_moment)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = torsional_moment/torsion - 1/(numpy.sqrt(lancret_lambda)*torsion**(3/2))
     return _shaped(value, torsion, torsional_moment, lancret_lambda)
@@ -880,10 +888,10 @@ def inverse_helix_lancret_stiffness_d1(torsion, torsion_d1, torsional_moment, la
 
     From (inverse_helix_stiffness). tau_F must be positive.
     """
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    torsion = _real(torsion)
+    torsion_d1 = _real(torsion_d1)
+    torsional_moment = _real(torsional_moment)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -torsion_d1*torsional_moment/torsion**2 + (3/2)*torsion_d1/(numpy.sqrt(lancret_lambda)*torsion**(5/2))
     return _shaped(value, torsion, torsion_d1, torsional_moment, lancret_lambda)
@@ -894,11 +902,11 @@ def inverse_helix_lancret_stiffness_d2(torsion, torsion_d1, torsion_d2, torsiona
 
     From (inverse_helix_stiffness). tau_F must be positive.
     """
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
-    torsion_d2 = numpy.asarray(torsion_d2, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    torsion = _real(torsion)
+    torsion_d1 = _real(torsion_d1)
+    torsion_d2 = _real(torsion_d2)
+    torsional_moment = _real(torsional_moment)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = 1/numpy.sqrt(lancret_lambda)
         common_1 = torsion_d1**2
@@ -911,12 +919,12 @@ def inverse_helix_lancret_stiffness_d3(torsion, torsion_d1, torsion_d2, torsion_
 
     From (inverse_helix_stiffness). tau_F must be positive.
     """
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
-    torsion_d2 = numpy.asarray(torsion_d2, dtype=numpy.float64)
-    torsion_d3 = numpy.asarray(torsion_d3, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
+    torsion = _real(torsion)
+    torsion_d1 = _real(torsion_d1)
+    torsion_d2 = _real(torsion_d2)
+    torsion_d3 = _real(torsion_d3)
+    torsional_moment = _real(torsional_moment)
+    lancret_lambda = _real(lancret_lambda)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = 1/numpy.sqrt(lancret_lambda)
         common_1 = torsion_d1**3
@@ -929,12 +937,12 @@ def inverse_helix_energy_residual(torsion, torsion_d1, lancret_ratio, lancret_la
 
     From (inverse_helix_energy). tau_F must be positive.
     """
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    torsion_d1 = numpy.asarray(torsion_d1, dtype=numpy.float64)
-    lancret_ratio = numpy.asarray(lancret_ratio, dtype=numpy.float64)
-    lancret_lambda = numpy.asarray(lancret_lambda, dtype=numpy.float64)
-    lancret_energy = numpy.asarray(lancret_energy, dtype=numpy.float64)
-    lancret_D = numpy.asarray(lancret_D, dtype=numpy.float64)
+    torsion = _real(torsion)
+    torsion_d1 = _real(torsion_d1)
+    lancret_ratio = _real(lancret_ratio)
+    lancret_lambda = _real(lancret_lambda)
+    lancret_energy = _real(lancret_energy)
+    lancret_D = _real(lancret_D)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         value = -lancret_D*lancret_lambda**(3/2)/numpy.sqrt(torsion) - 2*lancret_energy*lancret_lambda/torsion + lancret_ratio**2 + 1 + (1/4)*torsion_d1**2/torsion**4
     return _shaped(value, torsion, torsion_d1, lancret_ratio, lancret_lambda, lancret_energy, lancret_D)
@@ -945,14 +953,14 @@ def jacobi_matrix(bending, twisting, curvature, torsion, force_normal, force_bin
 
     From (jac_frenet). B and C must be positive.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    twisting = numpy.asarray(twisting, dtype=numpy.float64)
-    curvature = numpy.asarray(curvature, dtype=numpy.float64)
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    force_normal = numpy.asarray(force_normal, dtype=numpy.float64)
-    force_binormal = numpy.asarray(force_binormal, dtype=numpy.float64)
-    tension = numpy.asarray(tension, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    bending = _real(bending)
+    twisting = _real(twisting)
+    curvature = _real(curvature)
+    torsion = _real(torsion)
+    force_normal = _real(force_normal)
+    force_binormal = _real(force_binormal)
+    tension = _real(tension)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = bending**(-1.0)
         common_1 = -common_0*torsional_moment + torsion
@@ -968,13 +976,13 @@ def jacobi_matrix_straight(bending, twisting, torsion, force_normal, force_binor
 
     From (jac_straight). B and C must be positive.
     """
-    bending = numpy.asarray(bending, dtype=numpy.float64)
-    twisting = numpy.asarray(twisting, dtype=numpy.float64)
-    torsion = numpy.asarray(torsion, dtype=numpy.float64)
-    force_normal = numpy.asarray(force_normal, dtype=numpy.float64)
-    force_binormal = numpy.asarray(force_binormal, dtype=numpy.float64)
-    tension = numpy.asarray(tension, dtype=numpy.float64)
-    torsional_moment = numpy.asarray(torsional_moment, dtype=numpy.float64)
+    bending = _real(bending)
+    twisting = _real(twisting)
+    torsion = _real(torsion)
+    force_normal = _real(force_normal)
+    force_binormal = _real(force_binormal)
+    tension = _real(tension)
+    torsional_moment = _real(torsional_moment)
     with numpy.errstate(divide='ignore', invalid='ignore'):
         common_0 = bending**(-1.0)
         common_1 = -common_0*torsional_moment + torsion

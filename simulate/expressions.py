@@ -156,9 +156,11 @@ class Profile:
         return self._functions[order]
 
     def __call__(self, points, order=0):
-        points = numpy.asarray(points, dtype=float)
+        """Values at `points` (float64; extended precision kept when the points are numpy.longdouble)."""
+        dtype = numpy.longdouble if getattr(points, "dtype", None) == numpy.longdouble else float
+        points = numpy.asarray(points, dtype=dtype)
         with numpy.errstate(all="ignore"):
-            values = numpy.asarray(self._numeric(order)(points), dtype=float)
+            values = numpy.asarray(self._numeric(order)(points), dtype=dtype)
         if values.shape == points.shape and values is not points:
             return values
         return numpy.broadcast_to(values, points.shape).copy()

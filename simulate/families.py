@@ -177,8 +177,9 @@ def lancret(scene):
         raise SceneError(where, f"B = lambda (M3 - w) w^2 is positive only for s in {shown or 'no interval'} "
                                 f"({settings['branch']} branch); the rod [0, {scene.length:g}] is not inside")
 
-    def w(x, order=0):
-        return _kernel(_named("lancret_w", order), {**constants, "s": numpy.asarray(x, dtype=float)})
+    def w(x, order=0):  # float64, or extended precision kept
+        x = x if getattr(x, "dtype", None) == numpy.longdouble else numpy.asarray(x, dtype=float)
+        return _kernel(_named("lancret_w", order), {**constants, "s": x})
 
     def on_w(stem, order, x, highest):
         values = dict(constants)
