@@ -25,7 +25,7 @@ def spectral(problem, panels):
 def spectral_adaptive(problem, tolerance):
     shape = spectral_curve(problem.turning_rate, problem.axis_angle, problem.initial_radius, problem.length, tolerance,
                            breaks=problem.breaks)
-    return shape.position.end, shape.evaluations
+    return shape.position_at(shape.samples)[:, -1], shape.evaluations
 
 
 def initial_frame(alpha):

@@ -49,21 +49,48 @@ def _high_precision(scene, fields):
             curvature0 = mp_kernels.generalized_helix_curvature(profile.high_precision(0), M3, ratio)
             return rate, mp_kernels.axis_angle(ratio), mp_kernels.initial_radius(profile.high_precision(0), curvature0, M3), profile.high_precision
         return build
-    if scene.family == "planar" and "closed" not in settings:
+    if scene.family == "planar":  # a closed rod's c = 2 pi / int 1/B as the float64 fields computed it
         constant = mpmath.mpf(fields.constants["moment_constant"])
         def build():
             rate = lambda s: mp_kernels.planar_curvature(profile.high_precision(s), constant)
             return rate, mpmath.pi / 2, 1 / rate(0), profile.high_precision
         return build
-    raise ValueError(f"scene {scene.name}: the bench handles the generalized-helix and open planar families, not {scene.family!r}")
+    if scene.family == "ring":  # constant curvature K: the closed form of B constant
+        K = mpmath.mpf(settings["curvature"])
+        return lambda: ((lambda s: K), mpmath.pi / 2, 1 / K, lambda s, order=0: mpmath.mpf(1 if order == 0 else 0))
+    if scene.family == "lancret":
+        settings = {k: mpmath.mpf(v) for k, v in fields.constants.items()}
+        ratio, lam = settings["lancret_ratio"], settings["lambda"]
+        w = lambda s: mp_kernels.lancret_w(s, ratio, lam, settings["energy"], settings["s0"], settings["branch_sign"])
+        def build():
+            rate = lambda s: mp_kernels.lancret_turning_rate(ratio, w(s), lam)
+            curvature0 = mp_kernels.lancret_curvature(ratio, w(0), lam)
+            return rate, mp_kernels.axis_angle(ratio), mp_kernels.lancret_initial_radius(curvature0, w(0), lam), None
+        return build
+    if scene.family == "design" and "target_torsion" in settings:  # a helix: k_F = beta tau_F, theta' = k_F / sin(alpha)
+        torsion, ratio = settings["target"], mpmath.mpf(settings["lancret_ratio"])
+        def build():
+            alpha = mp_kernels.axis_angle(ratio)
+            rate = lambda s: ratio * torsion.high_precision(s) / mpmath.sin(alpha)
+            tau0 = torsion.high_precision(0)
+            return rate, alpha, mp_kernels.lancret_initial_radius(ratio * tau0, tau0 ** -0.5, 1), None
+        return build
+    if scene.family == "design" and isinstance(settings.get("target"), type(profile)):
+        target = settings["target"]
+        def build():
+            return (lambda s: target.high_precision(s)), mpmath.pi / 2, 1 / target.high_precision(0), None
+        return build
+    raise ValueError(f"scene {scene.name}: the bench handles the generalized-helix, open planar, lancret and planar "
+                     f"design families, not {scene.family!r}")
 
 
 def problem(scene, name=None):
     fields = family_fields(scene)
+    given = scene.bending is not None and scene.family not in ("lancret", "design", "ring")  # else the family brings its own B
     return Problem(name or scene.name, scene.length, fields.turning_rate, fields.curvature, fields.torsion,
                    fields.axis_angle, fields.initial_radius, _high_precision(scene, fields),
-                   linear_coefficients(scene.bending) is not None, tuple(breakpoints(scene.bending, scene.length)),
-                   scene.bending)
+                   scene.family == "ring" or (given and linear_coefficients(scene.bending) is not None),
+                   tuple(breakpoints(scene.bending, scene.length)) if given else (), scene.bending)
 
 
 def shipped(name, length=None, label=None):

@@ -84,11 +84,68 @@ def end_point(problem, edges, points):
     return x, theta
 
 
-def closed_form_end_point(problem):
-    """x(L) for B linear (theta = a log(1 + B' s / B(0))) or constant, at the current precision."""
+def sampled(problem, samples, digits=25, points=28):
+    """x at the given samples (sorted, in [0, L]) to about `digits` digits: mpmath rows (3, n).
+
+    Closed forms where B is linear or constant; else composite Gauss-Legendre on the graded edges
+    joined with the samples, the running sum read off at each sample.
+    """
+    with mpmath.workdps(digits + GUARD):
+        if problem.linear:
+            return [closed_form_end_point(problem, s) for s in samples]
+        edges = numpy.union1d(graded_edges(problem), numpy.asarray(samples, dtype=float))
+        found = dict(zip(edges, running_points(problem, edges, points)))
+        return [[+v for v in found[s][:3]] for s in samples]
+
+
+def periodic_sampled(problem, period, samples, digits=25, points=28):
+    """x at the samples of a rod whose turning rate has period `period()` (a function, so that the
+    period is computed at the working precision: `lambda: 50 * mpmath.pi`), from
+    one period alone: theta(s + P) = theta(s) + Theta turns the tangent's (x, y) by Theta, so with
+    q = exp(i Theta), D = int_0^P t and d(r) = int_0^r t (as complex x + i y), s = n P + r:
+    x + i y = x0 + D (1 - q^n) / (1 - q) + q^n d(r), and z = cos(alpha) s."""
+    with mpmath.workdps(digits + GUARD):
+        P = mpmath.mpf(period())
+        whole = [int(mpmath.floor(mpmath.mpf(s) / P)) for s in samples]
+        rests = [mpmath.mpf(s) - n * P for s, n in zip(samples, whole)]
+        rate, alpha, x0, _ = problem.high_precision()
+        graded = [mpmath.mpf(e) for e in graded_edges(problem) if e < P]
+        ends = sorted(set(graded) | set(rests) | {P})
+        found = dict(zip(ends, running_points(problem, ends, points)))
+        D = mpmath.mpc(found[P][0] - x0, found[P][1])
+        q = mpmath.expj(found[P][3])
+        result = []
+        for s, n, r in zip(samples, whole, rests):
+            d = mpmath.mpc(found[r][0] - x0, found[r][1])
+            z = mpmath.mpf(x0) + D * (1 - q ** n) / (1 - q) + q ** n * d
+            result.append([z.real, z.imag, mpmath.cos(alpha) * mpmath.mpf(s)])
+        return result
+
+
+def running_points(problem, edges, points):
+    """x and theta at every edge (floats or mpmath numbers; composite Gauss-Legendre), at the
+    current precision: rows (x, y, z, theta)."""
+    """x at every edge (composite Gauss-Legendre), at the current precision."""
+    rate, alpha, x0, _ = problem.high_precision()
+    nodes, weights, S = legendre_rule(points, mpmath.mp.prec)
+    theta, x = mpmath.mpf(0), [mpmath.mpf(x0), mpmath.mpf(0), mpmath.mpf(0)]
+    found = [x + [theta]]
+    ends = [mpmath.mpf(e) for e in edges]
+    for lo, hi in zip(ends[:-1], ends[1:]):
+        half = (hi - lo) / 2
+        rates = [rate(lo + half * (node + 1)) for node in nodes]
+        tangents = [tangent(theta + half * mpmath.fdot(row, rates), alpha) for row in S]
+        x = [x[c] + half * mpmath.fdot(weights, [t[c] for t in tangents]) for c in range(3)]
+        theta += half * mpmath.fdot(weights, rates)
+        found.append(x + [theta])
+    return found
+
+
+def closed_form_end_point(problem, at=None):
+    """x(L) (or x(at)) for B linear (theta = a log(1 + B' s / B(0))) or constant, at the current precision."""
     rate, alpha, x0, bending = problem.high_precision()
     b0, b1 = bending(0), bending(0, 1)
-    L = mpmath.mpf(problem.length)
+    L = mpmath.mpf(problem.length if at is None else at)
     sa, ca = mpmath.sin(alpha), mpmath.cos(alpha)
     if b1 == 0:
         r = rate(0)

@@ -15,9 +15,10 @@ import numpy
 from .expressions import linear_coefficients
 from .errors import SceneError
 from .features import breakpoints
-from .spectral import DEGREE, MAX_NODES, antiderivative, node_integration, nodes
+from .spectral import DEGREE, EPS, LONG_EPS, MAX_NODES, Mesh, antiderivative, at_samples, integrate, mesh, node_integration, nodes
 
 ROUNDING = 4 * numpy.finfo(float).eps
+FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from (then bisected where needed)
 
 
 @dataclass
@@ -29,11 +30,32 @@ class Curve:
     evaluations: int
     converged: bool = True
     note: str = ""
+    samples: numpy.ndarray = None  # where `on_samples` evaluates faster than angle and position do
+    on_samples: Callable = None  # "angle" -> theta at the samples, "position" -> canonical x there (3, n)
+
+    def angle_at(self, s):
+        return self.on_samples("angle") if self.on_samples is not None and s is self.samples else self.angle(s)
+
+    def position_at(self, s):
+        return self.on_samples("position") if self.on_samples is not None and s is self.samples else self.position(s)
+
+
+PLANAR = math.pi / 2  # the axis angle of a planar curve, as the families set it
+
+
+def axis_cosine(alpha):
+    """cos(alpha), and exactly 0 for a planar curve (z = 0, not cos(fl(pi / 2)) s)."""
+    return 0.0 if alpha == PLANAR else math.cos(alpha)
+
+
+def _real(s):
+    """s as a float64 array, or as it is in extended precision (numpy.longdouble)."""
+    return s if getattr(s, "dtype", None) == numpy.longdouble else numpy.asarray(s, dtype=float)
 
 
 def canonical_frame(theta, alpha):
     """t, n, b (each shape (3, n)) for turning angles theta and axis angle alpha."""
-    sa, ca = math.sin(alpha), math.cos(alpha)
+    sa, ca = math.sin(alpha), axis_cosine(alpha)
     tangent = canonical_tangent(theta, alpha)
     normal = numpy.stack([-numpy.cos(theta), -numpy.sin(theta), numpy.zeros_like(theta)])
     binormal = numpy.stack([ca * numpy.sin(theta), -ca * numpy.cos(theta), numpy.full_like(theta, sa)])
@@ -43,7 +65,7 @@ def canonical_frame(theta, alpha):
 def canonical_tangent(theta, alpha):
     """t alone (shape (3,) + theta.shape): what the position integral needs."""
     sa = math.sin(alpha)
-    return numpy.stack([-sa * numpy.sin(theta), sa * numpy.cos(theta), numpy.full_like(theta, math.cos(alpha))])
+    return numpy.stack([-sa * numpy.sin(theta), sa * numpy.cos(theta), numpy.full_like(theta, axis_cosine(alpha))])
 
 
 def rate_kind(scene):
@@ -56,70 +78,212 @@ def rate_kind(scene):
     return "general", None
 
 
-def curve(scene, fields):
-    """The turning angle and canonical centerline of the scene, with method and error estimate."""
+def curve(scene, fields, samples=None, decided=None):
+    """The turning angle and canonical centerline of the scene, with method and error estimate.
+
+    `decided`: a dict kept between calls on the same scene, where what does not change from call to
+    call (is B linear, where it dips, the mesh, the error of a closed form) is decided once.
+    """
     if fields.curve is not None:  # the family integrated them itself (elastica, design)
         return fields.curve
+    decided = {} if decided is None else decided
     alpha, x0, length = fields.axis_angle, fields.initial_radius, scene.length
-    sa, ca = math.sin(alpha), math.cos(alpha)
-    kind, line = rate_kind(scene)
-    if kind == "constant":
-        rate = float(fields.turning_rate(numpy.array([0.0]))[0])
-        angle = lambda s: rate * numpy.asarray(s, dtype=float)
-        def position(s):
-            s = numpy.asarray(s, dtype=float)
-            return numpy.stack([x0 - sa * (1 - numpy.cos(rate * s)) / rate, sa * numpy.sin(rate * s) / rate, ca * s])
-        # theta = rate s carries its relative rounding into x through |dx/dtheta| = sin(a) / rate: eps s
-        return Curve(angle, position, "closed form (constant turning rate)",
-                     ROUNDING * (abs(x0) + 2 * length + 2 / abs(rate)) if rate else ROUNDING * length, 1)
-    if kind == "linear":
-        b0, b1 = line
-        strength = float(fields.turning_rate(numpy.array([0.0]))[0]) * b0  # theta' = strength / B
-        a = strength / b1
-        angle = lambda s: a * numpy.log1p(b1 * numpy.asarray(s, dtype=float) / b0)
-        def position(s):
-            s = numpy.asarray(s, dtype=float)
-            u, theta = 1 + b1 * s / b0, angle(s)
-            scale = b0 / b1 / (1 + a * a)
-            sine_integral = scale * (u * (numpy.sin(theta) - a * numpy.cos(theta)) + a)
-            cosine_integral = scale * (u * (numpy.cos(theta) + a * numpy.sin(theta)) - 1)
-            return numpy.stack([x0 - sa * sine_integral, sa * cosine_integral, ca * s])
-        # theta's relative rounding reaches x through |dx/dtheta| = sin(a) B / strength
-        largest = max(b0, b0 + b1 * length)
-        return Curve(angle, position, "closed form (B linear: logarithmic turning angle)",
-                     ROUNDING * (abs(x0) + 2 * length + abs(float(angle(length))) * largest / abs(strength)), 1)
-    try:
-        return spectral_curve(fields.turning_rate, alpha, x0, length, scene.tolerance,
-                              scene.max_nodes, breakpoints(fields.bending, length))
-    except FloatingPointError as error:
-        raise SceneError(f"scene {scene.path.name}: centerline", str(error)) from None
+    if "rate" not in decided:
+        decided["rate"] = rate_kind(scene)
+    kind, line = decided["rate"]
+    if kind == "general":
+        try:
+            breaks = () if "curve" in decided else breakpoints(fields.bending, length)
+            return spectral_curve(fields.turning_rate, alpha, x0, length, scene.tolerance, scene.max_nodes, breaks,
+                                  samples, decided)
+        except FloatingPointError as error:
+            raise SceneError(f"scene {scene.path.name}: centerline", str(error)) from None
+    rate = float(fields.turning_rate(numpy.array([0.0]))[0])
+    closed = constant_rate(rate, alpha, x0, length) if kind == "constant" else linear_stiffness(rate, line, alpha, x0, length)
+    angle, position, turning, reach, method = closed
+    if "closed form" not in decided:
+        samples = numpy.array([0.0, length]) if samples is None else samples
+        floor = EPS * (reach * (turning + 1) / 2 + abs(x0) + (0.0 if alpha == PLANAR else length * abs(alpha) / 2))  # as conditioning_floor
+        decided["closed form"] = closed_form_error(position, samples, turning, reach, x0) + floor
+    return Curve(angle, position, method, decided["closed form"], 1)
+
+
+def constant_rate(rate, alpha, x0, length):
+    """theta = rate s: (angle, position, total turning, max |dx/dtheta|, method)."""
+    sa, ca = math.sin(alpha), axis_cosine(alpha)
+    angle = lambda s: rate * _real(s)
+
+    def position(s):
+        s = _real(s)
+        return numpy.stack([x0 - sa * (1 - numpy.cos(rate * s)) / rate, sa * numpy.sin(rate * s) / rate, ca * s])
+    return angle, position, abs(rate) * length, sa / abs(rate) if rate else 0.0, "closed form (constant turning rate)"
+
+
+def linear_stiffness(rate, line, alpha, x0, length):
+    """theta' = strength / B with B = b0 + b1 s: theta = a log(1 + b1 s / b0), a = strength / b1."""
+    sa, ca = math.sin(alpha), axis_cosine(alpha)
+    b0, b1 = line
+    strength = rate * b0
+    a = strength / b1
+    angle = lambda s: a * numpy.log1p(b1 * _real(s) / b0)
+
+    def position(s):
+        s = _real(s)
+        u, theta = 1 + b1 * s / b0, angle(s)
+        scale = b0 / b1 / (1 + a * a)
+        sine_integral = scale * (u * (numpy.sin(theta) - a * numpy.cos(theta)) + a)
+        cosine_integral = scale * (u * (numpy.cos(theta) + a * numpy.sin(theta)) - 1)
+        return numpy.stack([x0 - sa * sine_integral, sa * cosine_integral, ca * s])
+    reach = sa * max(b0, b0 + b1 * length) / abs(strength)
+    return angle, position, abs(float(angle(length))), reach, "closed form (B linear: logarithmic turning angle)"
+
+
+def closed_form_error(position, samples, turning, reach, x0):
+    """Rounding of a closed-form centerline at the samples: measured against the same formulas in
+    extended precision where there is one, else modelled (theta to eps relative moves x by eps
+    turning reach; the sines, cosines and sums round to eps reach each; x0 to eps |x0|)."""
+    if LONG_EPS <= EPS / 100:
+        extended = position(numpy.asarray(samples, dtype=numpy.longdouble))
+        if extended.dtype == numpy.longdouble:
+            return float(numpy.abs(position(samples) - extended).max()) + LONG_EPS * (turning * reach + abs(x0))
+    return EPS * (turning * reach + 2 * reach + abs(x0))
 
 
 def _position_integrand(angle, alpha):
     return lambda s: canonical_tangent(angle(s), alpha)
 
 
-def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NODES, breaks=()):
-    """Adaptive spectral centerline: theta to tolerance / (2 L), then x to tolerance / 2.
+@dataclass(frozen=True)
+class CurveMesh:
+    """What the adaptive integrals decide once per scene: the mesh, and the error of the centerline on it."""
+    grid: Mesh
+    error: float
+    note: str
+    evaluations: int  # spent deciding (once)
+    estimate: str  # how the error was estimated
+    floor: float  # the conditioning floor, included in `error`
+
+
+def on_mesh(grid, turning_rate, alpha, x0):
+    """theta and the canonical x, y on a fixed mesh, in the mesh's precision: (values of theta', t_x,
+    t_y at the points (3, panels, degree), their antiderivatives at the panels' left ends (3, panels))."""
+    sa = math.sin(alpha)
+    rates = turning_rate(grid.points).reshape(1, grid.panels, grid.degree)
+    theta, theta_offsets, _ = integrate(grid, rates, (0.0,), angle=True)  # modulo 2 pi
+    tangent = numpy.concatenate([-sa * numpy.sin(theta), sa * numpy.cos(theta)])
+    _, x_offsets, _ = integrate(grid, tangent, (x0, 0.0), points=False)
+    return numpy.concatenate([rates, tangent]), numpy.concatenate([theta_offsets, x_offsets])
+
+
+def _sampled_curve(grid, values, offsets, alpha, method, decision, samples):
+    """The Curve from the values on the mesh: theta and x at the samples now, anywhere else on demand."""
+    ca = axis_cosine(alpha)
+
+    def anywhere(s):
+        s = numpy.asarray(s, dtype=float)
+        found = at_samples(mesh(grid.edges, s.reshape(-1)), values, offsets)
+        return found.reshape((3,) + s.shape), s
+
+    def angle(s):
+        return anywhere(s)[0][0]
+
+    def position(s):
+        found, s = anywhere(s)
+        return numpy.stack([found[1], found[2], ca * s])
+
+    def on_samples(what):
+        if what == "angle":
+            return at_samples(grid, values[:1], offsets[:1])[0]
+        found = at_samples(grid, values[1:], offsets[1:])
+        return numpy.stack([found[0], found[1], ca * samples])
+
+    return Curve(angle, position, method, decision.error, decision.evaluations + values.size // 3,
+                 not decision.note, decision.note, samples, on_samples)
+
+
+def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NODES, breaks=(), samples=None,
+                   decided=None):
+    """Spectral centerline: the mesh is decided once (`decide_mesh`, kept in the dict `decided`), then
+    theta and x are integrated on it with nothing re-decided.
 
     `breaks`: initial panel edges where the rate spikes (see features.breakpoints).
     """
+    samples = numpy.array([0.0, length]) if samples is None else samples
+    decision = None if decided is None else decided.get("curve")
+    if decision is None:
+        decision = decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples)
+        if decided is not None:
+            decided["curve"] = decision
+    values, offsets = on_mesh(decision.grid, turning_rate, alpha, x0)
+    return _sampled_curve(decision.grid, values, offsets, alpha,
+                          f"spectral (piecewise Chebyshev on {decision.grid.panels} panels, turning angle then position)",
+                          decision, samples)
+
+
+def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples):
+    """The mesh: adaptive for theta (to tolerance / (2 L)), then for x (to tolerance / 2), joined;
+    with the error of the float64 centerline on it (`extended_error`, else `model_error`)."""
     theta = antiderivative(lambda s: turning_rate(s)[None, :], length, tolerance / (2 * length), max_nodes=max_nodes,
-                           breakpoints=breaks)
+                           panel_length=FIRST_PANEL, breakpoints=breaks)
     angle = lambda s: theta(numpy.asarray(s, dtype=float))[0]
     # the tangent turns fastest where theta' peaks: start x on theta's mesh
     x = antiderivative(_position_integrand(angle, alpha), length, tolerance / 2, start=(x0, 0.0, 0.0), max_nodes=max_nodes,
-                       breakpoints=theta.edges[1:-1] if len(breaks) else ())
-    error = x.error + propagated(theta, x, alpha, length)
+                       panel_length=FIRST_PANEL, breakpoints=theta.edges[1:-1])
+    grid = mesh(numpy.union1d(theta.edges, x.edges), samples)
+    error, how = extended_error(grid, turning_rate, alpha, x0, samples), "float64 against extended precision"
+    if error is None:
+        error, how = x.error + propagated(theta, x, alpha, length), "coefficient tails and a rounding model"
+    floor = conditioning_floor(grid, turning_rate, alpha, x0)
+    error += floor
     if theta.exhausted or x.exhausted:
         note = "; ".join(f"{name}: {a.note}" for name, a in (("turning angle", theta), ("position", x)) if a.exhausted)
     elif error > tolerance:
-        note = (f"error estimate {error:.3g} above the tolerance {tolerance:g} (turning angle: truncation "
-                f"{theta.truncation:.2g}, rounding {theta.rounding:.2g}; position: {x.error:.2g})")
+        below = f"; the tolerance is below the conditioning floor {floor:.2g}" if tolerance < floor else ""
+        note = (f"error estimate {error:.3g} above the tolerance {tolerance:g} on {grid.panels} panels "
+                f"(estimated by {how}){below}")
     else:
         note = ""
-    return Curve(angle, x, "spectral (adaptive piecewise Chebyshev, turning angle then position)", error,
-                 theta.evaluations + x.evaluations, not note, note)
+    return CurveMesh(grid, error, note, theta.evaluations + x.evaluations, how, floor)
+
+
+def conditioning_floor(grid, turning_rate, alpha, x0):
+    """What the centerline moves when its inputs move by their rounding: the rate theta' by a unit
+    roundoff eps / 2 (x moves by v = sin(alpha) int theta (cos theta, sin theta) ds per unit relative
+    change), alpha by eps / 2 (x by at most L per radian; a planar curve's pi / 2 is exact), and x0
+    by one ulp, eps (a family computes it in a few roundings). No float64 computation gets below it."""
+    sa = math.sin(alpha)
+    rates = turning_rate(grid.points).reshape(1, grid.panels, grid.degree)
+    theta, _, _ = integrate(grid, rates, (0.0,))
+    _, _, v = integrate(grid, numpy.concatenate([sa * theta * numpy.cos(theta), sa * theta * numpy.sin(theta)]), (0.0, 0.0))
+    planar = alpha == PLANAR  # exactly pi / 2: not a rounded input
+    return EPS * (float(numpy.hypot(*v)) / 2 + abs(x0) + (0.0 if planar else float(grid.edges[-1]) * abs(alpha) / 2))
+
+
+def extended_error(grid, turning_rate, alpha, x0, samples):
+    """Error of theta and x computed in float64 on `grid`, at the samples, measured rather than modelled.
+
+    The same computation in extended precision (numpy.longdouble) on the grid differs from the
+    float64 one by its rounding alone, and on the bisected grid also by the grid's truncation:
+    error = |x64 - x_fine| + |x_same - x_fine| (this bounds x_fine's own truncation) + x_fine's
+    rounding. None where there is no extended precision, or the rate does not keep it.
+    """
+    if LONG_EPS > EPS / 100:
+        return None
+    values, offsets = on_mesh(grid, turning_rate, alpha, x0)
+    ours = at_samples(grid, values, offsets)[1:]
+    middles = (grid.edges[:-1] + grid.edges[1:]) / 2
+    found = []
+    for edges in (grid.edges, numpy.sort(numpy.concatenate([grid.edges, middles]))):
+        extended = mesh(edges, samples, dtype=numpy.longdouble)
+        values, offsets = on_mesh(extended, turning_rate, alpha, x0)
+        if values.dtype != numpy.longdouble:
+            return None
+        found.append(at_samples(extended, values, offsets)[1:])
+    same, fine = found
+    # rounding of the extended sums, and of theta carried into x (uncorrelated from point to point)
+    nodes, length = values.shape[1] * values.shape[2], float(grid.edges[-1])
+    rounding = LONG_EPS * (math.sqrt(nodes) * float(numpy.abs(fine).max()) + length * float(numpy.abs(offsets[0]).max()) / math.sqrt(nodes))
+    return float(numpy.abs(ours - fine).max() + numpy.abs(same - fine).max()) + rounding
 
 
 def propagated(theta, x, alpha, length):
@@ -159,7 +323,7 @@ def fixed_end_point(turning_rate, alpha, x0, length, panels, degree=DEGREE):
     if long:
         sines, cosines = sines.astype(numpy.longdouble), cosines.astype(numpy.longdouble)
     sa = math.sin(alpha)
-    return numpy.array([x0 - sa * half * float(sines.sum()), sa * half * float(cosines.sum()), math.cos(alpha) * length]), panels * degree
+    return numpy.array([x0 - sa * half * float(sines.sum()), sa * half * float(cosines.sum()), axis_cosine(alpha) * length]), panels * degree
 
 
 def placement(scene, fields):

@@ -7,6 +7,7 @@ finiteness proved on [0, L], the work budget); `compute(scene)` then runs the pl
 import dataclasses
 import math
 import time
+import weakref
 
 import numpy
 
@@ -28,11 +29,11 @@ MAX_SAMPLE_VALUES = 10**8  # samples x columns held in memory at once
 
 
 class State:
-    """What the quantity functions share: the scene, its fields, the samples and what is computed."""
+    """What the quantity functions share: the scene, its fields, the samples, what is decided once per
+    scene (`decided`, kept between calls) and what is computed."""
 
-    def __init__(self, scene, fields):
-        self.scene, self.fields = scene, fields
-        self.s = numpy.linspace(0.0, scene.length, scene.samples)
+    def __init__(self, scene, prepared):
+        self.scene, self.fields, self.s, self.decided = scene, prepared.fields, prepared.samples, prepared.decided
         self.values, self.tables, self.computed, self.warnings = {}, {}, {}, []
         self.verdict = EQUILIBRIUM
 
@@ -44,10 +45,11 @@ class State:
 
     def table(self, name, header, columns):
         """Keep a table (s first), refusing values that are not finite rather than writing them."""
-        stacked = numpy.stack([numpy.broadcast_to(numpy.asarray(c, dtype=float), self.s.shape) for c in columns])
-        bad = ~numpy.isfinite(stacked)
-        if bad.any():
-            column, sample = numpy.argwhere(bad)[0]
+        stacked = numpy.empty((len(columns), self.s.size))
+        for row, column in zip(stacked, columns):
+            row[...] = column  # a constant column broadcasts
+        if not numpy.isfinite(stacked).all():
+            column, sample = numpy.argwhere(~numpy.isfinite(stacked))[0]
             raise SceneError(f"scene {self.scene.name}: {name}",
                              f"{header[column]} is not finite at s = {self.s[sample]:.9g} ({stacked[column, sample]})")
         self.tables[name] = (header, stacked)
@@ -86,16 +88,29 @@ def torsion(state):
 
 
 def turning_angle(state):
-    shape = curve(state.scene, state.fields)
+    shape = curve(state.scene, state.fields, state.s, state.decided)
     state.values["curve"] = shape
-    state.values["theta"] = shape.angle(state.s)
     return shape.method, None, shape.evaluations
 
 
+def _theta(state):
+    """The turning angle at the samples, evaluated when a quantity first asks for it."""
+    if "theta" not in state.values:
+        state.values["theta"] = state.values["curve"].angle_at(state.s)
+    return state.values["theta"]
+
+
+def _placement(state):
+    """(rotation, offset) of the canonical curve: decided once per scene."""
+    if "placement" not in state.decided:
+        state.decided["placement"] = placement(state.scene, state.fields)
+    return state.decided["placement"]
+
+
 def frenet_frame(state):
-    rotation, offset = placement(state.scene, state.fields)
-    frame = [rotation @ v for v in canonical_frame(state.values["theta"], state.fields.axis_angle)]
-    state.values["frame"], state.values["placement"] = frame, (rotation, offset)
+    rotation, offset = _placement(state)
+    frame = [rotation @ v for v in canonical_frame(_theta(state), state.fields.axis_angle)]
+    state.values["frame"] = frame
     stacked = numpy.stack(frame)  # (vector, component, sample)
     gram = numpy.einsum("ack,bck->kab", stacked, stacked)
     orthonormality = float(numpy.max(numpy.abs(gram - numpy.eye(3))))
@@ -105,9 +120,13 @@ def frenet_frame(state):
 
 def centerline(state):
     scene = state.scene
-    rotation, offset = state.values["placement"]
+    rotation, offset = _placement(state)
     shape = state.values["curve"]
-    points = rotation @ shape.position(state.s) + offset[:, None]
+    points = shape.position_at(state.s)
+    if "placed as computed" not in state.decided:
+        state.decided["placed as computed"] = numpy.array_equal(rotation, numpy.eye(3)) and not offset.any()
+    if not state.decided["placed as computed"]:  # else x = I x + 0, exactly
+        points = rotation @ points + offset[:, None]
     state.values["centerline"] = points
     state.table("centerline", ["s", "x", "y", "z"], [state.s, *points])
     error = abs(shape.error)
@@ -209,7 +228,7 @@ def figure(state):
         return "matplotlib", None, None
     axis = None
     if state.scene.family in ("generalized-helix", "circular-helix", "lancret"):
-        rotation, offset = state.values["placement"]
+        rotation, offset = _placement(state)
         axis = (offset, rotation[:, 2])  # the canonical axis is the z axis through the origin
     state.values["figure"] = figure_png(state.scene, state.s, points.T, state.values["curvature"], axis)
     return "matplotlib", None, None
@@ -299,13 +318,45 @@ def with_want(scene, want):
     return scene
 
 
+@dataclasses.dataclass
+class Prepared:
+    """What stays the same from call to call on one scene: its plan, fields, samples and `decided`,
+    the dict where quantities keep what they decide once (the mesh, where B dips, the placement)."""
+    quantities: list
+    fields: object
+    samples: numpy.ndarray
+    decided: dict
+
+
+_PREPARED = weakref.WeakKeyDictionary()  # scene -> {want: (scene asking for it, Prepared)}
+
+
+def prepare(scene, want=None):
+    """(the scene asking for `want`, its Prepared): validated once per scene and want, then kept."""
+    key = None if want is None else ((want,) if isinstance(want, str) else tuple(want))
+    kept = _PREPARED.setdefault(scene, {})
+    if key in kept:
+        return kept[key]
+    asked = scene if want is None else with_want(scene, want)
+    quantities, fields = validate(asked)
+    samples = numpy.linspace(0.0, asked.length, asked.samples)
+    samples.flags.writeable = False
+    prepared = Prepared(quantities, fields, samples, {})
+    if fields.curve is None:  # a family that integrates in its fields (elastica, design) does so on every call
+        kept[key] = asked, prepared
+    return asked, prepared
+
+
 def compute(scene, want=None):
-    """Compute the scene's plan in memory (want: override the scene's [output] want)."""
-    if want is not None:
-        scene = with_want(scene, want)
+    """Compute the scene's plan in memory (want: override the scene's [output] want).
+
+    The first call on a scene validates it and decides what stays the same (see Prepared); later
+    calls on the same scene object compute on those decisions.
+    """
     started = time.perf_counter()
-    quantities, fields = validate(scene)
-    state = State(scene, fields)
+    scene, prepared = prepare(scene, want)
+    quantities = prepared.quantities
+    state = State(scene, prepared)
     for quantity in quantities:
         tick = time.perf_counter()
         method, error, evaluations = QUANTITIES[quantity](state)
@@ -330,13 +381,14 @@ def _summary(state, quantities, seconds):
         "computed": state.computed, "warnings": state.warnings,
         "seconds": round(seconds, 6),
     }
-    if scene.family in ("generalized-helix", "circular-helix", "lancret") and "placement" in values:
-        rotation, offset = values["placement"]
+    if scene.family in ("generalized-helix", "circular-helix", "lancret") and "placement" in state.decided:
+        rotation, offset = state.decided["placement"]
         summary["helix_axis"] = {"point": [float(x) for x in offset], "direction": [float(x) for x in rotation[:, 2]]}
     if scene.settings.get("closed") is True and "centerline" in values:
         points = values["centerline"]
         summary["closure_gap"] = float(numpy.linalg.norm(points[:, -1] - points[:, 0]))
-        summary["total_turning"] = float(values["theta"][-1] - values["theta"][0])
+        theta = _theta(state)
+        summary["total_turning"] = float(theta[-1] - theta[0])
     if fields.admissible is not None:
         summary["admissible_interval"] = fields.admissible
     if "stability" in values:

@@ -40,7 +40,7 @@ EXPECTATIONS = ("equilibrium", "not-an-equilibrium")
 MAX_FILE_BYTES = 1 << 20
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)  # a scene is data: equal to itself only, changed by dataclasses.replace
 class Scene:
     path: Path
     length: float

@@ -5,7 +5,7 @@ coefficients and the integration map are two small matrices computed once; a who
 is evaluated with one call of the integrand and one matrix product. Adaptivity bisects, in one
 batch per round, the panels whose coefficient tail is above their share of the tolerance.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy
@@ -19,6 +19,7 @@ MAX_NODES = 2 ** 21
 LONG_EPS = float(numpy.finfo(numpy.longdouble).eps)
 NOISE = 1e-8  # relative tails below this may be noise rather than truncation
 CHUNK = 1 << 15  # points evaluated at once
+TWO_PI = {numpy.dtype(float): 2 * numpy.pi, numpy.dtype(numpy.longdouble): 2 * numpy.arccos(numpy.longdouble(-1))}
 
 
 @lru_cache(maxsize=None)
@@ -202,3 +203,106 @@ def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES
         note = f"rounding floor reached before the tolerance {tolerance:g} (estimate {result.error:.3g}) near s = {worst:.6g}"
     result.converged, result.note, result.exhausted = not note, note, note.startswith("node budget")
     return result
+
+
+@lru_cache(maxsize=None)
+def sample_rule(degree, dtype=float):
+    """(points, M, w, A) in `dtype`: M and w as in node_integration; A[k, j] maps the integrand's
+    value at point j to the k-th Chebyshev coefficient of its antiderivative (zero at -1)."""
+    dtype = numpy.dtype(dtype)
+    pi = numpy.arccos(numpy.array(-1.0, dtype=dtype))  # pi to the precision of dtype
+    k = numpy.arange(degree, dtype=dtype)
+    points = numpy.cos(pi * (k + 0.5) / degree)
+    to_coefficients = 2 / dtype.type(degree) * numpy.cos(pi * numpy.outer(k + 0.5, k) / degree)
+    to_coefficients[:, 0] /= 2
+    integrate = numpy.stack([chebyshev.chebint(row, lbnd=-1) for row in numpy.eye(degree, dtype=dtype)], axis=1)
+    antiderivative_of = to_coefficients @ integrate.T  # [node, antiderivative coefficient]
+    basis = numpy.cos(numpy.arange(degree + 1, dtype=dtype)[:, None] * numpy.arccos(points)[None, :])
+    return points, antiderivative_of @ basis, antiderivative_of.sum(axis=1), antiderivative_of.T
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """Panels fixed once, with the maps from an integrand's values at their points to its
+    antiderivative at the points, at given samples and at the end (see `integrate`, `at_samples`).
+
+    The samples of each panel are evaluated by one small matrix product per panel: `blocks` holds
+    the panel's weights padded to the fullest panel's count, `slot` where each sample lands. When
+    padding would more than quadruple the work (a few panels hold most samples), `weights` is used
+    instead, gathered per sample.
+    """
+    edges: numpy.ndarray  # (panels + 1,) float64
+    points: numpy.ndarray  # (panels * degree,) in dtype
+    half: numpy.ndarray  # (panels,) half widths
+    at_points: numpy.ndarray  # (degree, degree)
+    total: numpy.ndarray  # (degree,)
+    sample_panel: numpy.ndarray  # (samples,) panel of each sample
+    weights: numpy.ndarray  # (samples, degree), half width included
+    blocks: numpy.ndarray  # (panels, degree, fullest) or None
+    slot: numpy.ndarray  # (samples,) position of each sample within its panel's block
+    _where: dict = field(default_factory=dict, compare=False)  # components -> indices into the products
+
+    @property
+    def panels(self):
+        return self.half.size
+
+    @property
+    def degree(self):
+        return self.total.size
+
+
+def mesh(edges, samples, degree=DEGREE, dtype=float):
+    """The Mesh on `edges` for sorted `samples` in [edges[0], edges[-1]], computed in `dtype`."""
+    points, at_points, total, to_antiderivative = sample_rule(degree, dtype)
+    edges = numpy.asarray(edges, dtype=float)
+    lo, hi = edges[:-1].astype(dtype), edges[1:].astype(dtype)
+    half = (hi - lo) / 2
+    flat = (lo[:, None] + half[:, None] * (points[None, :] + 1)).reshape(-1)
+    samples = numpy.asarray(samples, dtype=float)
+    panel = numpy.clip(numpy.searchsorted(edges, samples, side="right") - 1, 0, half.size - 1)
+    x = numpy.clip((2 * samples.astype(dtype) - lo[panel] - hi[panel]) / (hi[panel] - lo[panel]), -1, 1)
+    basis = numpy.cos(numpy.arccos(x)[:, None] * numpy.arange(degree + 1, dtype=dtype))  # T_k at the samples
+    weights = half[panel][:, None] * (basis @ to_antiderivative)
+    counts = numpy.bincount(panel, minlength=half.size)
+    fullest = int(counts.max()) if samples.size else 0
+    blocks = slot = None
+    if samples.size and half.size * fullest <= 4 * samples.size and numpy.all(numpy.diff(panel) >= 0):
+        slot = numpy.arange(samples.size) - (numpy.cumsum(counts) - counts)[panel]
+        blocks = numpy.zeros((half.size, degree, fullest), dtype=dtype)
+        blocks[panel, :, slot] = weights
+    return Mesh(edges, flat, half, at_points, total, panel, weights, blocks, slot)
+
+
+def integrate(grid, values, start, points=True, angle=False):
+    """Antiderivative from `start` of `values` (components, panels, degree), given at grid.points:
+    (at the points (None unless `points`), the value at each panel's left end (components, panels),
+    at the end). `angle`: the values at the points are reduced modulo 2 pi, from the running sum in
+    extended precision, so that their sines and cosines do not inherit the rounding of a large angle."""
+    increments = (values @ grid.total) * grid.half
+    extended = grid.half.size > 64 and values.dtype != numpy.longdouble  # many panels: sum in extended precision
+    partial = increments.cumsum(axis=1, dtype=numpy.longdouble if extended else None)
+    partial += numpy.reshape(start, (-1, 1))
+    end = partial[:, -1].astype(values.dtype)  # a copy
+    partial -= increments
+    offsets = partial.astype(values.dtype) if extended else partial
+    if not points:
+        return None, offsets, end
+    base = (partial % TWO_PI[partial.dtype]).astype(values.dtype) if angle else offsets
+    at_points = values @ grid.at_points
+    at_points *= grid.half[:, None]
+    at_points += base[:, :, None]
+    return at_points, offsets, end
+
+
+def at_samples(grid, values, offsets):
+    """The antiderivatives of `values` (components, panels, degree), whose values at the panels'
+    left ends are `offsets`, at the grid's samples: (components, samples)."""
+    start = offsets.take(grid.sample_panel, axis=1)
+    if grid.blocks is None:
+        return start + numpy.einsum("csk,sk->cs", values[:, grid.sample_panel, :], grid.weights)
+    components = values.shape[0]
+    if components not in grid._where:
+        where = (grid.sample_panel * components)[None, :] + numpy.arange(components)[:, None]
+        grid._where[components] = where * grid.blocks.shape[2] + grid.slot
+    products = numpy.matmul(values.transpose(1, 0, 2), grid.blocks)  # (panels, components, fullest)
+    return start + products.reshape(-1).take(grid._where[components])

@@ -1,6 +1,5 @@
 """Bad input ends in a clear refusal (exit 3, file/table/key named), never in "ok" with a wrong number."""
 import json
-import math
 import os
 import re
 import subprocess
@@ -70,7 +69,8 @@ def test_a_left_handed_helix_is_the_mirror_image_with_the_same_estimate(tmp_path
     mirrored = a["centerline"] * numpy.array([1, -1, 1])
     assert numpy.max(numpy.abs(b["centerline"] - mirrored)) < 1e-9
     ea, eb = (r.summary["computed"]["centerline"]["error_estimate"] for r in (a, b))
-    assert ea > 0 and eb > 0 and math.isclose(ea, eb, rel_tol=1e-6)
+    # measured roundings (float64 against extended precision) differ between mirror images, not their size
+    assert ea > 0 and eb > 0 and 0.5 < ea / eb < 2
     assert len(a.summary["warnings"]) == len(b.summary["warnings"]) == (1 if tolerance < 1e-12 else 0)
     strict = [main(["scene", str(p), "--strict", "--out", str(tmp_path / "o")]) for p in (right.path, left.path)]
     assert strict == ([1, 1] if tolerance < 1e-12 else [0, 0])

@@ -17,9 +17,11 @@ def test_curvature_alone_integrates_nothing(tmp_path):
     assert sorted(p.name for p in (tmp_path / "out" / "k_only").iterdir()) == ["curvature.csv", "summary.json"]
 
 
-def test_centerline_needs_the_turning_angle_and_the_frame_but_not_the_force(tmp_path):
+def test_centerline_needs_the_turning_angle_alone_not_the_sampled_curvature_frame_or_force(tmp_path):
     scene = load(variant(tmp_path, "fig2c", "x_only", {("output", "want"): ["centerline"]}))
-    assert plan(scene) == ["curvature", "turning-angle", "frenet-frame", "centerline"]
+    assert plan(scene) == ["turning-angle", "centerline"]
+    with_frame = load(variant(tmp_path, "fig2c", "x_frame", {("output", "want"): ["centerline", "frenet-frame"]}))
+    assert plan(with_frame) == ["turning-angle", "centerline", "frenet-frame"]
 
 
 def test_a_scene_without_twist_outputs_never_evaluates_C(tmp_path, monkeypatch):

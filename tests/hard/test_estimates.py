@@ -1,0 +1,103 @@
+"""The centerline's error estimate is honest and tight: at least the true error, at most 10x it.
+
+The true error is the largest over every 13th sample (and the last) of |x - x_ref|, against
+references to 25 digits: closed forms where B is constant or linear, composite Gauss-Legendre in
+mpmath otherwise, and, for long rods of a periodic stiffness, the period-by-period formula
+(bench.reference.periodic_sampled), checked here against the direct quadrature. The elastica's
+own estimate (Richardson on its Runge-Kutta mesh) is measured against Euler's elastica in
+tests/simulate/test_elastica.py.
+"""
+import dataclasses
+
+import mpmath
+import numpy
+import pytest
+
+import rods
+from bench.problems import SCENES, problem
+from bench.reference import periodic_sampled, sampled
+
+TIGHT = 10.0
+# every shipped scene whose centerline is a turning-angle integral with a high-precision reference
+WITH_REFERENCE = ["fig1", "fig2a", "fig2b", "fig2c", "twisted_helix", "critical_length_sweep", "dna_ring",
+                  "twisted_ring", "lancret-nonfree", "lancret-untwisted", "inverse-nucleosome", "inverse-ring-defects",
+                  "inverse-helix"]
+FIG2C_PERIOD = lambda: 50 * mpmath.pi  # B = 1 + 0.1 sin(s / 25 + 2)
+
+
+def _true_error(result, reference_of):
+    every = numpy.unique(numpy.r_[numpy.arange(0, result.s.size, 13), result.s.size - 1])
+    exact = numpy.array([[float(v) for v in row] for row in reference_of(result.s[every])])
+    return float(numpy.abs(result["centerline"][every] - exact).max())
+
+
+def _judge(achieved, label, result, reference_of):
+    """Honest: true error <= estimate. Tight: estimate <= 10 x the true error, or 10 ulp of the
+    largest coordinate where the values are exact to their last bit (no estimate resolves less)."""
+    estimate = result.summary["computed"]["centerline"]["error_estimate"]
+    error = _true_error(result, reference_of)
+    resolution = float(numpy.spacing(numpy.abs(result["centerline"]).max()))
+    achieved(f"{label}: true error, at most the estimate {estimate:.2g}", error, estimate)
+    achieved(f"{label}: estimate / true error (tight)", estimate / max(error, resolution), TIGHT)
+    return estimate, error
+
+
+@pytest.mark.parametrize("name", WITH_REFERENCE)
+def test_every_shipped_scene_estimates_its_centerline_error_honestly_and_tightly(name, achieved):
+    scene = rods.load(SCENES / f"{name}.toml")
+    result = rods.compute(scene, want=["centerline"])
+    _judge(achieved, name, result, lambda s: sampled(problem(scene), s))
+
+
+def test_the_shipped_scenes_without_a_reference_here_are_the_exact_straight_rods_and_the_elastica():
+    covered = set(WITH_REFERENCE) | {"elastica"}  # its test is in tests/simulate/test_elastica.py
+    for path in sorted(SCENES.glob("*.toml")):
+        if path.stem in covered:
+            continue
+        scene = rods.load(path)
+        result = rods.compute(scene, want=["centerline"])
+        if result.summary["verdict"] != "equilibrium":  # nothing computed, nothing estimated
+            assert "centerline" not in result.summary["computed"], path.stem
+            continue
+        assert scene.family == "straight", f"{path.stem} ({scene.family}) has no reference in this file"
+        s = result.s
+        assert result.summary["computed"]["centerline"]["error_estimate"] == 0.0
+        assert numpy.array_equal(result["centerline"], numpy.column_stack([0 * s, 0 * s, s])), path.stem
+
+
+@pytest.mark.parametrize("length", [1e3, 1e4, 1e5])
+def test_a_long_rod_of_periodic_stiffness_is_estimated_honestly_and_tightly(length, achieved):
+    scene = dataclasses.replace(rods.load(SCENES / "fig2c.toml"), length=length)
+    result = rods.compute(scene, want=["centerline"])
+    estimate, _ = _judge(achieved, f"fig2c, L = {length:g}", result,
+                         lambda s: periodic_sampled(problem(scene), FIG2C_PERIOD, list(s)))
+    assert estimate <= scene.tolerance and result.summary["warnings"] == []  # 1e-10 is met, and said to be
+
+
+@pytest.mark.parametrize("name", ["fig2a", "fig2b"])
+def test_a_long_rod_in_closed_form_is_estimated_honestly_and_tightly(name, achieved):
+    scene = dataclasses.replace(rods.load(SCENES / f"{name}.toml"), length=1e5)
+    result = rods.compute(scene, want=["centerline"])
+    _judge(achieved, f"{name}, L = 1e5", result, lambda s: sampled(problem(scene), s))
+
+
+def test_the_periodic_reference_agrees_with_the_direct_quadrature():
+    scene = dataclasses.replace(rods.load(SCENES / "fig2c.toml"), length=700.0)
+    s = [0.0, 100.0, 50 * 3.14159, 500.0, 700.0]
+    periodic, direct = periodic_sampled(problem(scene), FIG2C_PERIOD, s), sampled(problem(scene), s)
+    assert max(abs(a - b) for p, d in zip(periodic, direct) for a, b in zip(p, d)) < 1e-30
+
+
+def test_a_float64_running_angle_would_be_caught_on_a_long_rod(monkeypatch):
+    """Without the reduction modulo 2 pi the long rod's error grows a hundredfold; the estimate,
+    measured rather than modelled, follows it."""
+    from simulate import spectral
+
+    scene = dataclasses.replace(rods.load(SCENES / "fig2c.toml"), length=1e5, want=("centerline",))
+    reduced = rods.compute(scene).summary["computed"]["centerline"]["error_estimate"]
+    plain = spectral.integrate
+    monkeypatch.setattr(spectral, "integrate", lambda *a, angle=False, **k: plain(*a, **k))
+    monkeypatch.setattr("simulate.centerline.integrate", spectral.integrate)
+    fresh = dataclasses.replace(scene)
+    unreduced = rods.compute(fresh).summary["computed"]["centerline"]["error_estimate"]
+    assert unreduced > 20 * reduced
