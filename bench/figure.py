@@ -32,3 +32,35 @@ def work_precision_png(records):
     fig.savefig(buffer, format="png", metadata={"Software": None})
     plt.close(fig)
     return buffer.getvalue()
+
+
+def user_path_png(in_length, in_tolerance):
+    """user_path.png: seconds per call against L (left) and against the tolerance at L = 130 (right),
+    for rods.compute (again and first call), the best fixed mesh and DOP853 (hollow: tolerance missed)."""
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.6), dpi=100)
+    for axis, rows, key, label in ((axes[0], in_length, "length", "rod length L"),
+                                   (axes[1], in_tolerance, "tolerance", "tolerance (L = 130)")):
+        x = [r[key] for r in rows]
+        axis.loglog(x, [r["ours_seconds"] for r in rows], marker="o", label="rods.compute (again)")
+        axis.loglog(x, [r["ours_first_call_seconds"] for r in rows], marker="o", linestyle=":", label="rods.compute (first call)")
+        fixed = [(v, r["fixed_seconds"]) for v, r in zip(x, rows) if r["fixed_seconds"]]
+        if fixed:
+            axis.loglog(*zip(*fixed), marker="s", label="best fixed mesh (same samples)")
+        axis.loglog(x, [r["dop853_seconds"] for r in rows], marker="^", label="DOP853, scalar right-hand side")
+        missed = [(v, r["dop853_seconds"]) for v, r in zip(x, rows) if not r["dop853_met"]]
+        if missed:
+            axis.loglog(*zip(*missed), marker="^", linestyle="none", markersize=11, markerfacecolor="white",
+                        color="black", label="DOP853 misses the tolerance")
+        if key == "tolerance":
+            axis.invert_xaxis()
+        axis.set_xlabel(label)
+        axis.set_ylabel("seconds per call (loop median)")
+        axis.grid(True, which="major", alpha=0.3)
+        axis.legend(fontsize=7)
+    axes[0].set_title("fig2c, 1301 samples, tolerance 1e-10")
+    axes[1].set_title("fig2c, L = 130, 1301 samples")
+    fig.tight_layout()
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", metadata={"Software": None})
+    plt.close(fig)
+    return buffer.getvalue()

@@ -1,4 +1,4 @@
-"""`rods bench`: the work-precision sweeps, the headline ratio and the symbolic costs, written to a folder."""
+"""`rods bench`: the user path, the work-precision sweeps, stability, sweeps and the symbolic costs, written to a folder."""
 import csv
 import io
 import json
@@ -13,7 +13,7 @@ from simulate.output import write_atomic
 from . import costs
 from . import stability as stability_bench
 from . import sweep as sweep_bench
-from .figure import work_precision_png
+from .figure import user_path_png, work_precision_png
 from .user_path import estimate_factors, startup, user_path, worst_ratio
 from .work_precision import as_rows, cases, headline, sweep, table, unvouched
 
@@ -41,6 +41,20 @@ def _csv(records):
     return text.getvalue()
 
 
+def _user_path_table(rows):
+    cell = lambda v, f: "-" if v is None else format(v, f)
+    lines = ["| L | tolerance | rods.compute (s) | first call (s) | error | estimate | best fixed mesh (s) | its panels | "
+             "ours / fixed | DOP853 (s) | DOP853 rtol | DOP853 error | ratio | nested quad (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['length']:g} | {r['tolerance']:g} | {r['ours_seconds']:.3g} | {r['ours_first_call_seconds']:.3g} | "
+                     f"{r['ours_error']:.2g} | {r['ours_estimate']:.2g} | {cell(r['fixed_seconds'], '.3g')} | "
+                     f"{cell(r['fixed_panels'], 'd')} | {cell(r['adaptive_over_fixed'], '.2f')} | {r['dop853_seconds']:.3g} | "
+                     f"{r['dop853_rtol']:.2g} | {r['dop853_error']:.2g}{'' if r['dop853_met'] else '*'} | {r['ratio']:.0f} | "
+                     f"{cell(r['quad_seconds'], '.3g')} |")
+    return lines
+
+
 def _markdown(records, summary):
     top = summary["headline"]
     ratio = f"{top['ratio']:.0f}x" if top["ratio"] is not None else "not measured"
@@ -50,17 +64,16 @@ def _markdown(records, summary):
         f"# Benchmark results ({'quick' if summary['quick'] else 'full'} run)", "",
         f"Machine: {info['cores']} cores, {info['processor']}, {info['platform']}; Python {info['python']}; {versions}.", "",
         "## The user path", "",
-        "`rods.compute(scene, want=['centerline'])` (the whole path a user runs) against DOP853 with a hand-written "
-        "scalar right-hand side built once, asked for the same samples, at the loosest rtol whose end point meets the "
-        "scene's tolerance; loop medians.", "",
-        "| scene | L | samples | rods.compute (s) | error | estimate | DOP853 (s) | DOP853 rtol | ratio | nested quad (s) | its epsabs |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
-        *[f"| {r['scene']} | {r['length']:g} | {r['samples']} | {r['ours_seconds']:.3g} | {r['ours_error']:.2g} | "
-          f"{r['ours_estimate']:.2g} | {r['dop853_seconds'] or float('nan'):.3g} | {r['dop853_rtol'] or float('nan'):.2g} | "
-          f"{r['ratio'] or float('nan'):.1f} | {r.get('quad_seconds') or float('nan'):.3g} | {r.get('quad_epsabs') or float('nan'):.0e} |"
-          for r in summary["user_path"]], "",
+        "`rods.compute(scene, want=['centerline'])` (the whole path a user runs, again on the same scene; the first "
+        "call, which also decides the mesh and measures its error, apart) beside the best fixed mesh (the fewest equal "
+        "panels whose true error is within our estimate, same samples) and DOP853 with a hand-written scalar "
+        "right-hand side built once, asked for the same samples, at the loosest rtol whose end point meets the "
+        "tolerance (marked * where no rtol down to 1e-13 does: its most accurate run); loop medians. "
+        f"Goals: at least {summary['goal']:g}x DOP853 on every row, at most 2x the best fixed mesh.", "",
+        "### Scaling in L (tolerance 1e-10)", "", *_user_path_table(summary["user_path"]), "",
+        "### Scaling in tolerance (L = 130)", "", *_user_path_table(summary["user_path_tolerance"]), "",
         "Nested quad: x(L) alone (not the samples) by scipy.integrate.quad over theta(s), itself a quad, at the "
-        "loosest decade of epsabs that meets the tolerance (short rods only: its cost grows with the square of L).", "",
+        "loosest decade of epsabs that meets the tolerance (L <= 1e3 only: its cost grows with the square of L).", "",
         f"Start-up, whole processes (medians): `rods scene` on a centerline-only fig2c {summary['startup']['rods_scene_seconds']:.3g} s, "
         f"the minimal SciPy script writing the same samples {summary['startup']['scipy_script_seconds']:.3g} s: "
         f"{summary['startup']['ratio']:.2f}x (goal: at most 1x).", "",
@@ -120,8 +133,9 @@ def bench(out, quick=False, strict=False, log=print):
                                   "closed_form_vs_quadrature": exact.check}
     worse, by_scene = headline(records)
     kernel_rhs = headline(records, baseline="DOP853")[0]
-    log("user path (rods.compute against DOP853 with the same samples):")
-    path_rows = user_path(quick, log=log)
+    log("user path (rods.compute against the best fixed mesh and DOP853, the same samples):")
+    path_rows, tolerance_rows = user_path(quick, log=log)
+    every_row = path_rows + tolerance_rows
     log("start-up (whole processes, centerline-only fig2c):")
     start_up = startup(repeats=3 if quick else 5)
     log(f"  rods scene {start_up['rods_scene_seconds']:.3g} s, the minimal SciPy script {start_up['scipy_script_seconds']:.3g} s: "
@@ -147,16 +161,20 @@ def bench(out, quick=False, strict=False, log=print):
                  if ref["error"] > 1e-30]
     if worse["ratio"] is None:
         warnings.append(f"headline not measured on {worse['scene']}: no run of one of the two methods reached its error")
-    summary = {"user_path": path_rows, "user_path_ratio": worst_ratio(path_rows),
-               "user_path_estimate_factors": estimate_factors(path_rows),
+    over_fixed = [r["adaptive_over_fixed"] for r in every_row if r["adaptive_over_fixed"] is not None]
+    summary = {"user_path": path_rows, "user_path_tolerance": tolerance_rows, "user_path_ratio": worst_ratio(every_row),
+               "user_path_estimate_factors": estimate_factors(every_row),
+               "user_path_over_fixed": max(over_fixed) if over_fixed else None,
                "stability": {"scene": "fig2b", "reference": float(reference), "rows": stability_rows, "goal": stability_goal},
                "sweep": sweep_costs, "startup": start_up,
                "headline": worse, "headline_by_scene": by_scene, "headline_kernel_rhs": kernel_rhs, "goal": GOAL,
-               "goal_met": worst_ratio(path_rows) is not None and worst_ratio(path_rows) >= GOAL, "quick": quick,
+               "goal_met": worst_ratio(every_row) is not None and worst_ratio(every_row) >= GOAL, "quick": quick,
                "phases": phases, "throughput": rates, "references": references, "machine": machine(),
                "warnings": warnings, "notes": notes, "seconds": round(time.perf_counter() - started, 3)}
     write_atomic(out / "work_precision.csv", _csv(records))
     write_atomic(out / "work_precision.png", work_precision_png(records))
+    if path_rows:
+        write_atomic(out / "user_path.png", user_path_png(path_rows, tolerance_rows))
     write_atomic(out / "RESULTS.md", _markdown(records, summary))
     write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
 
@@ -169,8 +187,12 @@ def bench(out, quick=False, strict=False, log=print):
     if kernel_rhs["ratio"] is not None:
         log(f"with the generated kernels in DOP853's right-hand side instead: {kernel_rhs['ratio']:.0f}x on {kernel_rhs['scene']}")
     path_ratio = summary["user_path_ratio"]
-    log(f"user path (what rods.compute does): {path_ratio:.1f}x DOP853 with the same samples, goal {GOAL:g}x "
+    log(f"user path (what rods.compute does): at least {path_ratio:.0f}x DOP853 with the same samples, goal {GOAL:g}x "
         f"{'met' if summary['goal_met'] else 'NOT met'}" if path_ratio else "user path: not measured")
+    for r in every_row:
+        log(f"  L = {r['length']:g}, tolerance {r['tolerance']:g}: {r['ratio']:.0f}x DOP853, "
+            + (f"{r['adaptive_over_fixed']:.2f}x the best fixed mesh" if r["adaptive_over_fixed"] else "no fixed mesh reached it")
+            + f"; estimate / error {r['ours_estimate'] / r['ours_error'] if r['ours_error'] else float('inf'):.2g}")
     log(f"best case (fixed mesh, panels picked against the reference), worse scene {worse['scene']}: "
         + (f"{worse['ratio']:.0f}x" if worse["ratio"] else "not measured"))
     sg = summary["stability"]["goal"]
@@ -184,5 +206,5 @@ def bench(out, quick=False, strict=False, log=print):
     log("phases: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases.items()))
     for warning in warnings:
         log(f"warning: {warning}")
-    log(f"wrote {out}/work_precision.csv, work_precision.png, summary.json, RESULTS.md in {summary['seconds']:.1f} s")
+    log(f"wrote {out}/work_precision.csv, work_precision.png, user_path.png, summary.json, RESULTS.md in {summary['seconds']:.1f} s")
     return 1 if strict and warnings else 0

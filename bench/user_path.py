@@ -1,11 +1,14 @@
 """What a user runs, side by side with what a careful user would write instead.
 
 Ours: `rods.compute(scene, want=["centerline"])` with the scene's samples and tolerance, the
-whole path (validation, fields, the adaptive integrals, the sampled centerline). Theirs: SciPy's
-DOP853 on the turning-angle system with a hand-written scalar right-hand side, built once outside
-the timed call, asked for the same samples (`t_eval`), at the loosest rtol (half decades) whose
-end point meets the scene's tolerance. Both are timed as loop medians (timeit's autorange, then
-five repeats). Error: max over components of |x(L) - x_ref(L)| against a mpmath reference.
+whole path (validation, fields, the integrals, the sampled centerline), called again on the same
+scene (what a loop or a sweep does; the first call, which also decides the mesh, is timed apart).
+Beside it, the best case of the same method: the sampled centerline on the fewest equal panels
+whose true error is within our estimate (the accuracy the scene vouches for). Theirs: SciPy's DOP853 on the turning-angle system with a hand-written
+scalar right-hand side, built once outside the timed call, asked for the same samples (`t_eval`),
+at the loosest rtol (half decades) whose end point meets the tolerance; and nested
+scipy.integrate.quad. All are loop medians (timeit's autorange, then repeats). Error: max over
+components of |x(L) - x_ref(L)| against a 25-digit reference.
 """
 import dataclasses
 import math
@@ -17,15 +20,18 @@ import tempfile
 import timeit
 from pathlib import Path
 
+import mpmath
 import numpy
 
 import rods
+from simulate.centerline import on_mesh
+from simulate.spectral import at_samples, mesh
 
 from .methods import _scalar_system
 from .problems import SCENES, problem
-from .reference import reference
+from .reference import periodic_sampled, reference
 
-RTOLS = [10.0 ** (-k / 2) for k in range(12, 27)]  # 1e-6 ... 1e-13 in half decades
+RTOLS = [10.0 ** (-k / 2) for k in range(8, 27)]  # 1e-4 ... 1e-13 in half decades
 REPEATS = 5
 
 
@@ -74,58 +80,120 @@ def nested_quad(problem_, epsabs):
     return solve
 
 
-def row(name, length, digits=25, points=28):
-    """One scene at one length: ours and DOP853 to the scene's tolerance, with the same samples."""
+LENGTHS = {True: (130.0, 1e4), False: (130.0, 1e3, 1e4, 1e5)}
+TOLERANCES = {True: (1e-8, 1e-10, 1e-12), False: (1e-6, 1e-8, 1e-10, 1e-12)}
+PERIODS = {"fig2c": lambda: 50 * mpmath.pi}  # B = 1 + 0.1 sin(s / 25 + 2): references period by period
+
+
+def end_reference(scene):
+    """x(L) of the scene to 25 digits (floats): period by period where the rate is periodic."""
+    if scene.name in PERIODS:
+        return [float(v) for v in periodic_sampled(problem(scene), PERIODS[scene.name], [scene.length])[0]]
+    return [float(v) for v in reference(problem(scene), digits=25, points=28, check=False).point]
+
+
+def fixed_sampled(problem_, panels, samples):
+    """The sampled centerline on `panels` equal panels: the mesh built outside the timed call."""
+    grid = mesh(numpy.linspace(0.0, problem_.length, panels + 1), samples)
+    alpha, x0, rate = problem_.axis_angle, problem_.initial_radius, problem_.turning_rate
+    return lambda: at_samples(grid, *(part[1:] for part in on_mesh(grid, rate, alpha, x0)))
+
+
+def best_fixed(problem_, samples, target_error, error_of, most=1 << 16):
+    """(panels, seconds, error) of the fewest equal panels whose x(L) is within target_error:
+    doubled until it is, then bisected (the error falls with the panels down to rounding)."""
+    meets = lambda panels: error_of(fixed_sampled(problem_, panels, samples)()[:, -1]) <= target_error
+    high = 1
+    while not meets(high):
+        if high >= most:
+            return None, None, None
+        high *= 2
+    low = high // 2  # fails, or 0
+    while high - low > 1:
+        middle = (low + high) // 2
+        low, high = (low, middle) if meets(middle) else (middle, high)
+    solve = fixed_sampled(problem_, high, samples)
+    return high, loop_seconds(solve), error_of(solve()[:, -1])
+
+
+def dop853_to(problem_, samples, tolerance, error_of, start):
+    """DOP853 at the loosest half-decade rtol from `start` down to 1e-13 whose x(L) meets the
+    tolerance; if none does, the most accurate of them, with met = False."""
+    tried = []
+    for rtol in [r for r in RTOLS if r <= start * (1 + 1e-9)]:
+        solve = dop853_sampled(problem_, samples, rtol)
+        started = timeit.default_timer()
+        error = float(error_of(solve()[1:4, -1]))
+        tried.append((error, rtol, solve, timeit.default_timer() - started))
+        if error <= tolerance:
+            break
+    error, rtol, solve, once = min(tried, key=lambda found: found[0])
+    seconds = loop_seconds(solve, repeats=3) if once < 1.0 else once  # a run of seconds is its own median
+    return {"rtol": rtol, "seconds": seconds, "error": error, "met": error <= tolerance}
+
+
+def row(name, length, tolerance=None, quad=True):
+    """One scene at one length (and tolerance): rods.compute, the best fixed mesh and DOP853, all
+    asked for the scene's samples."""
     scene = rods.load(SCENES / f"{name}.toml")
-    scene = dataclasses.replace(scene, length=float(length), want=("centerline",))
-    exact = reference(problem(scene), digits=digits, points=points, check=False)
-    target = [float(v) for v in exact.point]
+    scene = dataclasses.replace(scene, length=float(length), want=("centerline",),
+                                tolerance=scene.tolerance if tolerance is None else float(tolerance))
+    target = end_reference(scene)
     error_of = lambda point: max(abs(a - b) for a, b in zip(point, target))
 
-    ours_call = lambda: rods.compute(scene)
-    result = ours_call()
+    result = rods.compute(scene)
     ours_error = error_of(result["centerline"][-1])
-    estimate = result.summary["computed"]["centerline"]["error_estimate"]
-    ours_seconds = loop_seconds(ours_call)
-
+    computed = result.summary["computed"]["centerline"]
+    first = statistics.median(_first_call(scene) for _ in range(3))
+    ours_seconds = loop_seconds(lambda: rods.compute(scene))
     samples = result.s
-    theirs = {"rtol": None, "seconds": None, "error": None}
-    for rtol in RTOLS:
-        solve = dop853_sampled(problem(scene), samples, rtol)
-        error = error_of(solve()[1:4, -1])
-        if error <= scene.tolerance:
-            theirs = {"rtol": rtol, "seconds": loop_seconds(solve, repeats=3), "error": error}
-            break
-    ratio = theirs["seconds"] / ours_seconds if theirs["seconds"] else None
+    # the fixed mesh that reaches what the scene vouches for: a true error within our estimate
+    panels, fixed_seconds, fixed_error = best_fixed(problem(scene), samples, computed["error_estimate"], error_of)
+    theirs = dop853_to(problem(scene), samples, scene.tolerance, error_of, start=min(1e-4, 100 * scene.tolerance * 130.0 / length))
     careful = {"epsabs": None, "seconds": None, "error": None}
-    if length <= 1e3:  # nested quad costs the square of the panels: only the short rod
+    if quad and length <= 1e3:  # nested quad costs the square of the panels: only the short rod
         for epsabs in EPSABS:
             solve = nested_quad(problem(scene), epsabs)
             error = error_of(solve())
             if error <= scene.tolerance:
                 careful = {"epsabs": epsabs, "seconds": loop_seconds(solve, repeats=3), "error": error}
                 break
-    return {"quad_seconds": careful["seconds"], "quad_error": careful["error"], "quad_epsabs": careful["epsabs"],"scene": name, "length": float(length), "samples": int(samples.size), "tolerance": scene.tolerance,
-            "ours_seconds": ours_seconds, "ours_error": ours_error, "ours_estimate": estimate,
+    return {"scene": name, "length": float(length), "samples": int(samples.size), "tolerance": scene.tolerance,
+            "ours_seconds": ours_seconds, "ours_first_call_seconds": first, "ours_error": ours_error,
+            "ours_estimate": computed["error_estimate"], "ours_method": computed["method"],
+            "fixed_panels": panels, "fixed_seconds": fixed_seconds, "fixed_error": fixed_error,
+            "adaptive_over_fixed": ours_seconds / fixed_seconds if fixed_seconds else None,
             "dop853_seconds": theirs["seconds"], "dop853_error": theirs["error"], "dop853_rtol": theirs["rtol"],
-            "ratio": ratio, "reference_error": exact.error}
+            "dop853_met": theirs["met"], "ratio": theirs["seconds"] / ours_seconds,
+            "quad_seconds": careful["seconds"], "quad_error": careful["error"], "quad_epsabs": careful["epsabs"]}
+
+
+def _first_call(scene):
+    """Seconds of rods.compute on a fresh copy of the scene: the decisions made, then the numbers."""
+    fresh = dataclasses.replace(scene)
+    started = timeit.default_timer()
+    rods.compute(fresh)
+    return timeit.default_timer() - started
 
 
 def user_path(quick, log=print):
-    """The rows of the user path: fig2c at L = 130 (and 10^4 in a full run)."""
-    lengths = (130.0,) if quick else (130.0, 1e4)
-    rows = []
-    for length in lengths:
-        found = row("fig2c", length)
-        rows.append(found)
-        ratio = f"{found['ratio']:.1f}x" if found["ratio"] else "not measured"
-        log(f"  user path fig2c L = {length:g}, {found['samples']} samples: rods.compute {found['ours_seconds'] * 1e3:.3g} ms "
-            f"(error {found['ours_error']:.2g}, estimate {found['ours_estimate']:.2g}); DOP853 "
-            + (f"{found['dop853_seconds'] * 1e3:.3g} ms at rtol {found['dop853_rtol']:.2g}" if found["dop853_seconds"] else "-")
-            + f": {ratio}"
-            + (f"; nested quad {found['quad_seconds'] * 1e3:.3g} ms at epsabs {found['quad_epsabs']:.0e} (error {found['quad_error']:.2g})"
-               if found["quad_seconds"] else ""))
-    return rows
+    """fig2c's user path over the lengths (the tolerance of the scene, 1e-10) and at L = 130 over
+    the tolerances: (rows in L, rows in tolerance)."""
+    in_length = [_logged(row("fig2c", length), log) for length in LENGTHS[quick]]
+    in_tolerance = [_logged(row("fig2c", 130.0, tolerance, quad=False), log) for tolerance in TOLERANCES[quick]]
+    return in_length, in_tolerance
+
+
+def _logged(found, log):
+    dop = (f"{found['dop853_seconds'] * 1e3:.3g} ms at rtol {found['dop853_rtol']:.2g}"
+           + ("" if found["dop853_met"] else f" (misses the tolerance: {found['dop853_error']:.2g})"))
+    log(f"  fig2c L = {found['length']:g}, tolerance {found['tolerance']:g}, {found['samples']} samples: rods.compute "
+        f"{found['ours_seconds'] * 1e3:.3g} ms (first call {found['ours_first_call_seconds'] * 1e3:.3g} ms; error "
+        f"{found['ours_error']:.2g}, estimate {found['ours_estimate']:.2g}); best fixed mesh "
+        + (f"{found['fixed_seconds'] * 1e3:.3g} ms ({found['fixed_panels']} panels)" if found["fixed_seconds"] else "-")
+        + f"; DOP853 {dop}: {found['ratio']:.0f}x"
+        + (f"; nested quad {found['quad_seconds'] * 1e3:.3g} ms at epsabs {found['quad_epsabs']:.0e}" if found["quad_seconds"] else ""))
+    return found
 
 
 def worst_ratio(rows):
@@ -134,7 +202,7 @@ def worst_ratio(rows):
 
 
 def estimate_factors(rows):
-    """estimate / true error of our runs (>= 1 for an honest estimate)."""
+    """estimate / true error of x(L) (>= 1 for an honest estimate; the estimate covers every sample)."""
     return [r["ours_estimate"] / r["ours_error"] if r["ours_error"] > 0 else math.inf for r in rows]
 
 

@@ -15,7 +15,8 @@ import numpy
 from .expressions import linear_coefficients
 from .errors import SceneError
 from .features import breakpoints
-from .spectral import DEGREE, EPS, LONG_EPS, MAX_NODES, Mesh, antiderivative, at_samples, integrate, mesh, node_integration, nodes
+from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, TWO_PI, Mesh, antiderivative, at_samples, integrate, mesh,
+                       node_integration, nodes)
 
 ROUNDING = 4 * numpy.finfo(float).eps
 FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from (then bisected where needed)
@@ -222,19 +223,26 @@ def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NOD
 
 def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples):
     """The mesh: adaptive for theta (to tolerance / (2 L)), then for x (to tolerance / 2), joined;
-    with the error of the float64 centerline on it (`extended_error`, else `model_error`)."""
+    with the error of the float64 centerline on it (`extended_error` and `conditioning_floor`, else
+    the coefficient tails and `propagated`)."""
     theta = antiderivative(lambda s: turning_rate(s)[None, :], length, tolerance / (2 * length), max_nodes=max_nodes,
                            panel_length=FIRST_PANEL, breakpoints=breaks)
-    angle = lambda s: theta(numpy.asarray(s, dtype=float))[0]
     # the tangent turns fastest where theta' peaks: start x on theta's mesh
-    x = antiderivative(_position_integrand(angle, alpha), length, tolerance / 2, start=(x0, 0.0, 0.0), max_nodes=max_nodes,
-                       panel_length=FIRST_PANEL, breakpoints=theta.edges[1:-1])
-    grid = mesh(numpy.union1d(theta.edges, x.edges), samples)
-    error, how = extended_error(grid, turning_rate, alpha, x0, samples), "float64 against extended precision"
-    if error is None:
-        error, how = x.error + propagated(theta, x, alpha, length), "coefficient tails and a rounding model"
-    floor = conditioning_floor(grid, turning_rate, alpha, x0)
-    error += floor
+    x = antiderivative(_position_integrand(reduced_angle(theta.edges, turning_rate), alpha), length, tolerance / 2,
+                       start=(x0, 0.0, 0.0), max_nodes=max_nodes, panel_length=FIRST_PANEL, breakpoints=theta.edges[1:-1])
+    finest = numpy.union1d(theta.edges, x.edges)
+    # where x's integrand is at its noise, its bisections buy nothing: theta's coarser mesh is kept
+    # when its measured error already meets the tolerance
+    for edges in ([theta.edges] if finest.size > theta.edges.size else []) + [finest]:
+        grid = mesh(edges, samples)
+        error, how = extended_error(grid, turning_rate, alpha, x0, samples), "float64 against extended precision"
+        if error is None:  # no extended precision: the finest mesh, with the modelled error
+            grid = mesh(finest, samples)
+            error, how = x.error + propagated(theta, x, alpha, length), "coefficient tails and a rounding model"
+        floor = conditioning_floor(grid, turning_rate, alpha, x0)
+        error += floor
+        if error <= tolerance or how != "float64 against extended precision":
+            break
     if theta.exhausted or x.exhausted:
         note = "; ".join(f"{name}: {a.note}" for name, a in (("turning angle", theta), ("position", x)) if a.exhausted)
     elif error > tolerance:
@@ -244,6 +252,18 @@ def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, s
     else:
         note = ""
     return CurveMesh(grid, error, note, theta.evaluations + x.evaluations, how, floor)
+
+
+def reduced_angle(edges, turning_rate):
+    """theta modulo 2 pi at any points, from the rate on the given panels, the running sum in
+    extended precision: the tangent it gives carries no rounding of a large theta, which would
+    read as unresolved coefficients and make the mesh finer for nothing."""
+    grid = mesh(edges, numpy.zeros(0))
+    rates = turning_rate(grid.points).reshape(1, grid.panels, grid.degree)
+    increments = (rates @ grid.total) * grid.half
+    partial = increments.cumsum(axis=1, dtype=numpy.longdouble) - increments
+    offsets = (partial % TWO_PI[partial.dtype]).astype(float)
+    return lambda s: at_samples(mesh(edges, s), rates, offsets)[0]
 
 
 def conditioning_floor(grid, turning_rate, alpha, x0):
@@ -260,7 +280,8 @@ def conditioning_floor(grid, turning_rate, alpha, x0):
 
 
 def extended_error(grid, turning_rate, alpha, x0, samples):
-    """Error of theta and x computed in float64 on `grid`, at the samples, measured rather than modelled.
+    """Error of x computed in float64 on `grid`, at the samples and at every point of the grid
+    (between samples, where an interpolant errs most), measured rather than modelled.
 
     The same computation in extended precision (numpy.longdouble) on the grid differs from the
     float64 one by its rounding alone, and on the bisected grid also by the grid's truncation:
@@ -269,17 +290,17 @@ def extended_error(grid, turning_rate, alpha, x0, samples):
     """
     if LONG_EPS > EPS / 100:
         return None
-    values, offsets = on_mesh(grid, turning_rate, alpha, x0)
-    ours = at_samples(grid, values, offsets)[1:]
+    where = numpy.union1d(samples, grid.points)
     middles = (grid.edges[:-1] + grid.edges[1:]) / 2
     found = []
-    for edges in (grid.edges, numpy.sort(numpy.concatenate([grid.edges, middles]))):
-        extended = mesh(edges, samples, dtype=numpy.longdouble)
-        values, offsets = on_mesh(extended, turning_rate, alpha, x0)
-        if values.dtype != numpy.longdouble:
+    for edges, dtype in ((grid.edges, float), (grid.edges, numpy.longdouble),
+                         (numpy.sort(numpy.concatenate([grid.edges, middles])), numpy.longdouble)):
+        on = mesh(edges, where, dtype=dtype)
+        values, offsets = on_mesh(on, turning_rate, alpha, x0)
+        if values.dtype != numpy.dtype(dtype):
             return None
-        found.append(at_samples(extended, values, offsets)[1:])
-    same, fine = found
+        found.append(at_samples(on, values, offsets)[1:])
+    ours, same, fine = found
     # rounding of the extended sums, and of theta carried into x (uncorrelated from point to point)
     nodes, length = values.shape[1] * values.shape[2], float(grid.edges[-1])
     rounding = LONG_EPS * (math.sqrt(nodes) * float(numpy.abs(fine).max()) + length * float(numpy.abs(offsets[0]).max()) / math.sqrt(nodes))

@@ -96,7 +96,7 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
     monkeypatch.setattr(bench_run, "cases", lambda quick: tiny)
     monkeypatch.setattr(bench_run.costs, "phase_seconds", lambda: {"derive": 1.0, "check": 2.0, "emit": 0.5})
     monkeypatch.setattr(bench_run.costs, "throughput", lambda **_: [])
-    monkeypatch.setattr(bench_run, "user_path", lambda quick, log: [])
+    monkeypatch.setattr(bench_run, "user_path", lambda quick, log: ([], []))
     fake = [{"method": "rods.compute", "setting": 1e-10, "seconds": 0.01, "critical_length": 30.0, "estimate": 1e-13, "error": 1e-14},
             {"method": "DOP853 shooting (finite differences)", "setting": 1e-8, "seconds": 0.5, "critical_length": 30.1,
              "estimate": None, "error": 0.1}]
@@ -120,16 +120,30 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
     assert bench_run.bench(tmp_path / "strict", quick=True, strict=True, log=lambda *_: None) == 1
 
 
-def test_the_user_path_times_rods_compute_against_dop853_with_the_same_samples():
-    from bench.user_path import dop853_sampled, row
+def test_the_user_path_times_rods_compute_against_the_fixed_mesh_and_dop853_with_the_same_samples():
+    from bench.user_path import dop853_sampled, fixed_sampled, row
 
     found = row("fig2c", 130.0)
     assert found["samples"] == 1301 and found["ours_error"] <= found["tolerance"] <= 1e-10
-    assert found["dop853_error"] <= found["tolerance"] and found["ratio"] == found["dop853_seconds"] / found["ours_seconds"]
-    assert found["ours_estimate"] >= found["ours_error"]  # an upper bound (how tight is reported, not asserted)
+    assert found["dop853_met"] and found["dop853_error"] <= found["tolerance"]
+    assert found["ratio"] == found["dop853_seconds"] / found["ours_seconds"]
+    assert found["ours_error"] <= found["ours_estimate"]  # tightness is tested in tests/hard/test_estimates.py
+    assert found["fixed_error"] <= found["ours_estimate"] and found["fixed_panels"] >= 1
+    assert found["adaptive_over_fixed"] == found["ours_seconds"] / found["fixed_seconds"]
+    assert found["ours_first_call_seconds"] > found["ours_seconds"]  # the first call also decides the mesh
     assert found["quad_error"] <= found["tolerance"] and found["quad_seconds"] > 0
     solution = dop853_sampled(shipped("fig2c"), numpy.linspace(0, 130, 7), 1e-8)()
     assert solution.shape == (4, 7)
+    fixed = fixed_sampled(shipped("fig2c"), 8, numpy.linspace(0, 130, 7))()
+    assert fixed.shape == (2, 7) and numpy.abs(fixed[:, -1] - solution[1:3, -1]).max() < 1e-6
+
+
+def test_a_dop853_that_cannot_meet_the_tolerance_is_reported_as_missing_it():
+    from bench.user_path import dop853_to
+
+    rod = shipped("fig2c")
+    found = dop853_to(rod, numpy.linspace(0, 130, 5), 1e-30, lambda point: 1e-12, start=1e-12)
+    assert found["met"] is False and found["rtol"] <= 1e-12 and found["error"] == 1e-12
 
 
 def test_the_stability_row_puts_the_user_path_beside_a_brute_force_that_converges_to_it():

@@ -101,3 +101,21 @@ def test_a_float64_running_angle_would_be_caught_on_a_long_rod(monkeypatch):
     fresh = dataclasses.replace(scene)
     unreduced = rods.compute(fresh).summary["computed"]["centerline"]["error_estimate"]
     assert unreduced > 20 * reduced
+
+
+@pytest.mark.parametrize("panels", [2, 4, 8])
+def test_the_measured_error_of_a_mesh_too_coarse_is_still_an_upper_bound(panels):
+    """Between the samples an interpolant errs most; the measurement looks at every point of the mesh."""
+    from simulate.centerline import extended_error, on_mesh
+    from simulate.spectral import at_samples, mesh
+
+    scene = rods.load(SCENES / "inverse-nucleosome.toml")  # k_F = 0.3 + 0.1 cos(2 pi s / 10.5) on [0, 63]
+    target, length = scene.settings["target"], scene.length
+    x0 = 1 / float(target(numpy.array([0.0]))[0])
+    every = numpy.linspace(0.0, length, 1261)[::13]
+    exact = numpy.array([[float(v) for v in row] for row in sampled(problem(scene), every)])
+    grid = mesh(numpy.linspace(0.0, length, panels + 1), every)
+    ours = at_samples(grid, *on_mesh(grid, target, numpy.pi / 2, x0))[1:]
+    error = float(numpy.abs(ours - exact[:, :2].T).max())
+    measured = extended_error(grid, target, numpy.pi / 2, x0, numpy.array([0.0, length]))  # only the ends asked for
+    assert error <= measured <= TIGHT * error
