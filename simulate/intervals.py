@@ -1,6 +1,6 @@
 """Proofs over [0, L] by interval arithmetic: a profile is positive, or finite, everywhere, not at samples.
 
-A parsed profile (a SymPy expression in s) is compiled once into a function of an mpmath `iv`
+A parsed profile (a simulate.formula node in s) is compiled once into a function of an mpmath `iv`
 interval; its value on [a, b] is an enclosure of every value the expression takes there (outward
 rounding). Bisection splits [0, L] until every piece is proved, or a point refutes the claim, or
 the pieces get too narrow or too many, in which case the claim is refused rather than assumed.
@@ -12,9 +12,8 @@ from dataclasses import dataclass
 
 import mpmath
 from mpmath import iv
-from sympy import (Abs, Add, DiracDelta, Heaviside, Mul, Number, NumberSymbol, Pow, Symbol, cos, cosh, exp, log, sign,
-                   sin, sinh, tan, tanh)
 
+from .formula import numeric_constant
 LIMIT = 1e300  # beyond this a value is not usable in float64 kernels
 EXP_LIMIT = math.log(LIMIT)
 MAX_PIECES = 4000
@@ -114,13 +113,14 @@ def _heaviside(x):
     return iv.mpf(1) if x.a > 0 else iv.mpf(0) if x.b < 0 else UNBOUNDED
 
 
-UNARY = {sin: iv.sin, cos: iv.cos, tan: _tan, exp: _exp, log: _log, sinh: _sinh, cosh: _cosh, tanh: _tanh,
-         Abs: _abs, sign: _sign, DiracDelta: _delta, Heaviside: _heaviside}
+UNARY = {"sin": iv.sin, "cos": iv.cos, "tan": _tan, "exp": _exp, "log": _log, "sinh": _sinh, "cosh": _cosh, "tanh": _tanh,
+         "abs": _abs, "sign": _sign, "heaviside": _heaviside}
 
 
-def _power(base, exponent):
-    if exponent.is_Integer:
-        n = int(exponent)
+def _power(exponent):
+    """Enclosure of x ** exponent, for a constant exponent node (simulate.formula)."""
+    if exponent[0] == "number" and exponent[1].denominator == 1:
+        n = int(exponent[1])
         def integer_power(x):
             if n < 0 and x.a <= 0 <= x.b:
                 return UNBOUNDED
@@ -131,7 +131,7 @@ def _power(base, exponent):
                 return UNBOUNDED
             return x ** n
         return integer_power
-    value = float(exponent)
+    value = numeric_constant(exponent)
     def real_power(x):
         if x.a < 0 or (value < 0 and x.a <= 0):
             return UNBOUNDED  # not real, or infinite at 0
@@ -146,24 +146,25 @@ def _power(base, exponent):
     return real_power
 
 
-def compile_interval(expr, variable):
-    """A function interval -> enclosure (or UNBOUNDED) of `expr`, a SymPy expression in `variable`."""
-    if expr == variable:
+def compile_interval(node):
+    """A function interval -> enclosure (or UNBOUNDED) of a simulate.formula node in s."""
+    kind = node[0]
+    if kind == "s":
         return lambda x: x
-    if isinstance(expr, Number):
-        if not expr.is_real or not expr.is_finite:
-            raise NotEnclosable(str(expr))
-        constant = iv.mpf(expr.p) / expr.q if expr.is_Rational else iv.mpf(float(expr))
+    if kind == "number":
+        constant = iv.mpf(node[1].numerator) / node[1].denominator
         return lambda x: constant
-    if isinstance(expr, Symbol):
-        raise NotEnclosable(f"the free symbol {expr}")
-    if isinstance(expr, NumberSymbol):  # e (from exp(1)), pi: enclosed from 40 digits, widened by 1e-30
-        value = mpmath.mpf(str(expr.evalf(40)))
+    if kind == "float":
+        constant = iv.mpf(node[1])
+        return lambda x: constant
+    if kind in ("pi", "E"):  # enclosed from 40 digits, widened by 1e-30
+        with mpmath.workdps(40):
+            value = +mpmath.pi if kind == "pi" else +mpmath.e
         constant = _interval(value - abs(value) * mpmath.mpf("1e-30"), value + abs(value) * mpmath.mpf("1e-30"))
         return lambda x: constant
-    parts = [compile_interval(argument, variable) for argument in expr.args]
-    if isinstance(expr, (Add, Mul)):
-        combine = (lambda a, b: a + b) if isinstance(expr, Add) else (lambda a, b: a * b)
+    if kind in ("add", "mul"):
+        parts = [compile_interval(n) for n in node[1]]
+        combine = (lambda a, b: a + b) if kind == "add" else (lambda a, b: a * b)
         def combined(x):
             total = None
             for part in parts:
@@ -175,22 +176,22 @@ def compile_interval(expr, variable):
                     return UNBOUNDED
             return total
         return combined
-    if isinstance(expr, Pow):
-        if not expr.exp.is_number:
-            raise NotEnclosable(f"a power with exponent {expr.exp}")
-        base, power = parts[0], _power(expr.base, expr.exp)
+    if kind == "pow":
+        base, power = compile_interval(node[1]), _power(node[2])
         def powered(x):
             value = base(x)
             return UNBOUNDED if value is UNBOUNDED else _bounded(power(value))
         return powered
-    for function, enclose in UNARY.items():
-        if isinstance(expr, function) and len(parts) == 1:
-            inner = parts[0]
-            def applied(x, enclose=enclose, inner=inner):
-                value = inner(x)
-                return UNBOUNDED if value is UNBOUNDED else _bounded(enclose(value))
-            return applied
-    raise NotEnclosable(type(expr).__name__)
+    if kind == "delta":
+        inner = compile_interval(node[1])
+        return lambda x: UNBOUNDED if inner(x) is UNBOUNDED else _delta(inner(x))
+    if kind == "apply" and node[1] in UNARY:
+        enclose, inner = UNARY[node[1]], compile_interval(node[2])
+        def applied(x):
+            value = inner(x)
+            return UNBOUNDED if value is UNBOUNDED else _bounded(enclose(value))
+        return applied
+    raise NotEnclosable(str(node[1]) if kind == "apply" else kind)
 
 
 def _describe(value):

@@ -7,7 +7,8 @@ from pathlib import Path
 
 
 from .errors import SceneError
-from .expressions import FUNCTIONS, Profile, exact_number, parse
+from .expressions import Profile
+from .formula import FUNCTIONS, exact_number, parse
 from .spectral import MAX_NODES
 
 FAMILIES = {
