@@ -17,7 +17,8 @@ from .figure import user_path_png, work_precision_png
 from .user_path import estimate_factors, startup, user_path, worst_ratio
 from .work_precision import as_rows, cases, headline, sweep, table, unvouched
 
-GOAL = 100.0  # headline ratio the toolkit aims for
+GOAL = 100.0  # DOP853 / rods.compute on every length of the user path (tolerance 1e-10)
+OVER_FIXED = 2.0  # rods.compute / the best fixed mesh, at most
 BUDGET = {True: 5.0, False: 30.0}  # seconds one run may take before tighter settings are skipped
 PACKAGES = ("numpy", "scipy", "mpmath", "sympy", "matplotlib")
 
@@ -44,12 +45,13 @@ def _csv(records):
 def _user_path_table(rows):
     cell = lambda v, f: "-" if v is None else format(v, f)
     lines = ["| L | tolerance | rods.compute (s) | first call (s) | error | estimate | best fixed mesh (s) | its panels | "
-             "ours / fixed | DOP853 (s) | DOP853 rtol | DOP853 error | ratio | nested quad (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "its x(L) alone (s) | ours / fixed | DOP853 (s) | DOP853 rtol | DOP853 error | ratio | nested quad (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['length']:g} | {r['tolerance']:g} | {r['ours_seconds']:.3g} | {r['ours_first_call_seconds']:.3g} | "
                      f"{r['ours_error']:.2g} | {r['ours_estimate']:.2g} | {cell(r['fixed_seconds'], '.3g')} | "
-                     f"{cell(r['fixed_panels'], 'd')} | {cell(r['adaptive_over_fixed'], '.2f')} | {r['dop853_seconds']:.3g} | "
+                     f"{cell(r['fixed_panels'], 'd')} | {cell(r['fixed_end_point_seconds'], '.3g')} | "
+                     f"{cell(r['adaptive_over_fixed'], '.2f')} | {r['dop853_seconds']:.3g} | "
                      f"{r['dop853_rtol']:.2g} | {r['dop853_error']:.2g}{'' if r['dop853_met'] else '*'} | {r['ratio']:.0f} | "
                      f"{cell(r['quad_seconds'], '.3g')} |")
     return lines
@@ -69,14 +71,19 @@ def _markdown(records, summary):
         "panels whose true error is within our estimate, same samples) and DOP853 with a hand-written scalar "
         "right-hand side built once, asked for the same samples, at the loosest rtol whose end point meets the "
         "tolerance (marked * where no rtol down to 1e-13 does: its most accurate run); loop medians. "
-        f"Goals: at least {summary['goal']:g}x DOP853 on every row, at most 2x the best fixed mesh.", "",
+        f"Goals: at least {summary['goal']:g}x DOP853 on every length (tolerance 1e-10): "
+        f"{'met' if summary['goal_met'] else 'NOT met'}, the worst {summary['user_path_ratio'] or float('nan'):.0f}x; "
+        f"at most {OVER_FIXED:g}x the best fixed mesh on every row: {'met' if summary['over_fixed_goal_met'] else 'NOT met'}, "
+        f"the worst {summary['user_path_over_fixed'] or float('nan'):.2f}x.", "",
         "### Scaling in L (tolerance 1e-10)", "", *_user_path_table(summary["user_path"]), "",
         "### Scaling in tolerance (L = 130)", "", *_user_path_table(summary["user_path_tolerance"]), "",
         "Nested quad: x(L) alone (not the samples) by scipy.integrate.quad over theta(s), itself a quad, at the "
         "loosest decade of epsabs that meets the tolerance (L <= 1e3 only: its cost grows with the square of L).", "",
         f"Start-up, whole processes (medians): `rods scene` on a centerline-only fig2c {summary['startup']['rods_scene_seconds']:.3g} s, "
         f"the minimal SciPy script writing the same samples {summary['startup']['scipy_script_seconds']:.3g} s: "
-        f"{summary['startup']['ratio']:.2f}x (goal: at most 1x).", "",
+        f"{summary['startup']['ratio']:.2f}x (goal: at most 1x, {'met' if summary['startup_goal_met'] else 'NOT met'}). A "
+        "centerline-only scene never imports SymPy: the scene parser reads expressions into its own tree "
+        "(simulate/formula.py); SymPy comes in for derivatives of B.", "",
         "## Stability: the critical length of fig2b", "",
         f"Goal: 1e-10 relative in at most {summary['stability']['goal']['goal_seconds'] * 1e3:g} ms through rods.compute "
         f"({'met' if summary['stability']['goal']['goal_met'] else 'NOT met'}); reference {summary['stability']['reference']!r} "
@@ -162,13 +169,15 @@ def bench(out, quick=False, strict=False, log=print):
     if worse["ratio"] is None:
         warnings.append(f"headline not measured on {worse['scene']}: no run of one of the two methods reached its error")
     over_fixed = [r["adaptive_over_fixed"] for r in every_row if r["adaptive_over_fixed"] is not None]
-    summary = {"user_path": path_rows, "user_path_tolerance": tolerance_rows, "user_path_ratio": worst_ratio(every_row),
+    summary = {"user_path": path_rows, "user_path_tolerance": tolerance_rows, "user_path_ratio": worst_ratio(path_rows),
                "user_path_estimate_factors": estimate_factors(every_row),
                "user_path_over_fixed": max(over_fixed) if over_fixed else None,
                "stability": {"scene": "fig2b", "reference": float(reference), "rows": stability_rows, "goal": stability_goal},
                "sweep": sweep_costs, "startup": start_up,
                "headline": worse, "headline_by_scene": by_scene, "headline_kernel_rhs": kernel_rhs, "goal": GOAL,
-               "goal_met": worst_ratio(every_row) is not None and worst_ratio(every_row) >= GOAL, "quick": quick,
+               "goal_met": worst_ratio(path_rows) is not None and worst_ratio(path_rows) >= GOAL, "quick": quick,
+               "over_fixed_goal_met": bool(over_fixed) and max(over_fixed) <= OVER_FIXED,
+               "startup_goal_met": start_up["ratio"] <= 1.0,
                "phases": phases, "throughput": rates, "references": references, "machine": machine(),
                "warnings": warnings, "notes": notes, "seconds": round(time.perf_counter() - started, 3)}
     write_atomic(out / "work_precision.csv", _csv(records))
@@ -187,8 +196,11 @@ def bench(out, quick=False, strict=False, log=print):
     if kernel_rhs["ratio"] is not None:
         log(f"with the generated kernels in DOP853's right-hand side instead: {kernel_rhs['ratio']:.0f}x on {kernel_rhs['scene']}")
     path_ratio = summary["user_path_ratio"]
-    log(f"user path (what rods.compute does): at least {path_ratio:.0f}x DOP853 with the same samples, goal {GOAL:g}x "
-        f"{'met' if summary['goal_met'] else 'NOT met'}" if path_ratio else "user path: not measured")
+    log(f"user path (what rods.compute does): at least {path_ratio:.0f}x DOP853 with the same samples over L, goal {GOAL:g}x "
+        f"{'met' if summary['goal_met'] else 'NOT met'}; at most {summary['user_path_over_fixed'] or float('nan'):.2f}x the "
+        f"best fixed mesh, goal {OVER_FIXED:g}x {'met' if summary['over_fixed_goal_met'] else 'NOT met'}; start-up "
+        f"{start_up['ratio']:.2f}x the SciPy script, goal 1x {'met' if summary['startup_goal_met'] else 'NOT met'}"
+        if path_ratio else "user path: not measured")
     for r in every_row:
         log(f"  L = {r['length']:g}, tolerance {r['tolerance']:g}: {r['ratio']:.0f}x DOP853, "
             + (f"{r['adaptive_over_fixed']:.2f}x the best fixed mesh" if r["adaptive_over_fixed"] else "no fixed mesh reached it")

@@ -24,7 +24,7 @@ import mpmath
 import numpy
 
 import rods
-from simulate.centerline import on_mesh
+from simulate.centerline import fixed_end_point, on_mesh
 from simulate.spectral import at_samples, mesh
 
 from .methods import _scalar_system
@@ -116,6 +116,12 @@ def best_fixed(problem_, samples, target_error, error_of, most=1 << 16):
     return high, loop_seconds(solve), error_of(solve()[:, -1])
 
 
+def fixed_end_seconds(problem_, panels):
+    """Seconds of x(L) alone on the same equal panels (centerline.fixed_end_point): what sampling adds."""
+    return loop_seconds(lambda: fixed_end_point(problem_.turning_rate, problem_.axis_angle, problem_.initial_radius,
+                                                problem_.length, panels))
+
+
 def dop853_to(problem_, samples, tolerance, error_of, start):
     """DOP853 at the loosest half-decade rtol from `start` down to 1e-13 whose x(L) meets the
     tolerance; if none does, the most accurate of them, with met = False."""
@@ -162,6 +168,7 @@ def row(name, length, tolerance=None, quad=True):
             "ours_seconds": ours_seconds, "ours_first_call_seconds": first, "ours_error": ours_error,
             "ours_estimate": computed["error_estimate"], "ours_method": computed["method"],
             "fixed_panels": panels, "fixed_seconds": fixed_seconds, "fixed_error": fixed_error,
+            "fixed_end_point_seconds": fixed_end_seconds(problem(scene), panels) if panels else None,
             "adaptive_over_fixed": ours_seconds / fixed_seconds if fixed_seconds else None,
             "dop853_seconds": theirs["seconds"], "dop853_error": theirs["error"], "dop853_rtol": theirs["rtol"],
             "dop853_met": theirs["met"], "ratio": theirs["seconds"] / ours_seconds,

@@ -20,6 +20,7 @@ from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, TWO_PI, Mesh, antideriv
 
 ROUNDING = 4 * numpy.finfo(float).eps
 FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from (then bisected where needed)
+MEASURED_SAMPLES = 4096  # at most this many samples (and three points inside every panel) measure the error
 
 
 @dataclass
@@ -33,6 +34,7 @@ class Curve:
     note: str = ""
     samples: numpy.ndarray = None  # where `on_samples` evaluates faster than angle and position do
     on_samples: Callable = None  # "angle" -> theta at the samples, "position" -> canonical x there (3, n)
+    floor: float = None  # the conditioning floor included in `error`, where it was computed
 
     def angle_at(self, s):
         return self.on_samples("angle") if self.on_samples is not None and s is self.samples else self.angle(s)
@@ -105,8 +107,9 @@ def curve(scene, fields, samples=None, decided=None):
     if "closed form" not in decided:
         samples = numpy.array([0.0, length]) if samples is None else samples
         floor = EPS * (reach * (turning + 1) / 2 + abs(x0) + (0.0 if alpha == PLANAR else length * abs(alpha) / 2))  # as conditioning_floor
-        decided["closed form"] = closed_form_error(position, samples, turning, reach, x0) + floor
-    return Curve(angle, position, method, decided["closed form"], 1)
+        decided["closed form"] = closed_form_error(position, samples, turning, reach, x0) + floor, floor
+    error, floor = decided["closed form"]
+    return Curve(angle, position, method, error, 1, floor=floor)
 
 
 def constant_rate(rate, alpha, x0, length):
@@ -199,7 +202,7 @@ def _sampled_curve(grid, values, offsets, alpha, method, decision, samples):
         return numpy.stack([found[0], found[1], ca * samples])
 
     return Curve(angle, position, method, decision.error, decision.evaluations + values.size // 3,
-                 not decision.note, decision.note, samples, on_samples)
+                 not decision.note, decision.note, samples, on_samples, decision.floor)
 
 
 def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NODES, breaks=(), samples=None,
@@ -243,6 +246,8 @@ def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, s
         error += floor
         if error <= tolerance or how != "float64 against extended precision":
             break
+    if how == "float64 against extended precision" and error <= tolerance and not len(breaks):
+        grid, error, floor = coarsened(grid, error, floor, turning_rate, alpha, x0, samples, tolerance)
     if theta.exhausted or x.exhausted:
         note = "; ".join(f"{name}: {a.note}" for name, a in (("turning angle", theta), ("position", x)) if a.exhausted)
     elif error > tolerance:
@@ -252,6 +257,22 @@ def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, s
     else:
         note = ""
     return CurveMesh(grid, error, note, theta.evaluations + x.evaluations, how, floor)
+
+
+def coarsened(grid, error, floor, turning_rate, alpha, x0, samples, tolerance):
+    """Merge neighbouring panels while the measured error stays within the tolerance: a panel
+    of 32 points resolves several turns, and every panel saved is saved on every call. Not where
+    B dips (its graded panels stay)."""
+    while grid.panels > 1:
+        edges = grid.edges
+        merged = numpy.append(edges[:-1:2], edges[-1])
+        candidate = mesh(merged, samples)
+        measured = extended_error(candidate, turning_rate, alpha, x0, samples)
+        candidate_floor = conditioning_floor(candidate, turning_rate, alpha, x0)
+        if measured is None or measured + candidate_floor > tolerance:
+            break
+        grid, error, floor = candidate, measured + candidate_floor, candidate_floor
+    return grid, error, floor
 
 
 def reduced_angle(edges, turning_rate):
@@ -280,8 +301,8 @@ def conditioning_floor(grid, turning_rate, alpha, x0):
 
 
 def extended_error(grid, turning_rate, alpha, x0, samples):
-    """Error of x computed in float64 on `grid`, at the samples and at every point of the grid
-    (between samples, where an interpolant errs most), measured rather than modelled.
+    """Error of x computed in float64 on `grid`, at the samples and at three points inside every
+    panel (between samples, where an interpolant errs most), measured rather than modelled.
 
     The same computation in extended precision (numpy.longdouble) on the grid differs from the
     float64 one by its rounding alone, and on the bisected grid also by the grid's truncation:
@@ -290,7 +311,11 @@ def extended_error(grid, turning_rate, alpha, x0, samples):
     """
     if LONG_EPS > EPS / 100:
         return None
-    where = numpy.union1d(samples, grid.points)
+    lo, width = grid.edges[:-1], numpy.diff(grid.edges)
+    samples = numpy.asarray(samples, dtype=float)
+    if samples.size > MEASURED_SAMPLES:  # every panel is looked inside anyway: a spread of the samples is enough
+        samples = samples[numpy.unique(numpy.linspace(0, samples.size - 1, MEASURED_SAMPLES).round().astype(int))]
+    where = numpy.union1d(samples, (lo[:, None] + width[:, None] * numpy.array([0.25, 0.5, 0.75])).reshape(-1))
     middles = (grid.edges[:-1] + grid.edges[1:]) / 2
     found = []
     for edges, dtype in ((grid.edges, float), (grid.edges, numpy.longdouble),

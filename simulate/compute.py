@@ -15,7 +15,8 @@ from generated import numpy_kernels as kernels
 
 from .centerline import canonical_frame, curve, placement, rate_kind
 from .errors import SceneError
-from .expressions import Profile, parse
+from .expressions import Profile
+from .formula import parse
 from .families import fields as family_fields
 from .features import breakpoints
 from .plan import GRAPH, plan
@@ -366,6 +367,8 @@ def compute(scene, want=None):
     if "centerline" in state.computed:
         state.computed["centerline"]["seconds"] = round(state.computed["centerline"]["seconds"]
                                                         + state.computed["turning-angle"]["seconds"], 6)
+        if state.values["curve"].floor is not None:  # part of the estimate: no float64 computation gets below it
+            state.computed["centerline"]["conditioning_floor"] = state.values["curve"].floor
     wanted = {name: table for name, table in state.tables.items() if name in scene.want}
     summary = _summary(state, quantities, time.perf_counter() - started)
     return Result(state.s, wanted, summary, state.values.get("figure"), state.values.get("stability_figure"))

@@ -19,6 +19,7 @@ MAX_NODES = 2 ** 21
 LONG_EPS = float(numpy.finfo(numpy.longdouble).eps)
 NOISE = 1e-8  # relative tails below this may be noise rather than truncation
 CHUNK = 1 << 15  # points evaluated at once
+MESH_SAMPLES = 1 << 16  # samples whose maps a Mesh keeps
 TWO_PI = {numpy.dtype(float): 2 * numpy.pi, numpy.dtype(numpy.longdouble): 2 * numpy.arccos(numpy.longdouble(-1))}
 
 
@@ -228,8 +229,9 @@ class Mesh:
 
     The samples of each panel are evaluated by one small matrix product per panel: `blocks` holds
     the panel's weights padded to the fullest panel's count, `slot` where each sample lands. When
-    padding would more than quadruple the work (a few panels hold most samples), `weights` is used
-    instead, gathered per sample.
+    padding would more than double the work (a few panels hold most samples), `weights` is used
+    instead, gathered per sample. Beyond MESH_SAMPLES samples neither is kept: they are built a
+    chunk at a time when used.
     """
     edges: numpy.ndarray  # (panels + 1,) float64
     points: numpy.ndarray  # (panels * degree,) in dtype
@@ -240,6 +242,7 @@ class Mesh:
     weights: numpy.ndarray  # (samples, degree), half width included
     blocks: numpy.ndarray  # (panels, degree, fullest) or None
     slot: numpy.ndarray  # (samples,) position of each sample within its panel's block
+    samples: numpy.ndarray = None  # kept where the maps are built when used (more than MESH_SAMPLES)
     _where: dict = field(default_factory=dict, compare=False)  # components -> indices into the products
 
     @property
@@ -259,6 +262,8 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
     half = (hi - lo) / 2
     flat = (lo[:, None] + half[:, None] * (points[None, :] + 1)).reshape(-1)
     samples = numpy.asarray(samples, dtype=float)
+    if samples.size > MESH_SAMPLES:  # the maps are built a chunk at a time when used: memory stays bounded
+        return Mesh(edges, flat, half, at_points, total, None, None, None, None, samples)
     panel = numpy.clip(numpy.searchsorted(edges, samples, side="right") - 1, 0, half.size - 1)
     x = numpy.clip((2 * samples.astype(dtype) - lo[panel] - hi[panel]) / (hi[panel] - lo[panel]), -1, 1)
     basis = numpy.cos(numpy.arccos(x)[:, None] * numpy.arange(degree + 1, dtype=dtype))  # T_k at the samples
@@ -266,11 +271,11 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
     counts = numpy.bincount(panel, minlength=half.size)
     fullest = int(counts.max()) if samples.size else 0
     blocks = slot = None
-    if samples.size and half.size * fullest <= 4 * samples.size and numpy.all(numpy.diff(panel) >= 0):
+    if samples.size and half.size * fullest <= 2 * samples.size and numpy.all(numpy.diff(panel) >= 0):
         slot = numpy.arange(samples.size) - (numpy.cumsum(counts) - counts)[panel]
         blocks = numpy.zeros((half.size, degree, fullest), dtype=dtype)
         blocks[panel, :, slot] = weights
-    return Mesh(edges, flat, half, at_points, total, panel, weights, blocks, slot)
+    return Mesh(edges, flat, half, at_points, total, panel, weights, blocks, slot, samples)
 
 
 def integrate(grid, values, start, points=True, angle=False):
@@ -297,6 +302,10 @@ def integrate(grid, values, start, points=True, angle=False):
 def at_samples(grid, values, offsets):
     """The antiderivatives of `values` (components, panels, degree), whose values at the panels'
     left ends are `offsets`, at the grid's samples: (components, samples)."""
+    if grid.weights is None:
+        chunks = [mesh(grid.edges, grid.samples[first:first + CHUNK], grid.degree, grid.points.dtype)
+                  for first in range(0, grid.samples.size, CHUNK)]
+        return numpy.concatenate([at_samples(chunk, values, offsets) for chunk in chunks], axis=1)
     start = offsets.take(grid.sample_panel, axis=1)
     if grid.blocks is None:
         return start + numpy.einsum("csk,sk->cs", values[:, grid.sample_panel, :], grid.weights)

@@ -31,6 +31,7 @@ LANCRET_SCENES = "tests/simulate/test_lancret_scenes.py"
 JACOBI_KERNELS = "tests/generated/test_jacobi_kernels.py"
 ELASTICA = "tests/simulate/test_elastica.py"
 STABILITY = "tests/simulate/test_stability.py"
+ESTIMATES = "tests/hard/test_estimates.py"
 
 FAULTS = (
     # the derivation (regenerated)
@@ -107,8 +108,13 @@ FAULTS = (
     Fault("audit-misprint-is-match", "a nonzero difference is called a match", "checks/equations.py",
           "if verdict.zero is True:", "if verdict.zero is not None:", (EQUATIONS,)),
     # the numerics and the user path
-    Fault("estimate-signed", "theta's error carried with the sign of sin(alpha)", "simulate/centerline.py",
-          "abs(math.sin(alpha)) * length", "math.sin(alpha) * length", (BAD_INPUT,)),
+    Fault("estimate-at-samples-only", "the measured error looks at the samples only, not inside the panels",
+          "simulate/centerline.py", "where = numpy.union1d(samples, (lo[:, None]", "where = numpy.union1d(samples, 0 * (lo[:, None]",
+          (ESTIMATES,)),
+    Fault("estimate-no-truncation", "the measured error leaves out the mesh's truncation", "simulate/centerline.py",
+          "numpy.abs(ours - fine).max() + numpy.abs(same - fine).max()", "numpy.abs(ours - same).max()", (ESTIMATES,)),
+    Fault("estimate-no-floor", "the conditioning floor is left out of the error", "simulate/centerline.py",
+          "        error += floor\n", "        error += 0 * floor\n", (ESTIMATES,)),
     Fault("proof-upper-end", "positivity accepted from the upper end of an enclosure", "simulate/intervals.py",
           "if value is not UNBOUNDED and (not positive or value.a > 0):",
           "if value is not UNBOUNDED and (not positive or value.b > 0):", (BAD_INPUT,)),
@@ -119,7 +125,8 @@ FAULTS = (
     Fault("tolerance-warning", "an unmet tolerance warns only when the integral did not converge", "simulate/compute.py",
           "if not shape.converged or not error <= scene.tolerance:", "if not shape.converged:", (BAD_INPUT,)),
     Fault("profile-derivative", "B' computed with a wrong factor", "simulate/expressions.py",
-          "value = self.derivative(order - 1).diff(S)", "value = self.derivative(order - 1).diff(S) * 1.001", (SCENES,)),
+          "value = self.derivative(order - 1).diff(formula.symbol())",
+          "value = self.derivative(order - 1).diff(formula.symbol()) * 1.001", (SCENES,)),
     Fault("folder-not-retired", "the old folder is not moved aside before the swap", "simulate/output.py",
           "if target.exists() or target.is_symlink():", "if False:", (BAD_INPUT,)),
     Fault("json-nan", "summary.json may hold NaN", "simulate/output.py",

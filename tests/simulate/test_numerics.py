@@ -92,3 +92,17 @@ def test_a_closed_planar_scene_whose_compliance_cannot_be_resolved_is_refused(tm
                                                                    ("rod", "bending"): "1 + 0.5*sin(40*s)"}))
     with pytest.raises(SceneError, match=r"\[solution\] closed.*node budget 64"):
         fields(scene)
+
+
+def test_a_mesh_for_many_samples_keeps_no_per_sample_maps_and_samples_alike():
+    from simulate.spectral import MESH_SAMPLES, at_samples, integrate, mesh
+
+    edges, many = numpy.linspace(0.0, 50.0, 8), numpy.linspace(0.0, 50.0, MESH_SAMPLES + 3)
+    big, small = mesh(edges, many), mesh(edges, many[::7])
+    assert big.weights is None and big.blocks is None and small.weights is not None
+    values = numpy.cos(big.points).reshape(1, 7, -1)
+    _, offsets, _ = integrate(big, values, (0.0,), points=False)
+    found = at_samples(big, values, offsets)[0]
+    assert found.shape == many.shape
+    assert numpy.max(numpy.abs(found - numpy.sin(many))) < 1e-13
+    assert numpy.max(numpy.abs(found[::7] - at_samples(small, values, offsets)[0])) < 1e-14
