@@ -18,7 +18,6 @@ from .features import breakpoints
 from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, TWO_PI, Mesh, antiderivative, at_samples, integrate, mesh,
                        node_integration, nodes)
 
-ROUNDING = 4 * numpy.finfo(float).eps
 FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from (then bisected where needed)
 MEASURED_SAMPLES = 4096  # at most this many samples (and three points inside every panel) measure the error
 

@@ -24,30 +24,32 @@ TWO_PI = {numpy.dtype(float): 2 * numpy.pi, numpy.dtype(numpy.longdouble): 2 * n
 
 
 @lru_cache(maxsize=None)
-def rule(degree):
-    """(points on [-1, 1], values -> coefficients, coefficients -> antiderivative coefficients)."""
-    k = numpy.arange(degree)
-    points = numpy.cos(numpy.pi * (k + 0.5) / degree)
-    to_coefficients = 2.0 / degree * numpy.cos(numpy.pi * numpy.outer(k + 0.5, k) / degree)  # [node, coefficient]
+def rule(degree, dtype=float):
+    """(points on [-1, 1], values -> coefficients, coefficients -> antiderivative coefficients), in `dtype`."""
+    dtype = numpy.dtype(dtype)
+    pi = numpy.arccos(numpy.array(-1.0, dtype=dtype))  # pi to the precision of dtype
+    k = numpy.arange(degree, dtype=dtype)
+    points = numpy.cos(pi * (k + 0.5) / degree)
+    to_coefficients = 2 / dtype.type(degree) * numpy.cos(pi * numpy.outer(k + 0.5, k) / degree)  # [node, coefficient]
     to_coefficients[:, 0] /= 2
-    integrate = numpy.stack([chebyshev.chebint(row, lbnd=-1) for row in numpy.eye(degree)], axis=1)  # [degree+1, degree]
+    integrate = numpy.stack([chebyshev.chebint(row, lbnd=-1) for row in numpy.eye(degree, dtype=dtype)], axis=1)  # [degree+1, degree]
     return points, to_coefficients, integrate
 
 
 @lru_cache(maxsize=None)
-def node_basis(degree):
-    """T_k at the degree Chebyshev points, [k, node], for k = 0 .. degree."""
-    points = rule(degree)[0]
-    return numpy.cos(numpy.arange(degree + 1)[:, None] * numpy.arccos(points)[None, :])
-
-
-@lru_cache(maxsize=None)
-def node_integration(degree):
-    """(M, w): values at the points -> integral of the interpolant from -1 to each point (f @ M),
-    and to 1 (f @ w: Fejer's first rule). Both are products of the matrices of `rule`."""
-    _, to_coefficients, integrate = rule(degree)
+def sample_rule(degree, dtype=float):
+    """(points, M, w, A) in `dtype`: values at the points -> integral of the interpolant from -1 to
+    each point (f @ M) and to 1 (f @ w: Fejer's first rule); A[k, j] maps the value at point j to
+    the k-th Chebyshev coefficient of the antiderivative (zero at -1)."""
+    points, to_coefficients, integrate = rule(degree, dtype)
     antiderivative_of = to_coefficients @ integrate.T  # [node, antiderivative coefficient]
-    return antiderivative_of @ node_basis(degree), antiderivative_of.sum(axis=1)
+    basis = numpy.cos(numpy.arange(degree + 1, dtype=points.dtype)[:, None] * numpy.arccos(points)[None, :])  # T_k at the points
+    return points, antiderivative_of @ basis, antiderivative_of.sum(axis=1), antiderivative_of.T
+
+
+def node_integration(degree):
+    """(M, w) of sample_rule, in float64."""
+    return sample_rule(degree)[1:3]
 
 
 @dataclass
@@ -204,22 +206,6 @@ def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES
         note = f"rounding floor reached before the tolerance {tolerance:g} (estimate {result.error:.3g}) near s = {worst:.6g}"
     result.converged, result.note, result.exhausted = not note, note, note.startswith("node budget")
     return result
-
-
-@lru_cache(maxsize=None)
-def sample_rule(degree, dtype=float):
-    """(points, M, w, A) in `dtype`: M and w as in node_integration; A[k, j] maps the integrand's
-    value at point j to the k-th Chebyshev coefficient of its antiderivative (zero at -1)."""
-    dtype = numpy.dtype(dtype)
-    pi = numpy.arccos(numpy.array(-1.0, dtype=dtype))  # pi to the precision of dtype
-    k = numpy.arange(degree, dtype=dtype)
-    points = numpy.cos(pi * (k + 0.5) / degree)
-    to_coefficients = 2 / dtype.type(degree) * numpy.cos(pi * numpy.outer(k + 0.5, k) / degree)
-    to_coefficients[:, 0] /= 2
-    integrate = numpy.stack([chebyshev.chebint(row, lbnd=-1) for row in numpy.eye(degree, dtype=dtype)], axis=1)
-    antiderivative_of = to_coefficients @ integrate.T  # [node, antiderivative coefficient]
-    basis = numpy.cos(numpy.arange(degree + 1, dtype=dtype)[:, None] * numpy.arccos(points)[None, :])
-    return points, antiderivative_of @ basis, antiderivative_of.sum(axis=1), antiderivative_of.T
 
 
 @dataclass(frozen=True)
