@@ -4,11 +4,12 @@ Ours: `rods.compute(scene, want=["centerline"])` with the scene's samples and to
 whole path (validation, fields, the integrals, the sampled centerline), called again on the same
 scene (what a loop or a sweep does; the first call, which also decides the mesh, is timed apart).
 Beside it, the best case of the same method: the sampled centerline on the fewest equal panels
-whose true error is within our estimate (the accuracy the scene vouches for). Theirs: SciPy's DOP853 on the turning-angle system with a hand-written
-scalar right-hand side, built once outside the timed call, asked for the same samples (`t_eval`),
-at the loosest rtol (half decades) whose end point meets the tolerance; and nested
-scipy.integrate.quad. All are loop medians (timeit's autorange, then repeats). Error: max over
-components of |x(L) - x_ref(L)| against a 25-digit reference.
+whose true error is within our estimate (the accuracy the scene vouches for). Theirs: SciPy's
+DOP853 on the turning-angle system with a hand-written scalar right-hand side, built once outside
+the timed call, asked for the same samples (`t_eval`), at the loosest rtol (half decades) whose
+centerline meets the tolerance; and nested scipy.integrate.quad (x(L) alone). All are loop
+medians (timeit's autorange, then repeats). Error: the largest |x - x_ref| over every 13th sample
+and the last, against 25-digit references.
 """
 import dataclasses
 import math
@@ -24,12 +25,12 @@ import mpmath
 import numpy
 
 import rods
-from simulate.centerline import fixed_end_point, on_mesh
+from simulate.centerline import axis_cosine, fixed_end_point, on_mesh
 from simulate.spectral import at_samples, mesh
 
 from .methods import _scalar_system
 from .problems import SCENES, problem
-from .reference import periodic_sampled, reference
+from .reference import periodic_sampled, sampled
 
 RTOLS = [10.0 ** (-k / 2) for k in range(8, 27)]  # 1e-4 ... 1e-13 in half decades
 REPEATS = 5
@@ -85,24 +86,25 @@ TOLERANCES = {True: (1e-8, 1e-10, 1e-12), False: (1e-6, 1e-8, 1e-10, 1e-12)}
 PERIODS = {"fig2c": lambda: 50 * mpmath.pi}  # B = 1 + 0.1 sin(s / 25 + 2): references period by period
 
 
-def end_reference(scene):
-    """x(L) of the scene to 25 digits (floats): period by period where the rate is periodic."""
-    if scene.name in PERIODS:
-        return [float(v) for v in periodic_sampled(problem(scene), PERIODS[scene.name], [scene.length])[0]]
-    return [float(v) for v in reference(problem(scene), digits=25, points=28, check=False).point]
+def sampled_reference(scene, at):
+    """x at the points `at` (n, 3) to 25 digits, as floats: period by period where the rate is periodic."""
+    exact = (periodic_sampled(problem(scene), PERIODS[scene.name], list(at)) if scene.name in PERIODS
+             else sampled(problem(scene), at))
+    return numpy.array([[float(v) for v in row] for row in exact])
 
 
 def fixed_sampled(problem_, panels, samples):
-    """The sampled centerline on `panels` equal panels: the mesh built outside the timed call."""
+    """The sampled centerline (3, n) on `panels` equal panels: the mesh built outside the timed call."""
     grid = mesh(numpy.linspace(0.0, problem_.length, panels + 1), samples)
     alpha, x0, rate = problem_.axis_angle, problem_.initial_radius, problem_.turning_rate
-    return lambda: at_samples(grid, *(part[1:] for part in on_mesh(grid, rate, alpha, x0)))
+    z = axis_cosine(alpha) * samples
+    return lambda: numpy.vstack([at_samples(grid, *(part[1:] for part in on_mesh(grid, rate, alpha, x0))), z])
 
 
 def best_fixed(problem_, samples, target_error, error_of, most=1 << 16):
     """(panels, seconds, error) of the fewest equal panels whose x(L) is within target_error:
     doubled until it is, then bisected (the error falls with the panels down to rounding)."""
-    meets = lambda panels: error_of(fixed_sampled(problem_, panels, samples)()[:, -1]) <= target_error
+    meets = lambda panels: error_of(fixed_sampled(problem_, panels, samples)()) <= target_error
     high = 1
     while not meets(high):
         if high >= most:
@@ -113,7 +115,7 @@ def best_fixed(problem_, samples, target_error, error_of, most=1 << 16):
         middle = (low + high) // 2
         low, high = (low, middle) if meets(middle) else (middle, high)
     solve = fixed_sampled(problem_, high, samples)
-    return high, loop_seconds(solve), error_of(solve()[:, -1])
+    return high, loop_seconds(solve), error_of(solve())
 
 
 def fixed_end_seconds(problem_, panels):
@@ -123,13 +125,13 @@ def fixed_end_seconds(problem_, panels):
 
 
 def dop853_to(problem_, samples, tolerance, error_of, start):
-    """DOP853 at the loosest half-decade rtol from `start` down to 1e-13 whose x(L) meets the
-    tolerance; if none does, the most accurate of them, with met = False."""
+    """DOP853 at the loosest half-decade rtol from `start` down to 1e-13 whose sampled centerline
+    meets the tolerance; if none does, the most accurate of them, with met = False."""
     tried = []
     for rtol in [r for r in RTOLS if r <= start * (1 + 1e-9)]:
         solve = dop853_sampled(problem_, samples, rtol)
         started = timeit.default_timer()
-        error = float(error_of(solve()[1:4, -1]))
+        error = float(error_of(solve()[1:4]))
         tried.append((error, rtol, solve, timeit.default_timer() - started))
         if error <= tolerance:
             break
@@ -144,15 +146,15 @@ def row(name, length, tolerance=None, quad=True):
     scene = rods.load(SCENES / f"{name}.toml")
     scene = dataclasses.replace(scene, length=float(length), want=("centerline",),
                                 tolerance=scene.tolerance if tolerance is None else float(tolerance))
-    target = end_reference(scene)
-    error_of = lambda point: max(abs(a - b) for a, b in zip(point, target))
-
     result = rods.compute(scene)
-    ours_error = error_of(result["centerline"][-1])
+    samples = result.s
+    check = numpy.unique(numpy.r_[numpy.arange(0, samples.size, 13), samples.size - 1])  # the error's samples
+    exact = sampled_reference(scene, samples[check])
+    error_of = lambda rows: float(numpy.abs(numpy.asarray(rows)[:, check].T - exact).max())  # rows: (3, samples)
+    ours_error = error_of(result["centerline"].T)
     computed = result.summary["computed"]["centerline"]
     first = statistics.median(_first_call(scene) for _ in range(3))
     ours_seconds = loop_seconds(lambda: rods.compute(scene))
-    samples = result.s
     # the fixed mesh that reaches what the scene vouches for: a true error within our estimate
     panels, fixed_seconds, fixed_error = best_fixed(problem(scene), samples, computed["error_estimate"], error_of)
     theirs = dop853_to(problem(scene), samples, scene.tolerance, error_of, start=min(1e-4, 100 * scene.tolerance * 130.0 / length))
@@ -160,7 +162,7 @@ def row(name, length, tolerance=None, quad=True):
     if quad and length <= 1e3:  # nested quad costs the square of the panels: only the short rod
         for epsabs in EPSABS:
             solve = nested_quad(problem(scene), epsabs)
-            error = error_of(solve())
+            error = float(numpy.abs(numpy.asarray(solve()) - exact[-1]).max())  # x(L) alone
             if error <= scene.tolerance:
                 careful = {"epsabs": epsabs, "seconds": loop_seconds(solve, repeats=3), "error": error}
                 break

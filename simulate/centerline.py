@@ -178,8 +178,9 @@ def on_mesh(grid, turning_rate, alpha, x0):
     return numpy.concatenate([rates, tangent]), numpy.concatenate([theta_offsets, x_offsets])
 
 
-def _sampled_curve(grid, values, offsets, alpha, method, decision, samples):
-    """The Curve from the values on the mesh: theta and x at the samples now, anywhere else on demand."""
+def _sampled_curve(grid, values, offsets, alpha, method, decision, samples, spent):
+    """The Curve from the values on the mesh: theta and x at the samples now, anywhere else on demand.
+    `spent`: rate evaluations of the mesh decision, if this call made it."""
     ca = axis_cosine(alpha)
 
     def anywhere(s):
@@ -200,7 +201,7 @@ def _sampled_curve(grid, values, offsets, alpha, method, decision, samples):
         found = at_samples(grid, values[1:], offsets[1:])
         return numpy.stack([found[0], found[1], ca * samples])
 
-    return Curve(angle, position, method, decision.error, decision.evaluations + values.size // 3,
+    return Curve(angle, position, method, decision.error, spent + values.size // 3,
                  not decision.note, decision.note, samples, on_samples, decision.floor)
 
 
@@ -212,15 +213,16 @@ def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NOD
     `breaks`: initial panel edges where the rate spikes (see features.breakpoints).
     """
     samples = numpy.array([0.0, length]) if samples is None else samples
-    decision = None if decided is None else decided.get("curve")
+    decision, spent = None if decided is None else decided.get("curve"), 0
     if decision is None:
         decision = decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples)
+        spent = decision.evaluations
         if decided is not None:
             decided["curve"] = decision
     values, offsets = on_mesh(decision.grid, turning_rate, alpha, x0)
     return _sampled_curve(decision.grid, values, offsets, alpha,
                           f"spectral (piecewise Chebyshev on {decision.grid.panels} panels, turning angle then position)",
-                          decision, samples)
+                          decision, samples, spent)
 
 
 def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples):
@@ -264,11 +266,14 @@ def coarsened(grid, error, floor, turning_rate, alpha, x0, samples, tolerance):
     B dips (its graded panels stay)."""
     while grid.panels > 1:
         edges = grid.edges
-        merged = numpy.append(edges[:-1:2], edges[-1])
-        candidate = mesh(merged, samples)
-        measured = extended_error(candidate, turning_rate, alpha, x0, samples)
-        candidate_floor = conditioning_floor(candidate, turning_rate, alpha, x0)
-        if measured is None or measured + candidate_floor > tolerance:
+        # half as many equal panels, else neighbours merged in pairs (an odd one left as it is)
+        for merged in (numpy.linspace(edges[0], edges[-1], (grid.panels + 1) // 2 + 1), numpy.append(edges[:-1:2], edges[-1])):
+            candidate = mesh(merged, samples)
+            measured = extended_error(candidate, turning_rate, alpha, x0, samples)
+            candidate_floor = conditioning_floor(candidate, turning_rate, alpha, x0)
+            if measured is not None and measured + candidate_floor <= tolerance:
+                break
+        else:
             break
         grid, error, floor = candidate, measured + candidate_floor, candidate_floor
     return grid, error, floor

@@ -135,7 +135,7 @@ def test_the_user_path_times_rods_compute_against_the_fixed_mesh_and_dop853_with
     solution = dop853_sampled(shipped("fig2c"), numpy.linspace(0, 130, 7), 1e-8)()
     assert solution.shape == (4, 7)
     fixed = fixed_sampled(shipped("fig2c"), 8, numpy.linspace(0, 130, 7))()
-    assert fixed.shape == (2, 7) and numpy.abs(fixed[:, -1] - solution[1:3, -1]).max() < 1e-6
+    assert fixed.shape == (3, 7) and numpy.abs(fixed[:, -1] - solution[1:4, -1]).max() < 1e-6
 
 
 def test_a_dop853_that_cannot_meet_the_tolerance_is_reported_as_missing_it():
