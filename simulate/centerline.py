@@ -165,17 +165,29 @@ class CurveMesh:
     evaluations: int  # spent deciding (once)
     estimate: str  # how the error was estimated
     floor: float  # the conditioning floor, included in `error`
+    axial: numpy.ndarray  # z = cos(alpha) s at the samples
+
+    @property
+    def method(self):
+        return f"spectral (piecewise Chebyshev on {self.grid.panels} panels, turning angle then position)"
 
 
 def on_mesh(grid, turning_rate, alpha, x0):
     """theta and the canonical x, y on a fixed mesh, in the mesh's precision: (values of theta', t_x,
     t_y at the points (3, panels, degree), their antiderivatives at the panels' left ends (3, panels))."""
     sa = math.sin(alpha)
-    rates = turning_rate(grid.points).reshape(1, grid.panels, grid.degree)
-    theta, theta_offsets, _ = integrate(grid, rates, (0.0,), angle=True)  # modulo 2 pi
-    tangent = numpy.concatenate([-sa * numpy.sin(theta), sa * numpy.cos(theta)])
-    _, x_offsets, _ = integrate(grid, tangent, (x0, 0.0), points=False)
-    return numpy.concatenate([rates, tangent]), numpy.concatenate([theta_offsets, x_offsets])
+    rates = turning_rate(grid.points)
+    values = numpy.empty((3, grid.panels, grid.degree), dtype=rates.dtype)
+    values[0] = rates.reshape(grid.panels, grid.degree)
+    theta, theta_offsets, _ = integrate(grid, values[:1], (0.0,), angle=True)  # modulo 2 pi
+    numpy.sin(theta[0], out=values[1])
+    values[1] *= -sa
+    numpy.cos(theta[0], out=values[2])
+    values[2] *= sa
+    _, x_offsets, _ = integrate(grid, values[1:], (x0, 0.0), points=False)
+    offsets = numpy.empty((3, grid.panels), dtype=values.dtype)
+    offsets[0], offsets[1:] = theta_offsets[0], x_offsets
+    return values, offsets
 
 
 def _sampled_curve(grid, values, offsets, alpha, method, decision, samples, spent):
@@ -198,8 +210,10 @@ def _sampled_curve(grid, values, offsets, alpha, method, decision, samples, spen
     def on_samples(what):
         if what == "angle":
             return at_samples(grid, values[:1], offsets[:1])[0]
-        found = at_samples(grid, values[1:], offsets[1:])
-        return numpy.stack([found[0], found[1], ca * samples])
+        found = numpy.empty((3, samples.size))
+        found[:2] = at_samples(grid, values[1:], offsets[1:])
+        found[2] = decision.axial
+        return found
 
     return Curve(angle, position, method, decision.error, spent + values.size // 3,
                  not decision.note, decision.note, samples, on_samples, decision.floor)
@@ -220,9 +234,7 @@ def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NOD
         if decided is not None:
             decided["curve"] = decision
     values, offsets = on_mesh(decision.grid, turning_rate, alpha, x0)
-    return _sampled_curve(decision.grid, values, offsets, alpha,
-                          f"spectral (piecewise Chebyshev on {decision.grid.panels} panels, turning angle then position)",
-                          decision, samples, spent)
+    return _sampled_curve(decision.grid, values, offsets, alpha, decision.method, decision, samples, spent)
 
 
 def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples):
@@ -257,7 +269,7 @@ def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, s
                 f"(estimated by {how}){below}")
     else:
         note = ""
-    return CurveMesh(grid, error, note, theta.evaluations + x.evaluations, how, floor)
+    return CurveMesh(grid, error, note, theta.evaluations + x.evaluations, how, floor, axis_cosine(alpha) * samples)
 
 
 def coarsened(grid, error, floor, turning_rate, alpha, x0, samples, tolerance):

@@ -376,10 +376,13 @@ def compute(scene, want=None):
 
 def _summary(state, quantities, seconds):
     scene, fields, values = state.scene, state.fields, state.values
+    if "summary" not in state.decided:  # the scene's name and constants: the same on every call
+        state.decided["summary"] = scene.name, {k: float(v) for k, v in fields.constants.items()}
+    name, constants = state.decided["summary"]
     summary = {
-        "scene": scene.name, "family": scene.family, "verdict": state.verdict, "expected": scene.expect,
+        "scene": name, "family": scene.family, "verdict": state.verdict, "expected": scene.expect,
         "length": scene.length, "samples": scene.samples, "tolerance": scene.tolerance,
-        "constants": {k: float(v) for k, v in fields.constants.items()},
+        "constants": dict(constants),
         "axis_angle": fields.axis_angle, "initial_radius": fields.initial_radius,
         "computed": state.computed, "warnings": state.warnings,
         "seconds": round(seconds, 6),

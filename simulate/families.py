@@ -33,8 +33,8 @@ class Fields:
     curve: object = None  # the turning angle and canonical centerline, when the family computes them itself
 
 
-def _zeros(points):
-    return numpy.zeros_like(numpy.asarray(points, dtype=float))
+def _zeros(points):  # float64, or extended precision kept
+    return numpy.zeros_like(points if getattr(points, "dtype", None) == numpy.longdouble else numpy.asarray(points, dtype=float))
 
 
 def generalized_helix(scene):
