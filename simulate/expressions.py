@@ -9,7 +9,7 @@ import numpy
 
 from . import formula
 from .errors import SceneError
-from .formula import FUNCTIONS, exact_number  # noqa: F401  (the parser's vocabulary, re-exported)
+from .formula import FUNCTIONS  # noqa: F401  (the parser's vocabulary, re-exported)
 from .intervals import NotEnclosable, compile_interval, pieces_for, prove
 
 MAX_OPERATIONS = 5000  # size of a derivative's expression (sympy count_ops)

@@ -22,7 +22,6 @@ S = ("s",)
 PI, E = ("pi",), ("E",)
 ZERO, ONE = ("number", Fraction(0)), ("number", Fraction(1))
 FUNCTIONS = ("sin", "cos", "tan", "exp", "log", "sqrt", "sinh", "cosh", "tanh", "abs")
-NONSMOOTH = ("sign", "heaviside")  # from derivatives of abs (with "delta")
 MAX_LENGTH = 2000
 MAX_EXPONENT = 64
 MAX_DEPTH = 60  # nesting of the expression's syntax tree
