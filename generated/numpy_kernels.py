@@ -13,11 +13,16 @@ def _real(x):
 def _shaped(value, *inputs):
     """value as a new array (float64, or longdouble if an input is) of the broadcast shape of the inputs
     (never one of the inputs)."""
-    value = numpy.asarray(value, dtype=numpy.result_type(numpy.float64, *inputs))
-    shape = numpy.broadcast(*inputs).shape
-    if value.shape == shape and not any(value is x for x in inputs):
+    dtype, shape, fresh = numpy.float64, (), True
+    for x in inputs:  # arrays (see _real); a loop, not numpy.broadcast: this runs on every call
+        if x.dtype == numpy.longdouble:
+            dtype = numpy.longdouble
+        if x.ndim and x.shape != shape:
+            shape = numpy.broadcast_shapes(shape, x.shape) if shape else x.shape
+        fresh = fresh and value is not x
+    if fresh and type(value) is numpy.ndarray and value.dtype == dtype and value.shape == shape:
         return value
-    return numpy.broadcast_to(value, shape).copy()
+    return numpy.broadcast_to(numpy.asarray(value, dtype=dtype), shape).copy()
 
 
 def _matrix(rows, *inputs):

@@ -8,6 +8,8 @@ Nothing here touches the disk but `load`. Bad input raises rods.SceneError, whos
 the file, the table and the key. The imports are deferred, so `rods --help` stays quick.
 """
 
+import functools
+
 __all__ = ["SceneError", "compute", "load", "loads"]
 
 
@@ -28,9 +30,15 @@ def loads(text, name="scene.toml"):
 def compute(scene, want=None):
     """Compute what the scene asks for (or `want`, a list of quantities) in memory: a Result with
     `.s`, `result[name]` (an (n,) or (n, k) array, `result["figure"]` PNG bytes) and `.summary`."""
+    return _compute_scene()(scene, want)
+
+
+@functools.cache
+def _compute_scene():
+    """simulate.compute.compute, imported on the first call (an import statement costs on every one)."""
     from simulate.compute import compute as compute_scene
 
-    return compute_scene(scene, want)
+    return compute_scene
 
 
 def __getattr__(name):

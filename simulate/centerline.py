@@ -32,14 +32,20 @@ class Curve:
     converged: bool = True
     note: str = ""
     samples: numpy.ndarray = None  # where `on_samples` evaluates faster than angle and position do
-    on_samples: Callable = None  # "angle" -> theta at the samples, "position" -> canonical x there (3, n)
+    on_samples: Callable = None  # ("angle" | "position", out) -> theta (n,) | canonical x (3, n) at the samples
     floor: float = None  # the conditioning floor included in `error`, where it was computed
 
     def angle_at(self, s):
-        return self.on_samples("angle") if self.on_samples is not None and s is self.samples else self.angle(s)
+        return self.on_samples("angle", None) if self.on_samples is not None and s is self.samples else self.angle(s)
 
-    def position_at(self, s):
-        return self.on_samples("position") if self.on_samples is not None and s is self.samples else self.position(s)
+    def position_at(self, s, out=None):
+        """The canonical x at s (3, n), written into `out` if given."""
+        if self.on_samples is not None and s is self.samples:
+            return self.on_samples("position", out)
+        if out is None:
+            return self.position(s)
+        out[...] = self.position(s)
+        return out
 
 
 PLANAR = math.pi / 2  # the axis angle of a planar curve, as the families set it
@@ -207,13 +213,13 @@ def _sampled_curve(grid, values, offsets, alpha, method, decision, samples, spen
         found, s = anywhere(s)
         return numpy.stack([found[1], found[2], ca * s])
 
-    def on_samples(what):
+    def on_samples(what, out):
         if what == "angle":
             return at_samples(grid, values[:1], offsets[:1])[0]
-        found = numpy.empty((3, samples.size))
-        found[:2] = at_samples(grid, values[1:], offsets[1:])
-        found[2] = decision.axial
-        return found
+        out = numpy.empty((3, samples.size)) if out is None else out
+        at_samples(grid, values[1:], offsets[1:], out[:2])
+        out[2] = decision.axial
+        return out
 
     return Curve(angle, position, method, decision.error, spent + values.size // 3,
                  not decision.note, decision.note, samples, on_samples, decision.floor)

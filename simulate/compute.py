@@ -49,7 +49,11 @@ class State:
         stacked = numpy.empty((len(columns), self.s.size))
         for row, column in zip(stacked, columns):
             row[...] = column  # a constant column broadcasts
-        if not numpy.isfinite(stacked).all():
+        self.keep(name, header, stacked)
+
+    def keep(self, name, header, stacked):
+        """Keep the table `stacked` (columns, samples), s first, as `table` does."""
+        if not numpy.logical_and.reduce(numpy.isfinite(stacked), axis=None):
             column, sample = numpy.argwhere(~numpy.isfinite(stacked))[0]
             raise SceneError(f"scene {self.scene.name}: {name}",
                              f"{header[column]} is not finite at s = {self.s[sample]:.9g} ({stacked[column, sample]})")
@@ -123,13 +127,15 @@ def centerline(state):
     scene = state.scene
     rotation, offset = _placement(state)
     shape = state.values["curve"]
-    points = shape.position_at(state.s)
+    stacked = numpy.empty((4, state.s.size))  # the table, written in place: s, then x
+    stacked[0] = state.s
+    points = shape.position_at(state.s, out=stacked[1:])
     if "placed as computed" not in state.decided:
         state.decided["placed as computed"] = numpy.array_equal(rotation, numpy.eye(3)) and not offset.any()
     if not state.decided["placed as computed"]:  # else x = I x + 0, exactly
-        points = rotation @ points + offset[:, None]
+        points[...] = rotation @ points + offset[:, None]
     state.values["centerline"] = points
-    state.table("centerline", ["s", "x", "y", "z"], [state.s, *points])
+    state.keep("centerline", ["s", "x", "y", "z"], stacked)
     error = abs(shape.error)
     if not shape.converged or not error <= scene.tolerance:
         reason = f": {shape.note}" if shape.note else ""
@@ -335,7 +341,9 @@ _PREPARED = weakref.WeakKeyDictionary()  # scene -> {want: (scene asking for it,
 def prepare(scene, want=None):
     """(the scene asking for `want`, its Prepared): validated once per scene and want, then kept."""
     key = None if want is None else ((want,) if isinstance(want, str) else tuple(want))
-    kept = _PREPARED.setdefault(scene, {})
+    kept = _PREPARED.get(scene)
+    if kept is None:
+        kept = _PREPARED[scene] = {}
     if key in kept:
         return kept[key]
     asked = scene if want is None else with_want(scene, want)
@@ -388,8 +396,11 @@ def _summary(state, quantities, seconds):
         "seconds": round(seconds, 6),
     }
     if scene.family in ("generalized-helix", "circular-helix", "lancret") and "placement" in state.decided:
-        rotation, offset = state.decided["placement"]
-        summary["helix_axis"] = {"point": [float(x) for x in offset], "direction": [float(x) for x in rotation[:, 2]]}
+        if "helix axis" not in state.decided:
+            rotation, offset = state.decided["placement"]
+            state.decided["helix axis"] = [float(x) for x in offset], [float(x) for x in rotation[:, 2]]
+        point, direction = state.decided["helix axis"]
+        summary["helix_axis"] = {"point": list(point), "direction": list(direction)}
     if scene.settings.get("closed") is True and "centerline" in values:
         points = values["centerline"]
         summary["closure_gap"] = float(numpy.linalg.norm(points[:, -1] - points[:, 0]))

@@ -20,6 +20,7 @@ LONG_EPS = float(numpy.finfo(numpy.longdouble).eps)
 NOISE = 1e-8  # relative tails below this may be noise rather than truncation
 CHUNK = 1 << 15  # points evaluated at once
 MESH_SAMPLES = 1 << 16  # samples whose maps a Mesh keeps
+DENSE_PANELS = 4  # a mesh of at most this many panels integrates by one matrix product (see Mesh.dense)
 TWO_PI = {numpy.dtype(float): 2 * numpy.pi, numpy.dtype(numpy.longdouble): 2 * numpy.arccos(numpy.longdouble(-1))}
 
 
@@ -217,18 +218,20 @@ class Mesh:
     the panel's weights padded to the fullest panel's count, `slot` where each sample lands. When
     padding would more than double the work (a few panels hold most samples), `weights` is used
     instead, gathered per sample. Beyond MESH_SAMPLES samples neither is kept: they are built a
-    chunk at a time when used.
+    chunk at a time when used. A mesh of few panels also keeps `dense`, the whole integration as
+    one matrix, which `integrate` then applies in one product instead of panel sums.
     """
     edges: numpy.ndarray  # (panels + 1,) float64
     points: numpy.ndarray  # (panels * degree,) in dtype
     half: numpy.ndarray  # (panels,) half widths
-    at_points: numpy.ndarray  # (degree, degree)
-    total: numpy.ndarray  # (degree,)
+    at_points: numpy.ndarray  # (degree, degree + 1): to the antiderivative at the points, then at the end
+    total: numpy.ndarray  # (degree,): to the antiderivative at the end
     sample_panel: numpy.ndarray  # (samples,) panel of each sample
     weights: numpy.ndarray  # (samples, degree), half width included
     blocks: numpy.ndarray  # (panels, degree, fullest) or None
     slot: numpy.ndarray  # (samples,) position of each sample within its panel's block
     samples: numpy.ndarray = None  # kept where the maps are built when used (more than MESH_SAMPLES)
+    dense: numpy.ndarray = None  # at most DENSE_PANELS panels: values -> antiderivative at the points, left ends, end
     _where: dict = field(default_factory=dict, compare=False)  # components -> indices into the products
 
     @property
@@ -239,17 +242,23 @@ class Mesh:
     def degree(self):
         return self.total.size
 
+    @property
+    def sample_count(self):
+        return (self.samples if self.weights is None else self.sample_panel).size
+
 
 def mesh(edges, samples, degree=DEGREE, dtype=float):
     """The Mesh on `edges` for sorted `samples` in [edges[0], edges[-1]], computed in `dtype`."""
-    points, at_points, total, to_antiderivative = sample_rule(degree, dtype)
+    points, _, total, to_antiderivative = sample_rule(degree, dtype)
+    at_points = _at_points_and_end(degree, numpy.dtype(dtype))
     edges = numpy.asarray(edges, dtype=float)
     lo, hi = edges[:-1].astype(dtype), edges[1:].astype(dtype)
     half = (hi - lo) / 2
     flat = (lo[:, None] + half[:, None] * (points[None, :] + 1)).reshape(-1)
+    dense = _dense(half, at_points) if half.size <= DENSE_PANELS else None
     samples = numpy.asarray(samples, dtype=float)
     if samples.size > MESH_SAMPLES:  # the maps are built a chunk at a time when used: memory stays bounded
-        return Mesh(edges, flat, half, at_points, total, None, None, None, None, samples)
+        return Mesh(edges, flat, half, at_points, total, None, None, None, None, samples, dense)
     panel = numpy.clip(numpy.searchsorted(edges, samples, side="right") - 1, 0, half.size - 1)
     x = numpy.clip((2 * samples.astype(dtype) - lo[panel] - hi[panel]) / (hi[panel] - lo[panel]), -1, 1)
     basis = numpy.cos(numpy.arccos(x)[:, None] * numpy.arange(degree + 1, dtype=dtype))  # T_k at the samples
@@ -261,7 +270,31 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
         slot = numpy.arange(samples.size) - (numpy.cumsum(counts) - counts)[panel]
         blocks = numpy.zeros((half.size, degree, fullest), dtype=dtype)
         blocks[panel, :, slot] = weights
-    return Mesh(edges, flat, half, at_points, total, panel, weights, blocks, slot, samples)
+    return Mesh(edges, flat, half, at_points, total, panel, weights, blocks, slot, samples, dense)
+
+
+def _dense(half, at_points):
+    """(points, points + panels + 1): values at all the points -> their antiderivative from 0 at
+    the points, at each panel's left end, and at the end. Panel p's whole integral reaches every
+    later point, every later left end and the end."""
+    degree, panels = at_points.shape[0], half.size
+    count = panels * degree
+    dense = numpy.zeros((count, count + panels + 1), dtype=at_points.dtype)
+    for p in range(panels):
+        rows = slice(p * degree, (p + 1) * degree)
+        dense[rows, rows] = half[p] * at_points[:, :-1]
+        whole = half[p] * at_points[:, -1:]
+        dense[rows, (p + 1) * degree:count] = whole
+        dense[rows, count + p + 1:] = whole
+    return dense
+
+
+@lru_cache(maxsize=None)
+def _at_points_and_end(degree, dtype):
+    """(degree, degree + 1): values at a panel's points -> their antiderivative at the points and
+    at the panel's end, per unit half width (one matrix product for both)."""
+    _, at_points, total, _ = sample_rule(degree, dtype)
+    return numpy.hstack([at_points, total[:, None]])
 
 
 def integrate(grid, values, start, points=True, angle=False):
@@ -269,35 +302,64 @@ def integrate(grid, values, start, points=True, angle=False):
     (at the points (None unless `points`), the value at each panel's left end (components, panels),
     at the end). `angle`: the values at the points are reduced modulo 2 pi, from the running sum in
     extended precision, so that their sines and cosines do not inherit the rounding of a large angle."""
-    increments = (values @ grid.total) * grid.half
+    if grid.dense is not None:
+        return _integrate_dense(grid, values, start, points, angle)
+    scaled = values * grid.half[:, None]
+    if points:
+        both = scaled @ grid.at_points  # (components, panels, degree + 1): at the points, then at the end
+        at_points, increments = both[..., :-1], both[..., -1]
+    else:
+        increments = scaled @ grid.total
     extended = grid.half.size > 64 and values.dtype != numpy.longdouble  # many panels: sum in extended precision
     partial = increments.cumsum(axis=1, dtype=numpy.longdouble if extended else None)
-    partial += numpy.reshape(start, (-1, 1))
+    for row, value in enumerate(start):
+        if value:  # a row at a time: cheaper than an array of the starts, on the per-call path
+            partial[row] += value
     end = partial[:, -1].astype(values.dtype)  # a copy
     partial -= increments
     offsets = partial.astype(values.dtype) if extended else partial
     if not points:
         return None, offsets, end
     base = (partial % TWO_PI[partial.dtype]).astype(values.dtype) if angle else offsets
-    at_points = values @ grid.at_points
-    at_points *= grid.half[:, None]
     at_points += base[:, :, None]
     return at_points, offsets, end
 
 
-def at_samples(grid, values, offsets):
+def _integrate_dense(grid, values, start, points, angle):
+    """`integrate` on a mesh of few panels: one product with grid.dense (the sums in the values'
+    precision; the angle reduced at the points)."""
+    components, panels, degree = values.shape
+    count = panels * degree
+    dense = grid.dense if points else grid.dense[:, count:]
+    found = values.reshape(components, count) @ dense
+    for row, value in enumerate(start):
+        if value:
+            found[row] += value
+    at_points = None
+    if points:
+        at_points = found[:, :count].reshape(components, panels, degree)
+        if angle:
+            at_points %= TWO_PI[found.dtype]
+    return at_points, found[:, -panels - 1:-1], found[:, -1].copy()
+
+
+def at_samples(grid, values, offsets, out=None):
     """The antiderivatives of `values` (components, panels, degree), whose values at the panels'
-    left ends are `offsets`, at the grid's samples: (components, samples)."""
-    if grid.weights is None:
-        chunks = [mesh(grid.edges, grid.samples[first:first + CHUNK], grid.degree, grid.points.dtype)
-                  for first in range(0, grid.samples.size, CHUNK)]
-        return numpy.concatenate([at_samples(chunk, values, offsets) for chunk in chunks], axis=1)
-    start = offsets.take(grid.sample_panel, axis=1)
-    if grid.blocks is None:
-        return start + numpy.einsum("csk,sk->cs", values[:, grid.sample_panel, :], grid.weights)
+    left ends are `offsets`, at the grid's samples: (components, samples), written into `out` if given."""
     components = values.shape[0]
+    out = numpy.empty((components, grid.sample_count), dtype=values.dtype) if out is None else out
+    if grid.weights is None:
+        for first in range(0, grid.samples.size, CHUNK):
+            chunk = mesh(grid.edges, grid.samples[first:first + CHUNK], grid.degree, grid.points.dtype)
+            at_samples(chunk, values, offsets, out[:, first:first + CHUNK])
+        return out
+    if grid.blocks is None:
+        numpy.einsum("csk,sk->cs", values[:, grid.sample_panel, :], grid.weights, out=out)
+        out += offsets.take(grid.sample_panel, axis=1)
+        return out
     if components not in grid._where:
         where = (grid.sample_panel * components)[None, :] + numpy.arange(components)[:, None]
         grid._where[components] = where * grid.blocks.shape[2] + grid.slot
     products = numpy.matmul(values.transpose(1, 0, 2), grid.blocks)  # (panels, components, fullest)
-    return start + products.reshape(-1).take(grid._where[components])
+    products += offsets.T[:, :, None]  # each panel's left-end value, before the samples are gathered
+    return products.reshape(-1).take(grid._where[components], out=out)

@@ -106,3 +106,32 @@ def test_a_mesh_for_many_samples_keeps_no_per_sample_maps_and_samples_alike():
     assert found.shape == many.shape
     assert numpy.max(numpy.abs(found - numpy.sin(many))) < 1e-13
     assert numpy.max(numpy.abs(found[::7] - at_samples(small, values, offsets)[0])) < 1e-14
+
+
+@pytest.mark.parametrize("dtype", [float, numpy.longdouble])
+@pytest.mark.parametrize("panels", [1, 3])
+def test_a_mesh_of_few_panels_integrates_by_its_dense_map_as_by_panel_sums(panels, dtype):
+    import dataclasses
+
+    from simulate.spectral import DENSE_PANELS, TWO_PI, integrate, mesh
+
+    edges = numpy.r_[0.0, numpy.cumsum(numpy.linspace(1.0, 2.0, panels))] * 7.0
+    grid = mesh(edges, numpy.linspace(0.0, edges[-1], 11), dtype=dtype)
+    assert panels <= DENSE_PANELS and grid.dense is not None
+    summed = dataclasses.replace(grid, dense=None)
+    values = numpy.stack([5 * numpy.cos(grid.points), numpy.exp(grid.points / 20)]).reshape(2, panels, -1)
+    for angle in (False, True):
+        dense, by_panels = integrate(grid, values, (0.5, -3.0), angle=angle), integrate(summed, values, (0.5, -3.0), angle=angle)
+        for found, expected in zip(dense, by_panels):
+            assert found.dtype == expected.dtype == numpy.dtype(dtype)
+            difference = found - expected
+            if angle and found is dense[0]:  # the angle is reduced, by either path, to the same angle modulo 2 pi
+                turn = TWO_PI[numpy.dtype(dtype)]
+                difference = numpy.remainder(difference + turn / 2, turn) - turn / 2
+            assert numpy.max(numpy.abs(difference)) < 1e3 * numpy.finfo(dtype).eps
+    # the antiderivative itself: 5 sin(s) + 0.5 and 20 (exp(s / 20) - 1) - 3 at the points
+    at_points, _, end = integrate(grid, values, (0.5, -3.0))
+    exact = numpy.stack([5 * numpy.sin(grid.points) + 0.5, 20 * numpy.expm1(grid.points / 20) - 3.0]).reshape(2, panels, -1)
+    assert numpy.max(numpy.abs(at_points - exact)) < 1e-11
+    assert numpy.max(numpy.abs(end - exact[:, -1, -1] - [5 * numpy.sin(edges[-1]) - 5 * numpy.sin(grid.points[-1]),
+                                                        20 * (numpy.exp(edges[-1] / 20) - numpy.exp(grid.points[-1] / 20))])) < 1e-11
