@@ -8,8 +8,10 @@ whose true error is within our estimate (the accuracy the scene vouches for). Th
 DOP853 on the turning-angle system with a hand-written scalar right-hand side, built once outside
 the timed call, asked for the same samples (`t_eval`), at the loosest rtol (half decades) whose
 centerline meets the tolerance; and nested scipy.integrate.quad (x(L) alone). All are loop
-medians (timeit's autorange, then repeats). Error: the largest |x - x_ref| over every 13th sample
-and the last, against 25-digit references.
+medians (timeit's autorange, then repeats); ours, the fixed mesh and DOP853 take turns
+(`side_by_side`), and their ratios are medians over the rounds of loops run back to back, so
+that a swing of the machine's load moves both sides of a ratio alike. Error: the largest
+|x - x_ref| over every 13th sample and the last, against 25-digit references.
 """
 import dataclasses
 import math
@@ -41,6 +43,24 @@ def loop_seconds(call, repeats=REPEATS):
     timer = timeit.Timer(call)
     number, _ = timer.autorange()
     return statistics.median(timer.repeat(repeats, number)) / number
+
+
+def side_by_side(calls, repeats=REPEATS):
+    """Seconds per call of each of `calls` (name -> call), timed in turns: every round runs each
+    call's loop (as long as timeit's autorange makes it, found once), so that the machine's load
+    drifts over all of them alike. Returns (name -> median seconds, name -> seconds in each round)."""
+    timers = {name: timeit.Timer(call) for name, call in calls.items()}
+    numbers = {name: timer.autorange()[0] for name, timer in timers.items()}
+    rounds = {name: [] for name in calls}
+    for _ in range(repeats):
+        for name, timer in timers.items():
+            rounds[name].append(timer.timeit(numbers[name]) / numbers[name])
+    return {name: statistics.median(found) for name, found in rounds.items()}, rounds
+
+
+def round_ratio(rounds, slower, faster):
+    """The median over the rounds of slower / faster, the two loops of a round run back to back."""
+    return statistics.median(a / b for a, b in zip(rounds[slower], rounds[faster]))
 
 
 def dop853_sampled(problem_, samples, rtol):
@@ -102,8 +122,9 @@ def fixed_sampled(problem_, panels, samples):
 
 
 def best_fixed(problem_, samples, target_error, error_of, most=1 << 16):
-    """(panels, seconds, error) of the fewest equal panels whose x(L) is within target_error:
-    doubled until it is, then bisected (the error falls with the panels down to rounding)."""
+    """(panels, the sampled centerline's call, its error) of the fewest equal panels whose samples
+    are within target_error: doubled until they are, then bisected (the error falls with the panels
+    down to rounding)."""
     meets = lambda panels: error_of(fixed_sampled(problem_, panels, samples)()) <= target_error
     high = 1
     while not meets(high):
@@ -115,7 +136,7 @@ def best_fixed(problem_, samples, target_error, error_of, most=1 << 16):
         middle = (low + high) // 2
         low, high = (low, middle) if meets(middle) else (middle, high)
     solve = fixed_sampled(problem_, high, samples)
-    return high, loop_seconds(solve), error_of(solve())
+    return high, solve, error_of(solve())
 
 
 def fixed_end_seconds(problem_, panels):
@@ -136,8 +157,7 @@ def dop853_to(problem_, samples, tolerance, error_of, start):
         if error <= tolerance:
             break
     error, rtol, solve, once = min(tried, key=lambda found: found[0])
-    seconds = loop_seconds(solve, repeats=3) if once < 1.0 else once  # a run of seconds is its own median
-    return {"rtol": rtol, "seconds": seconds, "error": error, "met": error <= tolerance}
+    return {"rtol": rtol, "solve": solve, "once": once, "error": error, "met": error <= tolerance}
 
 
 def row(name, length, tolerance=None, quad=True):
@@ -154,10 +174,16 @@ def row(name, length, tolerance=None, quad=True):
     ours_error = error_of(result["centerline"].T)
     computed = result.summary["computed"]["centerline"]
     first = statistics.median(_first_call(scene) for _ in range(3))
-    ours_seconds = loop_seconds(lambda: rods.compute(scene))
     # the fixed mesh that reaches what the scene vouches for: a true error within our estimate
-    panels, fixed_seconds, fixed_error = best_fixed(problem(scene), samples, computed["error_estimate"], error_of)
+    panels, fixed, fixed_error = best_fixed(problem(scene), samples, computed["error_estimate"], error_of)
     theirs = dop853_to(problem(scene), samples, scene.tolerance, error_of, start=min(1e-4, 100 * scene.tolerance * 130.0 / length))
+    calls = {"ours": lambda: rods.compute(scene)} | ({"fixed": fixed} if fixed else {})
+    if theirs["once"] < 1.0:  # else a run of seconds is its own median, beside loops of ours
+        calls["dop853"] = theirs["solve"]
+    seconds, rounds = side_by_side(calls)
+    ours_seconds, fixed_seconds = seconds["ours"], seconds.get("fixed")
+    dop853_seconds = seconds.get("dop853", theirs["once"])
+    ratio = round_ratio(rounds, "dop853", "ours") if "dop853" in rounds else dop853_seconds / ours_seconds
     careful = {"epsabs": None, "seconds": None, "error": None}
     if quad and length <= 1e3:  # nested quad costs the square of the panels: only the short rod
         for epsabs in EPSABS:
@@ -171,9 +197,9 @@ def row(name, length, tolerance=None, quad=True):
             "ours_estimate": computed["error_estimate"], "ours_method": computed["method"],
             "fixed_panels": panels, "fixed_seconds": fixed_seconds, "fixed_error": fixed_error,
             "fixed_end_point_seconds": fixed_end_seconds(problem(scene), panels) if panels else None,
-            "adaptive_over_fixed": ours_seconds / fixed_seconds if fixed_seconds else None,
-            "dop853_seconds": theirs["seconds"], "dop853_error": theirs["error"], "dop853_rtol": theirs["rtol"],
-            "dop853_met": theirs["met"], "ratio": theirs["seconds"] / ours_seconds,
+            "adaptive_over_fixed": round_ratio(rounds, "ours", "fixed") if fixed else None,
+            "dop853_seconds": dop853_seconds, "dop853_error": theirs["error"], "dop853_rtol": theirs["rtol"],
+            "dop853_met": theirs["met"], "ratio": ratio, "rounds": rounds,
             "quad_seconds": careful["seconds"], "quad_error": careful["error"], "quad_epsabs": careful["epsabs"]}
 
 

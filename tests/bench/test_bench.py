@@ -1,6 +1,7 @@
 """The bench's parts: references, methods, the headline rule and the outputs (no timing is asserted)."""
 import csv
 import json
+import statistics
 
 import mpmath
 import numpy
@@ -126,10 +127,13 @@ def test_the_user_path_times_rods_compute_against_the_fixed_mesh_and_dop853_with
     found = row("fig2c", 130.0)
     assert found["samples"] == 1301 and found["ours_error"] <= found["tolerance"] <= 1e-10
     assert found["dop853_met"] and found["dop853_error"] <= found["tolerance"]
-    assert found["ratio"] == found["dop853_seconds"] / found["ours_seconds"]
+    rounds = found["rounds"]  # timed in turns: each ratio is the median over rounds of back-to-back loops
+    assert len(rounds["ours"]) == len(rounds["fixed"]) == len(rounds["dop853"]) >= 3
+    assert found["ratio"] == statistics.median(d / o for d, o in zip(rounds["dop853"], rounds["ours"]))
+    assert found["ours_seconds"] == statistics.median(rounds["ours"])
     assert found["ours_error"] <= found["ours_estimate"]  # tightness is tested in tests/hard/test_estimates.py
     assert found["fixed_error"] <= found["ours_estimate"] and found["fixed_panels"] >= 1
-    assert found["adaptive_over_fixed"] == found["ours_seconds"] / found["fixed_seconds"]
+    assert found["adaptive_over_fixed"] == statistics.median(o / f for o, f in zip(rounds["ours"], rounds["fixed"]))
     assert found["ours_first_call_seconds"] > found["ours_seconds"]  # the first call also decides the mesh
     assert found["quad_error"] <= found["tolerance"] and found["quad_seconds"] > 0
     solution = dop853_sampled(shipped("fig2c"), numpy.linspace(0, 130, 7), 1e-8)()
