@@ -7,7 +7,7 @@ are adaptive piecewise-Chebyshev antiderivatives.
 """
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from typing import Callable
 
 import numpy
@@ -173,7 +173,7 @@ class CurveMesh:
     floor: float  # the conditioning floor, included in `error`
     axial: numpy.ndarray  # z = cos(alpha) s at the samples
 
-    @property
+    @cached_property  # read on every call
     def method(self):
         return f"spectral (piecewise Chebyshev on {self.grid.panels} panels, turning angle then position)"
 
