@@ -15,8 +15,8 @@ import numpy
 from .expressions import linear_coefficients
 from .errors import SceneError
 from .features import breakpoints
-from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, TWO_PI, Mesh, antiderivative, at_samples, integrate, mesh,
-                       node_integration, nodes)
+from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, TWO_PI, Mesh, antiderivative, antiderivative_at, at_samples,
+                       integrate, mesh, node_integration, nodes)
 
 FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from (then bisected where needed)
 MEASURED_SAMPLES = 4096  # at most this many samples (and three points inside every panel) measure the error
@@ -342,11 +342,13 @@ def extended_error(grid, turning_rate, alpha, x0, samples):
     found = []
     for edges, dtype in ((grid.edges, float), (grid.edges, numpy.longdouble),
                          (numpy.sort(numpy.concatenate([grid.edges, middles])), numpy.longdouble)):
-        on = mesh(edges, where, dtype=dtype)
+        # float64 as every call evaluates it (the Mesh's sample maps); extended, by coefficients
+        on = mesh(edges, where if dtype is float else (), dtype=dtype)
         values, offsets = on_mesh(on, turning_rate, alpha, x0)
         if values.dtype != numpy.dtype(dtype):
             return None
-        found.append(at_samples(on, values, offsets)[1:])
+        x, x_offsets = values[1:], offsets[1:]
+        found.append(at_samples(on, x, x_offsets) if dtype is float else antiderivative_at(on, x, x_offsets, where))
     ours, same, fine = found
     # rounding of the extended sums, and of theta carried into x (uncorrelated from point to point)
     nodes, length = values.shape[1] * values.shape[2], float(grid.edges[-1])

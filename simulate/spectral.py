@@ -261,8 +261,7 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
         return Mesh(edges, flat, half, at_points, total, None, None, None, None, samples, dense)
     panel = numpy.clip(numpy.searchsorted(edges, samples, side="right") - 1, 0, half.size - 1)
     x = numpy.clip((2 * samples.astype(dtype) - lo[panel] - hi[panel]) / (hi[panel] - lo[panel]), -1, 1)
-    basis = numpy.cos(numpy.arccos(x)[:, None] * numpy.arange(degree + 1, dtype=dtype))  # T_k at the samples
-    weights = half[panel][:, None] * (basis @ to_antiderivative)
+    weights = half[panel][:, None] * (chebyshev.chebvander(x, degree) @ to_antiderivative)  # T_k by their recurrence
     counts = numpy.bincount(panel, minlength=half.size)
     fullest = int(counts.max()) if samples.size else 0
     blocks = slot = None
@@ -271,6 +270,21 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
         blocks = numpy.zeros((half.size, degree, fullest), dtype=dtype)
         blocks[panel, :, slot] = weights
     return Mesh(edges, flat, half, at_points, total, panel, weights, blocks, slot, samples, dense)
+
+
+def antiderivative_at(grid, values, offsets, points):
+    """The antiderivatives of `values` (components, panels, degree) on the grid's panels, whose values
+    at the panels' left ends are `offsets`, at any sorted points: (components, points). From each
+    panel's Chebyshev coefficients, in the values' precision: for one evaluation, cheaper than the
+    per-sample maps of a Mesh."""
+    dtype, edges = values.dtype, grid.edges
+    points = numpy.asarray(points, dtype=float)
+    panel = numpy.clip(numpy.searchsorted(edges, points, side="right") - 1, 0, grid.panels - 1)
+    lo, hi = edges[:-1].astype(dtype)[panel], edges[1:].astype(dtype)[panel]
+    x = numpy.clip((2 * points.astype(dtype) - lo - hi) / (hi - lo), -1, 1)
+    coefficients = (values @ sample_rule(grid.degree, dtype)[3].T) * grid.half.astype(dtype)[:, None]
+    basis = chebyshev.chebvander(x, grid.degree)
+    return offsets[:, panel] + numpy.einsum("sk,csk->cs", basis, coefficients[:, panel, :])
 
 
 def _dense(half, at_points):

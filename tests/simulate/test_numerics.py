@@ -135,3 +135,19 @@ def test_a_mesh_of_few_panels_integrates_by_its_dense_map_as_by_panel_sums(panel
     assert numpy.max(numpy.abs(at_points - exact)) < 1e-11
     assert numpy.max(numpy.abs(end - exact[:, -1, -1] - [5 * numpy.sin(edges[-1]) - 5 * numpy.sin(grid.points[-1]),
                                                         20 * (numpy.exp(edges[-1] / 20) - numpy.exp(grid.points[-1] / 20))])) < 1e-11
+
+
+@pytest.mark.parametrize("dtype", [float, numpy.longdouble])
+def test_evaluating_by_coefficients_agrees_with_the_sample_maps_and_the_antiderivative(dtype):
+    from simulate.spectral import antiderivative_at, at_samples, integrate, mesh
+
+    edges, points = numpy.array([0.0, 3.0, 4.5, 9.0, 12.0, 20.0, 26.0]), numpy.linspace(0.0, 26.0, 301)
+    grid = mesh(edges, points, dtype=dtype)
+    values = numpy.stack([numpy.cos(grid.points), 3 * grid.points ** 2]).reshape(2, edges.size - 1, -1)
+    _, offsets, _ = integrate(grid, values, (1.0, 0.0), points=False)
+    found = antiderivative_at(grid, values, offsets, points)
+    assert found.dtype == numpy.dtype(dtype)
+    assert numpy.max(numpy.abs(found - at_samples(grid, values, offsets))) < 1e3 * numpy.finfo(dtype).eps * 26.0 ** 3
+    exact = numpy.stack([numpy.sin(points.astype(dtype)) + 1, points.astype(dtype) ** 3])
+    assert numpy.max(numpy.abs(found[0] - exact[0])) < 1e-13
+    assert numpy.max(numpy.abs(found[1] - exact[1]) / 26.0 ** 3) < 1e-14
