@@ -203,8 +203,7 @@ def _sampled_curve(grid, values, offsets, alpha, method, decision, samples, spen
 
     def anywhere(s):
         s = numpy.asarray(s, dtype=float)
-        found = at_samples(mesh(grid.edges, s.reshape(-1)), values, offsets)
-        return found.reshape((3,) + s.shape), s
+        return antiderivative_at(grid, values, offsets, s).reshape((3,) + s.shape), s
 
     def angle(s):
         return anywhere(s)[0][0]
@@ -306,7 +305,7 @@ def reduced_angle(edges, turning_rate):
     increments = (rates @ grid.total) * grid.half
     partial = increments.cumsum(axis=1, dtype=numpy.longdouble) - increments
     offsets = (partial % TWO_PI[partial.dtype]).astype(float)
-    return lambda s: at_samples(mesh(edges, s), rates, offsets)[0]
+    return lambda s: antiderivative_at(grid, rates, offsets, s)[0]
 
 
 def conditioning_floor(grid, turning_rate, alpha, x0):

@@ -274,17 +274,21 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
 
 def antiderivative_at(grid, values, offsets, points):
     """The antiderivatives of `values` (components, panels, degree) on the grid's panels, whose values
-    at the panels' left ends are `offsets`, at any sorted points: (components, points). From each
-    panel's Chebyshev coefficients, in the values' precision: for one evaluation, cheaper than the
-    per-sample maps of a Mesh."""
+    at the panels' left ends are `offsets`, at any points (flattened): (components, points). From each
+    panel's Chebyshev coefficients, in the values' precision, CHUNK points at a time: for one
+    evaluation, cheaper than building the per-sample maps of a Mesh."""
     dtype, edges = values.dtype, grid.edges
-    points = numpy.asarray(points, dtype=float)
-    panel = numpy.clip(numpy.searchsorted(edges, points, side="right") - 1, 0, grid.panels - 1)
-    lo, hi = edges[:-1].astype(dtype)[panel], edges[1:].astype(dtype)[panel]
-    x = numpy.clip((2 * points.astype(dtype) - lo - hi) / (hi - lo), -1, 1)
+    points = numpy.asarray(points, dtype=float).reshape(-1)
     coefficients = (values @ sample_rule(grid.degree, dtype)[3].T) * grid.half.astype(dtype)[:, None]
-    basis = chebyshev.chebvander(x, grid.degree)
-    return offsets[:, panel] + numpy.einsum("sk,csk->cs", basis, coefficients[:, panel, :])
+    found = numpy.empty((values.shape[0], points.size), dtype=dtype)
+    for first in range(0, points.size, CHUNK):
+        chunk = points[first:first + CHUNK]
+        panel = numpy.clip(numpy.searchsorted(edges, chunk, side="right") - 1, 0, grid.panels - 1)
+        lo, hi = edges[:-1].astype(dtype)[panel], edges[1:].astype(dtype)[panel]
+        x = numpy.clip((2 * chunk.astype(dtype) - lo - hi) / (hi - lo), -1, 1)
+        basis = chebyshev.chebvander(x, grid.degree)
+        found[:, first:first + CHUNK] = offsets[:, panel] + numpy.einsum("sk,csk->cs", basis, coefficients[:, panel, :])
+    return found
 
 
 def _dense(half, at_points):

@@ -151,3 +151,15 @@ def test_evaluating_by_coefficients_agrees_with_the_sample_maps_and_the_antideri
     exact = numpy.stack([numpy.sin(points.astype(dtype)) + 1, points.astype(dtype) ** 3])
     assert numpy.max(numpy.abs(found[0] - exact[0])) < 1e-13
     assert numpy.max(numpy.abs(found[1] - exact[1]) / 26.0 ** 3) < 1e-14
+
+
+def test_evaluating_by_coefficients_takes_many_points_a_chunk_at_a_time_and_any_shape():
+    from simulate.spectral import CHUNK, antiderivative_at, integrate, mesh
+
+    grid = mesh(numpy.linspace(0.0, 30.0, 6), ())
+    values = numpy.cos(grid.points).reshape(1, 5, -1)
+    _, offsets, _ = integrate(grid, values, (0.0,), points=False)
+    many = numpy.linspace(0.0, 30.0, CHUNK + 5)[::-1]  # more than a chunk, and not sorted
+    assert numpy.max(numpy.abs(antiderivative_at(grid, values, offsets, many)[0] - numpy.sin(many))) < 1e-13
+    square = many[:12].reshape(3, 4)
+    assert antiderivative_at(grid, values, offsets, square).shape == (1, 12)
