@@ -7,9 +7,7 @@ hashing, a row file per point (atomic), and sweep.csv/sweep.json; overhead per p
 speed-up is in process / two workers. Each folder is fresh, so nothing is resumed.
 """
 import copy
-import statistics
 import tempfile
-import time
 import tomllib
 from pathlib import Path
 
@@ -18,6 +16,7 @@ from simulate.compute import compute
 from simulate.scene import from_document
 
 from .problems import SCENES
+from .user_path import side_by_side
 
 POINTS = 48
 GOAL_MS = 5.0
@@ -28,17 +27,6 @@ def _study():
     document["output"]["want"] = ["stability"]
     return sweep.Study("greenhill", document, [sweep.Axis("rod.torsional_moment", tuple(0.5 + 0.02 * k for k in range(POINTS)))],
                        ("stability",))
-
-
-def _interleaved(calls, repeats):
-    """Median seconds of each call, the calls taking turns so that the machine's load drifts over all alike."""
-    times = [[] for _ in calls]
-    for _ in range(repeats):
-        for call, found in zip(calls, times):
-            started = time.perf_counter()
-            call()
-            found.append(time.perf_counter() - started)
-    return [statistics.median(found) for found in times]
 
 
 def measure(quick):
@@ -57,7 +45,8 @@ def measure(quick):
         return call
 
     direct()  # warm: imports and the generated kernels
-    plain, one, two = _interleaved([direct, swept(1), swept(2)], repeats)
+    seconds, _ = side_by_side({"direct": direct, "one": swept(1), "two": swept(2)}, repeats)
+    plain, one, two = seconds["direct"], seconds["one"], seconds["two"]
     overhead_ms = 1e3 * (one - plain) / POINTS
     return {"points": POINTS, "direct_seconds": plain, "in_process_seconds": one, "two_workers_seconds": two,
             "overhead_ms_per_point": overhead_ms, "goal_ms": GOAL_MS, "goal_met": overhead_ms <= GOAL_MS,
