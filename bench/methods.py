@@ -13,7 +13,7 @@ import mpmath
 import numpy
 
 from simulate import magnus
-from simulate.centerline import canonical_frame, fixed_end_point, spectral_curve
+from simulate.solvers.centerline import canonical_frame, fixed_end_point, spectral_curve
 
 from .reference import graded_edges, end_point
 
@@ -52,7 +52,7 @@ def _scalar_system(problem):
     """The turning-angle system as a user would write it by hand: math on floats, theta' = strength / B."""
     from sympy import lambdify
 
-    from simulate.expressions import S
+    from simulate.scene.expressions import S
 
     bending = lambdify(S, problem.bending.expr, "math")
     strength = float(problem.turning_rate(numpy.array([0.0]))[0]) * bending(0.0)

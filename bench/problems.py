@@ -13,10 +13,10 @@ from typing import Callable
 import mpmath
 
 from generated import mpmath_kernels as mp_kernels
-from simulate.expressions import linear_coefficients
+from simulate.scene.expressions import linear_coefficients
 from simulate.families import fields as family_fields
-from simulate.features import breakpoints
-from simulate.scene import load
+from simulate.scene.features import breakpoints
+from simulate.scene.schema import load
 
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
 
@@ -32,7 +32,7 @@ class Problem:
     initial_radius: float
     high_precision: Callable  # () -> (rate(s), alpha, x0, B(s, order)) at the current mpmath precision
     linear: bool = False  # B linear or constant: the end point has a closed form
-    breaks: tuple = ()  # initial panel edges around the dips of B (simulate.features)
+    breaks: tuple = ()  # initial panel edges around the dips of B (simulate.scene.features)
     bending: object = None  # the scene's Profile (its SymPy expression is `bending.expr`)
 
 

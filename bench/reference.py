@@ -11,7 +11,7 @@ from functools import lru_cache
 import mpmath
 import numpy
 
-from simulate.spectral import antiderivative
+from simulate.solvers.spectral import antiderivative
 
 from .problems import tangent
 

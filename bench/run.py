@@ -8,7 +8,7 @@ import time
 from importlib import metadata
 from pathlib import Path
 
-from simulate.output import write_atomic
+from simulate.output.files import write_atomic
 
 from . import costs
 from . import stability as stability_bench
@@ -83,7 +83,7 @@ def _markdown(records, summary):
         f"the minimal SciPy script writing the same samples {summary['startup']['scipy_script_seconds']:.3g} s: "
         f"{summary['startup']['ratio']:.2f}x (goal: at most 1x, {'met' if summary['startup_goal_met'] else 'NOT met'}). A "
         "centerline-only scene never imports SymPy: the scene parser reads expressions into its own tree "
-        "(simulate/formula.py); SymPy comes in for derivatives of B.", "",
+        "(simulate/scene/formula.py); SymPy comes in for derivatives of B.", "",
         "## Stability: the critical length of fig2b", "",
         f"Goal: 1e-10 relative in at most {summary['stability']['goal']['goal_seconds'] * 1e3:g} ms through rods.compute "
         f"({'met' if summary['stability']['goal']['goal_met'] else 'NOT met'}); reference {summary['stability']['reference']!r} "

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from simulate import sweep
 from simulate.compute import compute
-from simulate.scene import from_document
+from simulate.scene.schema import from_document
 
 from .problems import SCENES
 from .user_path import side_by_side

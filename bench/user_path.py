@@ -27,8 +27,8 @@ import mpmath
 import numpy
 
 import rods
-from simulate.centerline import axis_cosine, fixed_end_point, on_mesh
-from simulate.spectral import at_samples, mesh
+from simulate.solvers.centerline import axis_cosine, fixed_end_point, on_mesh
+from simulate.solvers.spectral import at_samples, mesh
 
 from .methods import _scalar_system
 from .problems import SCENES, problem

@@ -15,14 +15,14 @@ __all__ = ["SceneError", "compute", "load", "loads"]
 
 def load(path):
     """Read and validate a scene file (TOML) into a Scene."""
-    from simulate.scene import load as load_scene
+    from simulate.scene.schema import load as load_scene
 
     return load_scene(path)
 
 
 def loads(text, name="scene.toml"):
     """Validate scene text; `name` stands for the file in messages."""
-    from simulate.scene import loads as loads_scene
+    from simulate.scene.schema import loads as loads_scene
 
     return loads_scene(text, name)
 
@@ -43,7 +43,7 @@ def _compute_scene():
 
 def __getattr__(name):
     if name == "SceneError":
-        from simulate.errors import SceneError
+        from simulate.scene.errors import SceneError
 
         return SceneError
     raise AttributeError(f"module 'rods' has no attribute {name!r}")

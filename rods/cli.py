@@ -122,7 +122,7 @@ def _output_problem(out):
 
 
 def _scene(args):
-    from simulate.errors import SceneError
+    from simulate.scene.errors import SceneError
 
     problem = _output_problem(args.out)
     if problem:
@@ -131,7 +131,7 @@ def _scene(args):
     from simulate.compute import validate
     from simulate.plan import describe
     from simulate.run import run
-    from simulate.scene import load
+    from simulate.scene.schema import load
 
     status, stems = 0, {}
     command = getattr(args, "command", "scene")
@@ -247,7 +247,7 @@ def _progress(stream=None):
 
 
 def _sweep(args):
-    from simulate.errors import SceneError
+    from simulate.scene.errors import SceneError
     from simulate.sweep import failed, run_sweep, study
 
     try:

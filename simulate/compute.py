@@ -13,16 +13,16 @@ import numpy
 
 from generated import numpy_kernels as kernels
 
-from .centerline import canonical_frame, curve, placement, rate_kind
-from .errors import SceneError
-from .expressions import Profile
-from .formula import parse
+from .solvers.centerline import canonical_frame, curve, placement, rate_kind
+from .scene.errors import SceneError
+from .scene.expressions import Profile
+from .scene.formula import parse
 from .families import fields as family_fields
-from .features import breakpoints
+from .scene.features import breakpoints
 from .plan import GRAPH, plan
-from .scene import WANTS, check_wants
-from .spectral import DEGREE, antiderivative
-from .stability import critical_length, jacobi_matrix
+from .scene.schema import WANTS, check_wants
+from .solvers.spectral import DEGREE, antiderivative
+from .solvers.stability import critical_length, jacobi_matrix
 
 EQUILIBRIUM, NOT_EQUILIBRIUM = "equilibrium", "not-an-equilibrium"
 PANEL_LENGTH = 8.0  # the adaptive integrals' first mesh: one panel per 8 units of length
@@ -220,7 +220,7 @@ def stability(state):
 
 def figure(state):
     try:
-        from .figures import figure_png, stability_png
+        from .output.figures import figure_png, stability_png
     except ImportError as error:
         raise SceneError(f"scene {state.scene.name}: [output] want",
                          f"'figure' needs matplotlib ({error.name} is missing): pip install -e '.[figures]'") from None
@@ -228,7 +228,7 @@ def figure(state):
         state.values["stability_figure"] = stability_png(state.scene, state.values["stability"])
     points = state.values["centerline"]
     if state.scene.family == "design":
-        from .figures import design_png
+        from .output.figures import design_png
 
         state.values["figure"] = design_png(state.scene, state.s, points.T, state.values["curvature"],
                                             state.fields.bending(state.s))

@@ -7,10 +7,10 @@ import numpy
 
 from generated import numpy_kernels as kernels
 
-from .centerline import Curve
-from .errors import SceneError
-from .features import breakpoints
-from .spectral import antiderivative
+from .solvers.centerline import Curve
+from .scene.errors import SceneError
+from .scene.features import breakpoints
+from .solvers.spectral import antiderivative
 
 
 @dataclass
@@ -224,7 +224,7 @@ def _elastica_fields(scene, bending, moment, angle, fx, fy):
 
 
 def elastica(scene):
-    from .elastica import forward, start_force
+    from .solvers.elastica import forward, start_force
 
     B, settings = scene.bending, scene.settings
     k0 = settings["initial_curvature"]
@@ -308,8 +308,8 @@ def _helix_design(scene):
 def design(scene):
     if "target_torsion" in scene.settings:
         return _helix_design(scene)
-    from .centerline import spectral_curve
-    from .elastica import closest_to_uniform, design_basis, fit_target, start_force
+    from .solvers.centerline import spectral_curve
+    from .solvers.elastica import closest_to_uniform, design_basis, fit_target, start_force
 
     settings, length = scene.settings, scene.length
     where = f"scene {scene.path.name}: [solution]"

@@ -2,7 +2,7 @@
 from pathlib import Path
 
 from .compute import compute
-from .output import csv_text, json_text, strict as strict_json, write_folder
+from .output.files import csv_text, json_text, strict as strict_json, write_folder
 
 EXIT_OK, EXIT_TOLERANCE, EXIT_NOT_EQUILIBRIUM = 0, 1, 2
 

@@ -19,8 +19,8 @@ import tomllib
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from .errors import SceneError
-from .output import json_text, strict, write_atomic
+from .scene.errors import SceneError
+from .output.files import json_text, strict, write_atomic
 
 MAX_POINTS = 100_000
 TIMINGS = ("seconds",)  # columns that differ from run to run
@@ -146,8 +146,8 @@ def run_point(document, name, keep=None):
     """Run one point in this process; its row (never raises for a point that fails)."""
     from .compute import compute
     from .run import files_of, status_of
-    from .scene import from_document
-    from .output import write_folder
+    from .scene.schema import from_document
+    from .output.files import write_folder
 
     started = time.perf_counter()
     try:
@@ -194,7 +194,7 @@ class Study:
 
 def study(path, varied=()):
     """The scene file's document and its axes: --vary strings, or its [sweep] table."""
-    from .scene import _read, from_document
+    from .scene.schema import _read, from_document
 
     path = Path(path)
     label = f"scene {path.name}"
@@ -310,6 +310,6 @@ def _write(folder, the_study, table, resumed):
     write_atomic(folder / "sweep.csv", csv_of(the_study, table))
     write_atomic(folder / "sweep.json", json_text(strict(record)[0]))
     if "figure" in the_study.want and len(the_study.axes) <= 2:  # lines over one name, heat maps over two
-        from .figures import sweep_png
+        from .output.figures import sweep_png
 
         write_atomic(folder / "sweep.png", sweep_png(the_study.name, the_study.axes, table))

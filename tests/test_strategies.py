@@ -1,8 +1,8 @@
 """The strategies keep their promise: every drawn profile is at least 0.2 on [0, LENGTH], proved."""
 from hypothesis import given
 
-from simulate.formula import from_sympy
-from simulate.intervals import compile_interval, prove
+from simulate.scene.formula import from_sympy
+from simulate.scene.intervals import compile_interval, prove
 from tests.strategies import LENGTH, s, stiffness_profiles
 
 

@@ -4,7 +4,7 @@ import numpy
 from bench.problems import problem
 from bench.reference import reference
 from simulate.run import run
-from simulate.scene import load
+from simulate.scene.schema import load
 from tests.simulate.scenes import write_scene
 
 # min B = 2^-20 (about 1e-6), exactly representable; written without cancellation near the dip

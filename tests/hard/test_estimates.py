@@ -97,7 +97,7 @@ def test_a_float64_running_angle_would_be_caught_on_a_long_rod(monkeypatch):
     reduced = rods.compute(scene).summary["computed"]["centerline"]["error_estimate"]
     plain = spectral.integrate
     monkeypatch.setattr(spectral, "integrate", lambda *a, angle=False, **k: plain(*a, **k))
-    monkeypatch.setattr("simulate.centerline.integrate", spectral.integrate)
+    monkeypatch.setattr("simulate.solvers.centerline.integrate", spectral.integrate)
     fresh = dataclasses.replace(scene)
     unreduced = rods.compute(fresh).summary["computed"]["centerline"]["error_estimate"]
     assert unreduced > 20 * reduced
@@ -106,8 +106,8 @@ def test_a_float64_running_angle_would_be_caught_on_a_long_rod(monkeypatch):
 @pytest.mark.parametrize("panels", [2, 4, 8])
 def test_the_measured_error_of_a_mesh_too_coarse_is_still_an_upper_bound(panels):
     """Between the samples an interpolant errs most; the measurement looks at every point of the mesh."""
-    from simulate.centerline import extended_error, on_mesh
-    from simulate.spectral import at_samples, mesh
+    from simulate.solvers.centerline import extended_error, on_mesh
+    from simulate.solvers.spectral import at_samples, mesh
 
     scene = rods.load(SCENES / "inverse-nucleosome.toml")  # k_F = 0.3 + 0.1 cos(2 pi s / 10.5) on [0, 63]
     target, length = scene.settings["target"], scene.length

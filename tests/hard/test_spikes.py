@@ -6,9 +6,9 @@ import numpy
 import pytest
 
 from generated import mpmath_kernels
-from simulate.centerline import curve
+from simulate.solvers.centerline import curve
 from simulate.families import fields
-from simulate.features import dips
+from simulate.scene.features import dips
 
 from .cases import SOFT, end_point, reference_point, scene
 

@@ -12,8 +12,8 @@ import pytest
 
 from rods.cli import main
 from simulate.compute import compute
-from simulate.errors import SceneError
-from simulate.scene import load, loads
+from simulate.scene.errors import SceneError
+from simulate.scene.schema import load, loads
 from tests.simulate.scenes import SHIPPED, variant
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -271,7 +271,7 @@ def test_plan_refuses_what_the_run_refuses(tmp_path, capsys):
 
 def test_a_figure_without_matplotlib_names_the_extra(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "matplotlib", None)
-    monkeypatch.delitem(sys.modules, "simulate.figures", raising=False)
+    monkeypatch.delitem(sys.modules, "simulate.output.figures", raising=False)
     with pytest.raises(SceneError, match=r"figures\]"):
         compute(load(SHIPPED / "fig2b.toml"), want=["figure"])
 
@@ -297,7 +297,7 @@ def test_console_residuals_carry_their_exponent():
 
 def test_summary_json_is_strict_and_non_finite_values_become_null_with_a_warning():
     from simulate.compute import Result
-    from simulate.output import json_text
+    from simulate.output.files import json_text
     from simulate.run import files_of
 
     with pytest.raises(ValueError):
@@ -317,7 +317,7 @@ def test_a_closed_form_centerline_warns_when_its_rounding_exceeds_the_tolerance(
 
 @pytest.mark.parametrize("bending, verdict", [("1 + exp(1)*s", True), ("1 - exp(1)*s/10", True), ("1 - exp(1)*s", False)])
 def test_constants_such_as_e_are_enclosed_like_numbers(bending, verdict):
-    from simulate.expressions import Profile, parse
+    from simulate.scene.expressions import Profile, parse
 
     profile = Profile(parse(bending, {}, "test"), bending, "test")
     if verdict:

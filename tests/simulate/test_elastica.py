@@ -9,8 +9,8 @@ import pytest
 import rods
 from rods.cli import main
 from simulate.compute import validate
-from simulate.elastica import forward
-from simulate.errors import SceneError
+from simulate.solvers.elastica import forward
+from simulate.scene.errors import SceneError
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 ELASTICA = """

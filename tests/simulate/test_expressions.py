@@ -5,8 +5,8 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from sympy import Expr, Rational, sin
 
-from simulate.errors import SceneError
-from simulate.expressions import FUNCTIONS, S, parse
+from simulate.scene.errors import SceneError
+from simulate.scene.expressions import FUNCTIONS, S, parse
 
 WHERE = "scene test.toml: [rod] bending"
 

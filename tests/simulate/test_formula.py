@@ -1,4 +1,4 @@
-"""The scene-expression tree (simulate.formula) agrees with SymPy, and keeps SymPy off the start-up path."""
+"""The scene-expression tree (simulate.scene.formula) agrees with SymPy, and keeps SymPy off the start-up path."""
 import subprocess
 import sys
 from pathlib import Path
@@ -9,8 +9,8 @@ from hypothesis import given, settings
 from sympy import lambdify
 
 from derive.model import s
-from simulate.expressions import Profile
-from simulate.formula import degree, from_sympy, mpmath_function, numpy_function, parse, to_sympy
+from simulate.scene.expressions import Profile
+from simulate.scene.formula import degree, from_sympy, mpmath_function, numpy_function, parse, to_sympy
 from tests.strategies import LENGTH, stiffness_profiles
 
 ROOT = Path(__file__).resolve().parents[2]

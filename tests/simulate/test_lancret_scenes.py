@@ -8,7 +8,7 @@ from rods.cli import main
 from simulate import magnus
 from simulate.compute import compute
 from simulate.families import fields
-from simulate.scene import load
+from simulate.scene.schema import load
 from tests.simulate.scenes import SHIPPED, variant
 
 

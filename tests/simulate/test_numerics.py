@@ -2,9 +2,9 @@
 import numpy
 import pytest
 
-from simulate.expressions import Profile, parse
-from simulate.features import breakpoints, dips
-from simulate.spectral import antiderivative, fixed
+from simulate.scene.expressions import Profile, parse
+from simulate.scene.features import breakpoints, dips
+from simulate.solvers.spectral import antiderivative, fixed
 
 
 def _profile(text):
@@ -60,7 +60,7 @@ def test_a_gentle_profile_has_no_dip_to_seed():
 
 def test_the_end_point_alone_is_the_fixed_mesh_centerline_at_l():
     from bench.problems import shipped
-    from simulate.centerline import canonical_tangent, fixed_end_point
+    from simulate.solvers.centerline import canonical_tangent, fixed_end_point
 
     rod = shipped("fig2c")
     for panels in (2, 100):
@@ -72,7 +72,7 @@ def test_the_end_point_alone_is_the_fixed_mesh_centerline_at_l():
 
 
 def test_evaluation_in_chunks_matches_evaluation_point_by_point_block():
-    from simulate.spectral import CHUNK
+    from simulate.solvers.spectral import CHUNK
 
     result = antiderivative(lambda s: numpy.vstack([numpy.cos(s), numpy.sin(s)]), 50.0, 1e-12)
     points = numpy.linspace(0, 50, 2 * CHUNK + 17).reshape(-1, 1)
@@ -83,9 +83,9 @@ def test_evaluation_in_chunks_matches_evaluation_point_by_point_block():
 
 
 def test_a_closed_planar_scene_whose_compliance_cannot_be_resolved_is_refused(tmp_path):
-    from simulate.errors import SceneError
+    from simulate.scene.errors import SceneError
     from simulate.families import fields
-    from simulate.scene import load
+    from simulate.scene.schema import load
     from tests.simulate.scenes import variant
 
     scene = load(variant(tmp_path, "dna_ring", "dna_ring_budget", {("output", "max_nodes"): 64,
@@ -95,7 +95,7 @@ def test_a_closed_planar_scene_whose_compliance_cannot_be_resolved_is_refused(tm
 
 
 def test_a_mesh_for_many_samples_keeps_no_per_sample_maps_and_samples_alike():
-    from simulate.spectral import MESH_SAMPLES, at_samples, integrate, mesh
+    from simulate.solvers.spectral import MESH_SAMPLES, at_samples, integrate, mesh
 
     edges, many = numpy.linspace(0.0, 50.0, 8), numpy.linspace(0.0, 50.0, MESH_SAMPLES + 3)
     big, small = mesh(edges, many), mesh(edges, many[::7])
@@ -113,7 +113,7 @@ def test_a_mesh_for_many_samples_keeps_no_per_sample_maps_and_samples_alike():
 def test_a_mesh_of_few_panels_integrates_by_its_dense_map_as_by_panel_sums(panels, dtype):
     import dataclasses
 
-    from simulate.spectral import DENSE_PANELS, TWO_PI, integrate, mesh
+    from simulate.solvers.spectral import DENSE_PANELS, TWO_PI, integrate, mesh
 
     edges = numpy.r_[0.0, numpy.cumsum(numpy.linspace(1.0, 2.0, panels))] * 7.0
     grid = mesh(edges, numpy.linspace(0.0, edges[-1], 11), dtype=dtype)
@@ -139,7 +139,7 @@ def test_a_mesh_of_few_panels_integrates_by_its_dense_map_as_by_panel_sums(panel
 
 @pytest.mark.parametrize("dtype", [float, numpy.longdouble])
 def test_evaluating_by_coefficients_agrees_with_the_sample_maps_and_the_antiderivative(dtype):
-    from simulate.spectral import antiderivative_at, at_samples, integrate, mesh
+    from simulate.solvers.spectral import antiderivative_at, at_samples, integrate, mesh
 
     edges, points = numpy.array([0.0, 3.0, 4.5, 9.0, 12.0, 20.0, 26.0]), numpy.linspace(0.0, 26.0, 301)
     grid = mesh(edges, points, dtype=dtype)
@@ -154,7 +154,7 @@ def test_evaluating_by_coefficients_agrees_with_the_sample_maps_and_the_antideri
 
 
 def test_evaluating_by_coefficients_takes_many_points_a_chunk_at_a_time_and_any_shape():
-    from simulate.spectral import CHUNK, antiderivative_at, integrate, mesh
+    from simulate.solvers.spectral import CHUNK, antiderivative_at, integrate, mesh
 
     grid = mesh(numpy.linspace(0.0, 30.0, 6), ())
     values = numpy.cos(grid.points).reshape(1, 5, -1)

@@ -9,7 +9,7 @@ from rods.cli import main
 from simulate import magnus
 from simulate.families import fields
 from simulate.run import run
-from simulate.scene import load
+from simulate.scene.schema import load
 from tests.simulate.scenes import SHIPPED, variant
 
 

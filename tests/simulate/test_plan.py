@@ -2,10 +2,10 @@
 
 
 from rods.cli import main
-from simulate.expressions import Profile
+from simulate.scene.expressions import Profile
 from simulate.plan import plan
 from simulate.run import run
-from simulate.scene import load
+from simulate.scene.schema import load
 from tests.simulate.scenes import variant
 
 

@@ -1,8 +1,8 @@
 """Scene validation: every problem names the file, the table, the key and what is wrong."""
 import pytest
 
-from simulate.errors import SceneError
-from simulate.scene import load
+from simulate.scene.errors import SceneError
+from simulate.scene.schema import load
 from simulate.run import run
 from tests.simulate.scenes import SHIPPED, variant
 

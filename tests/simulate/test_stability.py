@@ -10,7 +10,7 @@ import rods
 from generated import mpmath_kernels, numpy_kernels
 from simulate import stability
 from simulate.compute import validate
-from simulate.errors import SceneError
+from simulate.scene.errors import SceneError
 
 from . import discrete_rod
 

@@ -7,7 +7,7 @@ import pytest
 
 from rods.cli import main
 from simulate import sweep
-from simulate.errors import SceneError
+from simulate.scene.errors import SceneError
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 STUDY = """

@@ -12,9 +12,9 @@ from typing import Callable
 
 import numpy
 
-from .expressions import linear_coefficients
-from .errors import SceneError
-from .features import breakpoints
+from ..scene.expressions import linear_coefficients
+from ..scene.errors import SceneError
+from ..scene.features import breakpoints
 from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, TWO_PI, Mesh, antiderivative, antiderivative_at, at_samples,
                        integrate, mesh, node_integration, nodes)
 

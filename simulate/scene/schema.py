@@ -9,7 +9,7 @@ from pathlib import Path
 from .errors import SceneError
 from .expressions import Profile
 from .formula import FUNCTIONS, exact_number, parse
-from .spectral import MAX_NODES
+from .budgets import MAX_NODES
 
 FAMILIES = {
     "ring": {"curvature", "a0", "b0", "c0"},

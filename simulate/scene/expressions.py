@@ -1,4 +1,4 @@
-"""Stiffness profiles from scene text: the parsed tree (simulate.formula) and its derivatives.
+"""Stiffness profiles from scene text: the parsed tree (simulate.scene.formula) and its derivatives.
 
 A profile evaluates B(s) from its tree with numpy, proves it positive over [0, L] by interval
 arithmetic and says whether it is linear, all without SymPy; its derivatives B', B'', ... are
@@ -30,7 +30,7 @@ def parse(text, parameters, where):
 class Profile:
     """A stiffness profile and its first derivatives, evaluated with numpy at any points.
 
-    `tree` is a simulate.formula node (a SymPy expression is accepted and converted).
+    `tree` is a simulate.scene.formula node (a SymPy expression is accepted and converted).
     """
 
     def __init__(self, tree, text, where, orders=3, symbol="B"):

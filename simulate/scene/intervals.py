@@ -1,6 +1,6 @@
 """Proofs over [0, L] by interval arithmetic: a profile is positive, or finite, everywhere, not at samples.
 
-A parsed profile (a simulate.formula node in s) is compiled once into a function of an mpmath `iv`
+A parsed profile (a simulate.scene.formula node in s) is compiled once into a function of an mpmath `iv`
 interval; its value on [a, b] is an enclosure of every value the expression takes there (outward
 rounding). Bisection splits [0, L] until every piece is proved, or a point refutes the claim, or
 the pieces get too narrow or too many, in which case the claim is refused rather than assumed.
@@ -118,7 +118,7 @@ UNARY = {"sin": iv.sin, "cos": iv.cos, "tan": _tan, "exp": _exp, "log": _log, "s
 
 
 def _power(exponent):
-    """Enclosure of x ** exponent, for a constant exponent node (simulate.formula)."""
+    """Enclosure of x ** exponent, for a constant exponent node (simulate.scene.formula)."""
     if exponent[0] == "number" and exponent[1].denominator == 1:
         n = int(exponent[1])
         def integer_power(x):
@@ -147,7 +147,7 @@ def _power(exponent):
 
 
 def compile_interval(node):
-    """A function interval -> enclosure (or UNBOUNDED) of a simulate.formula node in s."""
+    """A function interval -> enclosure (or UNBOUNDED) of a simulate.scene.formula node in s."""
     kind = node[0]
     if kind == "s":
         return lambda x: x

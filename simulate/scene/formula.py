@@ -4,7 +4,7 @@ A node is a tuple: ("number", Fraction) exact, ("float", x) for a constant beyon
 ("E",), ("s",), ("add", terms), ("mul", factors), ("pow", base, exponent) with a constant
 exponent, ("apply", name, argument) and ("delta", argument, order). Constants fold exactly where
 they are rational. A tree evaluates with numpy (float64, or numpy.longdouble kept), with mpmath
-at the working precision, and over mpmath intervals (simulate.intervals). SymPy enters only
+at the working precision, and over mpmath intervals (simulate.scene.intervals). SymPy enters only
 through `to_sympy` and `from_sympy`, where a scene needs derivatives of a profile.
 
 Allowed text: numbers, `s`, `pi`, declared parameters, + - * / **, unary minus and the functions

@@ -11,11 +11,12 @@ from functools import lru_cache
 import numpy
 from numpy.polynomial import chebyshev
 
+from ..scene.budgets import MAX_NODES
+
 DEGREE = 32  # Chebyshev points per panel
 TAIL = 3  # trailing coefficients whose size estimates the truncation error
 EPS = numpy.finfo(float).eps
 ROUNDING_FLOOR = 64 * EPS  # a tail below this, relative to the panel's values, is rounding noise
-MAX_NODES = 2 ** 21
 LONG_EPS = float(numpy.finfo(numpy.longdouble).eps)
 NOISE = 1e-8  # relative tails below this may be noise rather than truncation
 CHUNK = 1 << 15  # points evaluated at once
