@@ -12,7 +12,7 @@ import math
 import mpmath
 import numpy
 
-from simulate import magnus
+from simulate.solvers import magnus
 from simulate.solvers.centerline import canonical_frame, fixed_end_point, spectral_curve
 
 from .reference import graded_edges, end_point

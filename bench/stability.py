@@ -17,7 +17,7 @@ import time
 import numpy
 
 import rods
-from simulate import stability
+from simulate.solvers import stability
 from simulate.compute import validate
 
 from .problems import SCENES

@@ -91,7 +91,7 @@ def test_the_periodic_reference_agrees_with_the_direct_quadrature():
 def test_a_float64_running_angle_would_be_caught_on_a_long_rod(monkeypatch):
     """Without the reduction modulo 2 pi the long rod's error grows a hundredfold; the estimate,
     measured rather than modelled, follows it."""
-    from simulate import spectral
+    from simulate.solvers import spectral
 
     scene = dataclasses.replace(rods.load(SCENES / "fig2c.toml"), length=1e5, want=("centerline",))
     reduced = rods.compute(scene).summary["computed"]["centerline"]["error_estimate"]

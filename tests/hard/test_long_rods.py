@@ -4,7 +4,7 @@ import pytest
 
 from bench.methods import initial_frame, spectral_adaptive
 from bench.problems import problem
-from simulate import magnus
+from simulate.solvers import magnus
 
 from .cases import end_point, reference_point, scene
 

@@ -5,7 +5,7 @@ import numpy
 import pytest
 
 from rods.cli import main
-from simulate import magnus
+from simulate.solvers import magnus
 from simulate.compute import compute
 from simulate.families import fields
 from simulate.scene.schema import load

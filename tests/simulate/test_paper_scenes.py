@@ -6,7 +6,7 @@ import numpy
 import pytest
 
 from rods.cli import main
-from simulate import magnus
+from simulate.solvers import magnus
 from simulate.families import fields
 from simulate.run import run
 from simulate.scene.schema import load

@@ -8,7 +8,7 @@ import pytest
 
 import rods
 from generated import mpmath_kernels, numpy_kernels
-from simulate import stability
+from simulate.solvers import stability
 from simulate.compute import validate
 from simulate.scene.errors import SceneError
 
