@@ -1,46 +1,86 @@
-"""Where a stiffness profile dips: theta' ~ 1/B spikes there, possibly between any mesh's nodes.
+"""Where a stiffness profile has a feature the mesh must see: theta' ~ 1/B spikes where B dips and
+drops where B bumps, possibly between any mesh's nodes.
 
-The profile is sampled densely, each sampled local minimum is refined by Newton's method on B'
-(with B''), and its width sqrt(2 B_min / B'') sets breakpoints graded geometrically around it, so
-the adaptive quadrature starts with panels that see the spike.
+The profile is sampled densely; each sampled local extremum is refined by Newton's method on B'
+(with B''), and its width sqrt(2 |B_x - B_typical| / |B''|) sets breakpoints graded geometrically
+around it, so that the adaptive quadrature starts with panels that see it. A feature is a deep dip
+(B_min below DEEP times the median) or an isolated narrow extremum of either kind: narrower than
+NARROW and than a tenth of the distance to the next extremum (an oscillation is not a feature; the
+adaptive mesh resolves it as it is).
 """
 import numpy
 
 MAX_SAMPLES = 2 ** 20
 SAMPLES_PER_UNIT = 64
 DEEP = 0.5  # a dip matters when B_min is below this fraction of the profile's median
+NARROW = 4.0  # an isolated extremum narrower than this (half the coarsest graded panel) is a feature
+ISOLATED = 0.1  # ... when also narrower than this fraction of the distance to the next extremum
+NOTICEABLE = 1e-6  # ... and when it moves B by more than this fraction of the median
 
 
-def dips(profile, length):
-    """(position, width) of each significant local minimum of the profile on (0, length)."""
+def _refined(profile, x, lo, hi):
+    """The critical point of the profile near x in [lo, hi], by Newton's method on B' (with B'')."""
+    for _ in range(30):
+        slope, bend = float(profile(x, 1)), float(profile(x, 2))
+        if not abs(bend) > 0:
+            break
+        step = slope / bend
+        x = min(max(x - step, lo), hi)
+        if abs(step) <= 1e-15 * max(1.0, abs(x)):
+            break
+    return x
+
+
+def _found(profile, length):
+    """(position, width, deep) of each deep dip and each isolated narrow extremum on (0, length)."""
     count = int(min(MAX_SAMPLES, max(4001, SAMPLES_PER_UNIT * length + 1)))
     s = numpy.linspace(0.0, length, count)
     values = profile(s)
     typical = float(numpy.median(values))
     spacing = s[1] - s[0]
+    inner = values[1:-1]
+    # strictly below (above) the left neighbour: a flat stretch counts once, at its left end
+    minima = (inner < values[:-2]) & (inner <= values[2:])
+    maxima = (inner > values[:-2]) & (inner >= values[2:])
+    extrema = numpy.flatnonzero(minima | maxima) + 1
+    # the sampled second difference screens the extrema, so that B' and B'' are formed only for candidates
+    bends = numpy.abs(values[extrema - 1] - 2 * values[extrema] + values[extrema + 1]) / spacing ** 2
+    noticeable = extrema[numpy.abs(values[extrema] - typical) > NOTICEABLE * abs(typical)]  # not rounding's wiggles
     found = []
-    for i in numpy.flatnonzero((values[1:-1] <= values[:-2]) & (values[1:-1] <= values[2:])) + 1:
-        if values[i] > DEEP * typical:
+    for rank, i in enumerate(extrema):
+        deep = bool(minima[i - 1]) and values[i] <= DEEP * typical
+        if not deep:
+            depth = abs(values[i] - typical)
+            place = numpy.searchsorted(noticeable, i)
+            neighbours = [abs(s[j] - s[i]) for j in noticeable[max(place - 1, 0):place + 2] if j != i]
+            distance = min(neighbours) if neighbours else length
+            sampled = numpy.sqrt(2 * depth / bends[rank]) if bends[rank] > 0 else spacing
+            if not (depth > NOTICEABLE * abs(typical) and sampled < 2 * NARROW and sampled < 2 * ISOLATED * distance):
+                continue
+        x = _refined(profile, s[i], s[i - 1], s[i + 1])
+        value, bend = float(profile(x)), float(profile(x, 2))
+        depth = abs(value - typical)
+        width = numpy.sqrt(2 * (value if deep else depth) / abs(bend)) if abs(bend) > 0 and value > 0 else spacing
+        if not deep and not (width < NARROW and width < ISOLATED * distance):
             continue
-        x = s[i]
-        for _ in range(30):
-            slope, bend = float(profile(x, 1)), float(profile(x, 2))
-            if not bend > 0:
-                break
-            step = slope / bend
-            x = min(max(x - step, s[i - 1]), s[i + 1])
-            if abs(step) <= 1e-15 * max(1.0, abs(x)):
-                break
-        low, bend = float(profile(x)), float(profile(x, 2))
-        width = numpy.sqrt(2 * low / bend) if bend > 0 and low > 0 else spacing
-        found.append((x, float(width)))
+        found.append((x, float(width), deep))
     return found
 
 
+def features(profile, length):
+    """(position, width) of each deep dip and each isolated narrow extremum of the profile on (0, length)."""
+    return [(x, width) for x, width, _ in _found(profile, length)]
+
+
+def dips(profile, length):
+    """(position, width) of each deep local minimum of the profile on (0, length)."""
+    return [(x, width) for x, width, deep in _found(profile, length) if deep]
+
+
 def breakpoints(profile, length, coarsest=8.0):
-    """Panel edges graded around every dip: x, x +- w, x +- 2w, ... up to the coarsest panel length."""
+    """Panel edges graded around every feature: x, x +- w, x +- 2w, ... up to the coarsest panel length."""
     points = []
-    for x, width in dips(profile, length):
+    for x, width in features(profile, length):
         points.append(x)
         h = width
         while h < coarsest:

@@ -243,9 +243,129 @@ def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NOD
 
 
 def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples):
-    """The mesh: adaptive for theta (to tolerance / (2 L)), then for x (to tolerance / 2), joined;
-    with the error of the float64 centerline on it (`extended_error` and `conditioning_floor`, else
-    the coefficient tails and `propagated`)."""
+    """The mesh, with the error of the float64 centerline on it: equal panels where B has no
+    feature (`equal_mesh`), else adaptive for theta (to tolerance / (2 L)), then for x (to
+    tolerance / 2), joined and graded where B dips or bumps (`adaptive_mesh`)."""
+    if not len(breaks) and LONG_EPS <= EPS / 100:
+        found = equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples)
+        if found is not None:
+            return found
+    return adaptive_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples)
+
+
+def axial_rounding(alpha, samples):
+    """What rounding moves z = cos(alpha) s by: cos(alpha) to one ulp (exact at alpha = 0), the
+    product to half of one (exact when cos(alpha) is +-1); a planar curve's z is exactly 0."""
+    ca = axis_cosine(alpha)
+    if not ca or not len(samples) or alpha == 0:
+        return 0.0
+    return (1.0 if abs(ca) == 1 else 1.5) * EPS * abs(ca) * float(numpy.abs(samples).max())
+
+
+def with_floor(error, grid, turning_rate, alpha, x0, samples):
+    """(the estimate, the conditioning floor): the error measured or modelled on the grid, plus the
+    floor (no float64 computation gets below it) and the rounding of z."""
+    floor = conditioning_floor(grid, turning_rate, alpha, x0)
+    error += floor
+    error += axial_rounding(alpha, samples)
+    return error, floor
+
+
+def _decision(grid, error, floor, how, tolerance, alpha, samples, evaluations, exhausted=""):
+    """The CurveMesh, with a note where the tolerance is not met."""
+    if exhausted:
+        note = exhausted
+    elif error > tolerance:
+        below = f"; the tolerance is below the conditioning floor {floor:.2g}" if tolerance < floor else ""
+        note = (f"error estimate {error:.3g} above the tolerance {tolerance:g} on {grid.panels} panels "
+                f"(estimated by {how}){below}")
+    else:
+        note = ""
+    return CurveMesh(grid, error, note, evaluations, how, floor, axis_cosine(alpha) * samples)
+
+
+MEASURED = "float64 against extended precision"
+EQUAL_TRIES = 3  # equal meshes measured (each twice as fine as the last) before the adaptive one
+
+
+def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
+    """The fewest equal panels whose x differs from x on twice as many by well within the tolerance
+    (float64 comparisons, no extended precision), rounded up to a count that divides the samples
+    evenly (one shared sample map, see spectral.aligned); then its error measured once
+    (`extended_error`). None when no such mesh is found within the node budget."""
+    first = max(1, math.ceil(length / FIRST_PANEL))
+    found, spent = {}, [0]
+
+    def x_on(panels, where):
+        if panels not in found:
+            grid = mesh(numpy.linspace(0.0, length, panels + 1), ())
+            found[panels] = grid, on_mesh(grid, turning_rate, alpha, x0)
+            spent[0] += grid.points.size
+        grid, (values, offsets) = found[panels]
+        return antiderivative_at(grid, values[1:], offsets[1:], where)
+
+    def difference(coarse, fine):
+        """max |x on `coarse` panels - x on `fine` panels| at the ends and inside the fine panels: a
+        guide to the truncation; what the chosen mesh vouches for is measured at every sample."""
+        edges = numpy.linspace(0.0, length, fine + 1)
+        where = numpy.concatenate([edges, _inside(edges)])
+        return float(numpy.abs(x_on(coarse, where) - x_on(fine, where)).max())
+
+    # the measured error is about the truncation twice (see extended_error), plus rounding and the floor
+    floor_of = lambda panels: conditioning_floor(found[panels][0], turning_rate, alpha, x0)
+    target = tolerance / 4
+    panels = first
+    if difference(panels, 2 * panels) <= target:
+        while panels > 1 and difference(math.ceil(panels / 2), 2 * panels) <= target:
+            panels = math.ceil(panels / 2)
+    else:
+        while difference(panels, 2 * panels) > target:
+            panels *= 2
+            if 4 * panels * DEGREE > max_nodes:
+                return None
+    if floor_of(panels) > tolerance / 2:  # below the conditioning floor: the adaptive mesh says so
+        return None
+    for _ in range(EQUAL_TRIES):
+        panels = _dividing(panels, samples)
+        grid = mesh(numpy.linspace(0.0, length, panels + 1), samples)
+        error, floor = with_floor(extended_error(grid, turning_rate, alpha, x0, samples), grid, turning_rate, alpha,
+                                  x0, samples)
+        spent[0] += 3 * grid.points.size
+        if error <= tolerance:
+            return _decision(grid, error, floor, MEASURED, tolerance, alpha, samples, spent[0])
+        panels *= 2
+        if 2 * panels * DEGREE > max_nodes:
+            break
+    return None
+
+
+def _dividing(panels, samples):
+    """The smallest count from `panels` to 2 `panels` that divides the sample intervals evenly, else `panels`."""
+    intervals = len(samples) - 1
+    if intervals < 1:
+        return panels
+    counts = numpy.arange(panels, 2 * panels + 1)
+    even = counts[intervals % counts == 0]
+    return int(even[0]) if even.size else panels
+
+
+def _spread(samples):
+    """At most MEASURED_SAMPLES of the samples, evenly spread, the first and the last among them."""
+    if samples.size <= MEASURED_SAMPLES:
+        return samples
+    return samples[numpy.unique(numpy.linspace(0, samples.size - 1, MEASURED_SAMPLES).round().astype(int))]
+
+
+def _inside(edges):
+    """Three points inside every panel (a quarter, half and three quarters of the way)."""
+    lo, width = edges[:-1], numpy.diff(edges)
+    return (lo[:, None] + width[:, None] * numpy.array([0.25, 0.5, 0.75])).reshape(-1)
+
+
+def adaptive_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples):
+    """The adaptive mesh: theta (to tolerance / (2 L)), then x (to tolerance / 2), joined; with the
+    error of the float64 centerline on it (`extended_error` and `conditioning_floor`, else the
+    coefficient tails and `propagated`). Panels graded at a dip or bump are kept."""
     theta = antiderivative(lambda s: turning_rate(s)[None, :], length, tolerance / (2 * length), max_nodes=max_nodes,
                            panel_length=FIRST_PANEL, breakpoints=breaks)
     # the tangent turns fastest where theta' peaks: start x on theta's mesh
@@ -256,44 +376,15 @@ def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, s
     # when its measured error already meets the tolerance
     for edges in ([theta.edges] if finest.size > theta.edges.size else []) + [finest]:
         grid = mesh(edges, samples)
-        error, how = extended_error(grid, turning_rate, alpha, x0, samples), "float64 against extended precision"
+        error, how = extended_error(grid, turning_rate, alpha, x0, samples), MEASURED
         if error is None:  # no extended precision: the finest mesh, with the modelled error
             grid = mesh(finest, samples)
             error, how = x.error + propagated(theta, x, alpha, length), "coefficient tails and a rounding model"
-        floor = conditioning_floor(grid, turning_rate, alpha, x0)
-        error += floor
-        if error <= tolerance or how != "float64 against extended precision":
+        error, floor = with_floor(error, grid, turning_rate, alpha, x0, samples)
+        if error <= tolerance or how != MEASURED:
             break
-    if how == "float64 against extended precision" and error <= tolerance and not len(breaks):
-        grid, error, floor = coarsened(grid, error, floor, turning_rate, alpha, x0, samples, tolerance)
-    if theta.exhausted or x.exhausted:
-        note = "; ".join(f"{name}: {a.note}" for name, a in (("turning angle", theta), ("position", x)) if a.exhausted)
-    elif error > tolerance:
-        below = f"; the tolerance is below the conditioning floor {floor:.2g}" if tolerance < floor else ""
-        note = (f"error estimate {error:.3g} above the tolerance {tolerance:g} on {grid.panels} panels "
-                f"(estimated by {how}){below}")
-    else:
-        note = ""
-    return CurveMesh(grid, error, note, theta.evaluations + x.evaluations, how, floor, axis_cosine(alpha) * samples)
-
-
-def coarsened(grid, error, floor, turning_rate, alpha, x0, samples, tolerance):
-    """Merge neighbouring panels while the measured error stays within the tolerance: a panel
-    of 32 points resolves several turns, and every panel saved is saved on every call. Not where
-    B dips (its graded panels stay)."""
-    while grid.panels > 1:
-        edges = grid.edges
-        # half as many equal panels, else neighbours merged in pairs (an odd one left as it is)
-        for merged in (numpy.linspace(edges[0], edges[-1], (grid.panels + 1) // 2 + 1), numpy.append(edges[:-1:2], edges[-1])):
-            candidate = mesh(merged, samples)
-            measured = extended_error(candidate, turning_rate, alpha, x0, samples)
-            candidate_floor = conditioning_floor(candidate, turning_rate, alpha, x0)
-            if measured is not None and measured + candidate_floor <= tolerance:
-                break
-        else:
-            break
-        grid, error, floor = candidate, measured + candidate_floor, candidate_floor
-    return grid, error, floor
+    exhausted = "; ".join(f"{name}: {a.note}" for name, a in (("turning angle", theta), ("position", x)) if a.exhausted)
+    return _decision(grid, error, floor, how, tolerance, alpha, samples, theta.evaluations + x.evaluations, exhausted)
 
 
 def reduced_angle(edges, turning_rate):
@@ -334,21 +425,26 @@ def extended_error(grid, turning_rate, alpha, x0, samples):
         return None
     lo, width = grid.edges[:-1], numpy.diff(grid.edges)
     samples = numpy.asarray(samples, dtype=float)
-    if samples.size > MEASURED_SAMPLES:  # every panel is looked inside anyway: a spread of the samples is enough
-        samples = samples[numpy.unique(numpy.linspace(0, samples.size - 1, MEASURED_SAMPLES).round().astype(int))]
-    where = numpy.union1d(samples, (lo[:, None] + width[:, None] * numpy.array([0.25, 0.5, 0.75])).reshape(-1))
+    spread = _spread(samples)  # every panel is looked inside anyway: a spread of the samples is enough
+    inside = (lo[:, None] + width[:, None] * numpy.array([0.25, 0.5, 0.75])).reshape(-1)
+    where = numpy.concatenate([spread, inside])
     middles = (grid.edges[:-1] + grid.edges[1:]) / 2
+    # float64 as every call evaluates it: the Mesh's sample maps at the samples, coefficients elsewhere
+    values, offsets = on_mesh(grid, turning_rate, alpha, x0)
+    if grid.sample_count == samples.size:
+        at = at_samples(grid, values[1:], offsets[1:])
+        chosen = at if spread.size == samples.size else at[:, numpy.searchsorted(samples, spread)]
+    else:
+        chosen = at_samples(mesh(grid.edges, spread), values[1:], offsets[1:])
+    ours = numpy.concatenate([chosen, antiderivative_at(grid, values[1:], offsets[1:], inside)], axis=1)
     found = []
-    for edges, dtype in ((grid.edges, float), (grid.edges, numpy.longdouble),
-                         (numpy.sort(numpy.concatenate([grid.edges, middles])), numpy.longdouble)):
-        # float64 as every call evaluates it (the Mesh's sample maps); extended, by coefficients
-        on = mesh(edges, where if dtype is float else (), dtype=dtype)
+    for edges in (grid.edges, numpy.sort(numpy.concatenate([grid.edges, middles]))):
+        on = mesh(edges, (), dtype=numpy.longdouble)
         values, offsets = on_mesh(on, turning_rate, alpha, x0)
-        if values.dtype != numpy.dtype(dtype):
+        if values.dtype != numpy.longdouble:
             return None
-        x, x_offsets = values[1:], offsets[1:]
-        found.append(at_samples(on, x, x_offsets) if dtype is float else antiderivative_at(on, x, x_offsets, where))
-    ours, same, fine = found
+        found.append(antiderivative_at(on, values[1:], offsets[1:], where))
+    same, fine = found
     # rounding of the extended sums, and of theta carried into x (uncorrelated from point to point)
     nodes, length = values.shape[1] * values.shape[2], float(grid.edges[-1])
     rounding = LONG_EPS * (math.sqrt(nodes) * float(numpy.abs(fine).max()) + length * float(numpy.abs(offsets[0]).max()) / math.sqrt(nodes))

@@ -233,6 +233,7 @@ class Mesh:
     slot: numpy.ndarray  # (samples,) position of each sample within its panel's block
     samples: numpy.ndarray = None  # kept where the maps are built when used (more than MESH_SAMPLES)
     dense: numpy.ndarray = None  # at most DENSE_PANELS panels: values -> antiderivative at the points, left ends, end
+    layout: numpy.ndarray = None  # equal panels, each holding the same equally spaced samples: (degree, per panel)
     _where: dict = field(default_factory=dict, compare=False)  # components -> indices into the products
 
     @property
@@ -245,6 +246,8 @@ class Mesh:
 
     @property
     def sample_count(self):
+        if self.layout is not None:
+            return self.panels * self.layout.shape[1] + 1
         return (self.samples if self.weights is None else self.sample_panel).size
 
 
@@ -258,6 +261,10 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
     flat = (lo[:, None] + half[:, None] * (points[None, :] + 1)).reshape(-1)
     dense = _dense(half, at_points) if half.size <= DENSE_PANELS else None
     samples = numpy.asarray(samples, dtype=float)
+    per_panel = aligned(edges, samples) if numpy.dtype(dtype) == numpy.dtype(float) else None
+    if per_panel is not None:  # one map shared by every panel, whatever the number of samples
+        return Mesh(edges, flat, half, at_points, total, None, None, None, None, None, dense,
+                    layout=uniform_weights(degree, per_panel))
     if samples.size > MESH_SAMPLES:  # the maps are built a chunk at a time when used: memory stays bounded
         return Mesh(edges, flat, half, at_points, total, None, None, None, None, samples, dense)
     panel = numpy.clip(numpy.searchsorted(edges, samples, side="right") - 1, 0, half.size - 1)
@@ -271,6 +278,34 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
         blocks = numpy.zeros((half.size, degree, fullest), dtype=dtype)
         blocks[panel, :, slot] = weights
     return Mesh(edges, flat, half, at_points, total, panel, weights, blocks, slot, samples, dense)
+
+
+def aligned(edges, samples):
+    """Samples per panel when the panels are equal and the samples equally spaced from edges[0] to
+    edges[-1], the same number in every panel (the first at its left end; the last sample is the end):
+    then every panel's samples sit at the same points of [-1, 1]. Else None. "Equal" is to a few
+    units of rounding of the length: what is left is measured with the rest (extended_error)."""
+    panels, count = edges.size - 1, samples.size
+    if count < 2 or panels < 1 or (count - 1) % panels or samples[0] != edges[0] or samples[-1] != edges[-1]:
+        return None
+    slack = 4 * EPS * max(abs(float(edges[0])), abs(float(edges[-1])))
+    if numpy.abs(edges - numpy.linspace(edges[0], edges[-1], panels + 1)).max() > slack:
+        return None
+    if numpy.abs(samples - numpy.linspace(edges[0], edges[-1], count)).max() > slack:
+        return None
+    return (count - 1) // panels
+
+
+@lru_cache(maxsize=64)
+def uniform_weights(degree, per_panel):
+    """(degree, per_panel): values at a panel's points -> their antiderivative from the panel's left
+    end at x = -1 + 2 j / per_panel (j < per_panel), per unit half width; built in extended precision
+    where there is one, rounded once. Read-only: shared by every mesh of that layout."""
+    dtype = numpy.longdouble if LONG_EPS <= EPS / 100 else float
+    x = -1 + 2 * numpy.arange(per_panel, dtype=dtype) / dtype(per_panel)
+    weights = (chebyshev.chebvander(x, degree) @ sample_rule(degree, dtype)[3]).T.astype(float)
+    weights.flags.writeable = False
+    return weights
 
 
 def antiderivative_at(grid, values, offsets, points):
@@ -367,6 +402,8 @@ def at_samples(grid, values, offsets, out=None):
     left ends are `offsets`, at the grid's samples: (components, samples), written into `out` if given."""
     components = values.shape[0]
     out = numpy.empty((components, grid.sample_count), dtype=values.dtype) if out is None else out
+    if grid.layout is not None:
+        return _at_aligned_samples(grid, values, offsets, out)
     if grid.weights is None:
         for first in range(0, grid.samples.size, CHUNK):
             chunk = mesh(grid.edges, grid.samples[first:first + CHUNK], grid.degree, grid.points.dtype)
@@ -382,3 +419,15 @@ def at_samples(grid, values, offsets, out=None):
     products = numpy.matmul(values.transpose(1, 0, 2), grid.blocks)  # (panels, components, fullest)
     products += offsets.T[:, :, None]  # each panel's left-end value, before the samples are gathered
     return products.reshape(-1).take(grid._where[components], out=out)
+
+
+def _at_aligned_samples(grid, values, offsets, out):
+    """at_samples on an aligned mesh (see `aligned`): one product with the shared map, then the
+    left ends added; the last sample is the end of the last panel."""
+    components, panels, degree = values.shape
+    scaled = values * grid.half[:, None]
+    products = scaled @ grid.layout  # (components, panels, per panel)
+    products += offsets[:, :, None]
+    out[:, :-1] = products.reshape(components, -1)
+    out[:, -1] = offsets[:, -1] + scaled[:, -1, :] @ grid.total
+    return out
