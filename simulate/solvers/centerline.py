@@ -15,7 +15,7 @@ import numpy
 from ..scene.expressions import linear_coefficients
 from ..scene.errors import SceneError
 from ..scene.features import breakpoints
-from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, TWO_PI, Mesh, antiderivative, antiderivative_at, at_samples,
+from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, TWO_PI, Mesh, antiderivative, antiderivative_at, at_fractions, at_samples,
                        integrate, mesh, node_integration, nodes)
 
 FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from (then bisected where needed)
@@ -296,30 +296,29 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
     first = max(1, math.ceil(length / FIRST_PANEL))
     found, spent = {}, [0]
 
-    def x_on(panels, where):
+    def x_on(panels, points):
+        """x at `points` equally spaced points of each of `panels` equal panels (from each left end)."""
         if panels not in found:
             grid = mesh(numpy.linspace(0.0, length, panels + 1), ())
             found[panels] = grid, on_mesh(grid, turning_rate, alpha, x0)
             spent[0] += grid.points.size
         grid, (values, offsets) = found[panels]
-        return antiderivative_at(grid, values[1:], offsets[1:], where)
+        return at_fractions(grid.half, values[1:], offsets[1:], range(points), points)
 
-    def difference(coarse, fine):
-        """max |x on `coarse` panels - x on `fine` panels| at the ends and inside the fine panels: a
-        guide to the truncation; what the chosen mesh vouches for is measured at every sample."""
-        edges = numpy.linspace(0.0, length, fine + 1)
-        where = numpy.concatenate([edges, _inside(edges)])
-        return float(numpy.abs(x_on(coarse, where) - x_on(fine, where)).max())
+    def difference(coarse):
+        """max |x on `coarse` panels - x on twice as many| at 8 points of every coarse panel: a guide to
+        the truncation; what the chosen mesh vouches for is measured at every sample."""
+        return float(numpy.abs(x_on(coarse, 8) - x_on(2 * coarse, 4).reshape(2, coarse, 8)).max())
 
     # the measured error is about the truncation twice (see extended_error), plus rounding and the floor
     floor_of = lambda panels: conditioning_floor(found[panels][0], turning_rate, alpha, x0)
     target = tolerance / 4
     panels = first
-    if difference(panels, 2 * panels) <= target:
-        while panels > 1 and difference(math.ceil(panels / 2), 2 * panels) <= target:
+    if difference(panels) <= target:
+        while panels > 1 and difference(math.ceil(panels / 2)) <= target:
             panels = math.ceil(panels / 2)
     else:
-        while difference(panels, 2 * panels) > target:
+        while difference(panels) > target:
             panels *= 2
             if 4 * panels * DEGREE > max_nodes:
                 return None
@@ -354,12 +353,6 @@ def _spread(samples):
     if samples.size <= MEASURED_SAMPLES:
         return samples
     return samples[numpy.unique(numpy.linspace(0, samples.size - 1, MEASURED_SAMPLES).round().astype(int))]
-
-
-def _inside(edges):
-    """Three points inside every panel (a quarter, half and three quarters of the way)."""
-    lo, width = edges[:-1], numpy.diff(edges)
-    return (lo[:, None] + width[:, None] * numpy.array([0.25, 0.5, 0.75])).reshape(-1)
 
 
 def adaptive_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples):
@@ -423,32 +416,81 @@ def extended_error(grid, turning_rate, alpha, x0, samples):
     """
     if LONG_EPS > EPS / 100:
         return None
-    lo, width = grid.edges[:-1], numpy.diff(grid.edges)
     samples = numpy.asarray(samples, dtype=float)
-    spread = _spread(samples)  # every panel is looked inside anyway: a spread of the samples is enough
+    lo, width = grid.edges[:-1], numpy.diff(grid.edges)
     inside = (lo[:, None] + width[:, None] * numpy.array([0.25, 0.5, 0.75])).reshape(-1)
-    where = numpy.concatenate([spread, inside])
     middles = (grid.edges[:-1] + grid.edges[1:]) / 2
-    # float64 as every call evaluates it: the Mesh's sample maps at the samples, coefficients elsewhere
-    values, offsets = on_mesh(grid, turning_rate, alpha, x0)
-    if grid.sample_count == samples.size:
-        at = at_samples(grid, values[1:], offsets[1:])
-        chosen = at if spread.size == samples.size else at[:, numpy.searchsorted(samples, spread)]
-    else:
-        chosen = at_samples(mesh(grid.edges, spread), values[1:], offsets[1:])
-    ours = numpy.concatenate([chosen, antiderivative_at(grid, values[1:], offsets[1:], inside)], axis=1)
-    found = []
+    extended = []
     for edges in (grid.edges, numpy.sort(numpy.concatenate([grid.edges, middles]))):
         on = mesh(edges, (), dtype=numpy.longdouble)
         values, offsets = on_mesh(on, turning_rate, alpha, x0)
         if values.dtype != numpy.longdouble:
             return None
-        found.append(antiderivative_at(on, values[1:], offsets[1:], where))
-    same, fine = found
+        extended.append((on, values, offsets))
+    values, offsets = on_mesh(grid, turning_rate, alpha, x0)  # float64 as every call evaluates it
+    ours_inside = antiderivative_at(grid, values[1:], offsets[1:], inside)  # anywhere: from the coefficients
+    if grid.layout is not None and grid.sample_count == samples.size:  # by shared maps, at a spread of the samples
+        measured, same, fine, moved = _on_layout(grid, extended, samples, inside)
+        ours = at_samples(grid, values[1:], offsets[1:])[:, measured], ours_inside
+        moved *= math.sin(alpha)  # |dx/ds| = sin(alpha): what the maps' points being off moves x by
+    else:
+        spread = _spread(samples)  # every panel is looked inside anyway: a spread of the samples is enough
+        if grid.sample_count == samples.size:
+            chosen = at_samples(grid, values[1:], offsets[1:])[:, numpy.searchsorted(samples, spread)]
+        else:
+            chosen = at_samples(mesh(grid.edges, spread), values[1:], offsets[1:])
+        ours = chosen, ours_inside
+        same, fine = ((antiderivative_at(on, values[1:], offsets[1:], spread), antiderivative_at(on, values[1:], offsets[1:], inside))
+                      for on, values, offsets in extended)
+        moved = 0.0
     # rounding of the extended sums, and of theta carried into x (uncorrelated from point to point)
-    nodes, length = values.shape[1] * values.shape[2], float(grid.edges[-1])
-    rounding = LONG_EPS * (math.sqrt(nodes) * float(numpy.abs(fine).max()) + length * float(numpy.abs(offsets[0]).max()) / math.sqrt(nodes))
-    return float(numpy.abs(ours - fine).max() + numpy.abs(same - fine).max()) + rounding
+    on, _, offsets = extended[1]
+    nodes, length = on.points.size, float(grid.edges[-1])
+    largest = max(float(numpy.abs(part).max()) for part in fine)
+    rounding = LONG_EPS * (math.sqrt(nodes) * largest + length * float(numpy.abs(offsets[0]).max()) / math.sqrt(nodes))
+    on_samples, between = (_measured(*parts) for parts in zip(ours, same, fine))
+    return max(on_samples, between) + rounding + moved
+
+
+def _measured(ours, same, fine):
+    """|ours - fine| (rounding and truncation) + |same - fine| (bounds fine's own truncation), at most."""
+    return float(numpy.abs(ours - fine).max() + numpy.abs(same - fine).max())
+
+
+def _on_layout(grid, extended, samples, inside):
+    """x in extended precision at a spread of the samples of an aligned grid (see spectral.aligned)
+    and at its inside points, on the grid and on its bisection, by products with maps shared by every
+    panel: (the samples measured, same, fine, how far the maps' points lie from those samples and
+    inside points, at most: the bisection's middles are rounded, the samples too)."""
+    (coarse, values, offsets), (halves, fine_values, fine_offsets) = extended
+    per_panel, panels = grid.layout.shape[1], grid.panels
+    every = max(1, math.ceil(panels * per_panel / MEASURED_SAMPLES))
+    chosen = numpy.arange(0, per_panel, every)
+    measured = numpy.append((numpy.arange(panels)[:, None] * per_panel + chosen).reshape(-1), samples.size - 1)
+    left, right = chosen[2 * chosen < per_panel], chosen[2 * chosen >= per_panel]
+    v, o, fv, fo = values[1:], offsets[1:], fine_values[1:], fine_offsets[1:]
+    # the point k / per_panel of a panel is the point 2 k / per_panel of its left half, 2 k - per_panel of its right one
+    same = _ended(coarse, v, o, at_fractions(coarse.half, v, o, chosen, per_panel))
+    fine = _ended(halves, fv, fo, numpy.concatenate(
+        [at_fractions(halves.half[0::2], fv[:, 0::2], fo[:, 0::2], 2 * left, per_panel),
+         at_fractions(halves.half[1::2], fv[:, 1::2], fo[:, 1::2], 2 * right - per_panel, per_panel)], axis=2))
+    same_inside = at_fractions(coarse.half, v, o, (1, 2, 3), 4).reshape(2, -1)
+    fine_inside = numpy.concatenate([at_fractions(halves.half[0::2], fv[:, 0::2], fo[:, 0::2], (2,), 4),
+                                     at_fractions(halves.half[1::2], fv[:, 1::2], fo[:, 1::2], (0, 2), 4)], axis=2)
+    # where the maps put the points, in extended precision, against the samples and inside points
+    lo, hi = coarse.edges[:-1].astype(numpy.longdouble), coarse.edges[1:].astype(numpy.longdouble)
+    step = chosen.astype(numpy.longdouble) / per_panel
+    placed = numpy.append((lo[:, None] + (hi - lo)[:, None] * step).reshape(-1), hi[-1])
+    quarters = (lo[:, None] + (hi - lo)[:, None] * numpy.array([0.25, 0.5, 0.75], dtype=numpy.longdouble)).reshape(-1)
+    moved = (float(numpy.abs(placed - samples[measured]).max()) + float(numpy.abs(quarters - inside).max())
+             + float(numpy.abs((lo + hi) / 2 - halves.edges[1:-1:2]).max()))
+    return measured, (same, same_inside), (fine, fine_inside.reshape(2, -1)), 2 * moved
+
+
+def _ended(grid, values, offsets, found):
+    """found (components, panels, points) flattened, with the value at the grid's end appended."""
+    end = at_fractions(grid.half[-1:], values[:, -1:], offsets[:, -1:], (1,), 1)[:, 0, :]
+    return numpy.concatenate([found.reshape(found.shape[0], -1), end], axis=1)
 
 
 def propagated(theta, x, alpha, length):

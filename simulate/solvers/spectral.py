@@ -13,6 +13,11 @@ from numpy.polynomial import chebyshev
 
 from ..scene.budgets import MAX_NODES
 
+try:
+    from threadpoolctl import ThreadpoolController
+except ImportError:  # then products run as BLAS is set up
+    ThreadpoolController = None
+
 DEGREE = 32  # Chebyshev points per panel
 TAIL = 3  # trailing coefficients whose size estimates the truncation error
 EPS = numpy.finfo(float).eps
@@ -23,6 +28,27 @@ CHUNK = 1 << 15  # points evaluated at once
 MESH_SAMPLES = 1 << 16  # samples whose maps a Mesh keeps
 DENSE_PANELS = 4  # a mesh of at most this many panels integrates by one matrix product (see Mesh.dense)
 TWO_PI = {numpy.dtype(float): 2 * numpy.pi, numpy.dtype(numpy.longdouble): 2 * numpy.arccos(numpy.longdouble(-1))}
+
+
+SERIAL_WORK = 1 << 15  # multiply-adds above which OpenBLAS may split a product over threads
+
+
+@lru_cache(maxsize=1)
+def _blas():
+    """The BLAS libraries' thread controls, looked up once per process (None without threadpoolctl)."""
+    return None if ThreadpoolController is None else ThreadpoolController()
+
+
+def product(a, b):
+    """a @ b, on one BLAS thread when it is float64 and big enough to be split: the products here
+    are too small to gain from threads, and on a loaded 2-core machine OpenBLAS's two threads made
+    them 30-70x slower (measured: (2, 160, 32) @ (32, 625) 48-98 ms on two threads, 1.4 ms on one)."""
+    if a.dtype == numpy.float64 and a.size * b.shape[-1] > SERIAL_WORK:
+        controller = _blas()
+        if controller is not None:
+            with controller.limit(limits=1, user_api="blas"):
+                return a @ b
+    return a @ b
 
 
 @lru_cache(maxsize=None)
@@ -115,7 +141,7 @@ def _coefficients(integrand, lo, hi, degree):
     if not numpy.all(numpy.isfinite(values)):
         bad = points.reshape(-1)[numpy.argmax(~numpy.all(numpy.isfinite(values.reshape(values.shape[0], -1)), axis=0))]
         raise FloatingPointError(f"the integrand is not finite at s = {bad:.17g}")
-    return values @ rule(degree)[1]
+    return product(values, rule(degree)[1])
 
 
 def _tails(coefficients, lo, hi):
@@ -267,6 +293,10 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
                     layout=uniform_weights(degree, per_panel))
     if samples.size > MESH_SAMPLES:  # the maps are built a chunk at a time when used: memory stays bounded
         return Mesh(edges, flat, half, at_points, total, None, None, None, None, samples, dense)
+    if not samples.size:
+        empty = numpy.zeros(0, dtype=int)
+        return Mesh(edges, flat, half, at_points, total, empty, numpy.zeros((0, degree), dtype=dtype), None, empty,
+                    samples, dense)
     panel = numpy.clip(numpy.searchsorted(edges, samples, side="right") - 1, 0, half.size - 1)
     x = numpy.clip((2 * samples.astype(dtype) - lo[panel] - hi[panel]) / (hi[panel] - lo[panel]), -1, 1)
     weights = half[panel][:, None] * (chebyshev.chebvander(x, degree) @ to_antiderivative)  # T_k by their recurrence
@@ -296,16 +326,33 @@ def aligned(edges, samples):
     return (count - 1) // panels
 
 
-@lru_cache(maxsize=64)
-def uniform_weights(degree, per_panel):
-    """(degree, per_panel): values at a panel's points -> their antiderivative from the panel's left
-    end at x = -1 + 2 j / per_panel (j < per_panel), per unit half width; built in extended precision
-    where there is one, rounded once. Read-only: shared by every mesh of that layout."""
-    dtype = numpy.longdouble if LONG_EPS <= EPS / 100 else float
-    x = -1 + 2 * numpy.arange(per_panel, dtype=dtype) / dtype(per_panel)
-    weights = (chebyshev.chebvander(x, degree) @ sample_rule(degree, dtype)[3]).T.astype(float)
+@lru_cache(maxsize=256)
+def fraction_weights(degree, numerators, denominator, dtype=numpy.dtype(float)):
+    """(degree, len(numerators)): values at a panel's points -> their antiderivative from the panel's
+    left end at x = -1 + 2 k / denominator for each k of `numerators` (a tuple), per unit half width,
+    in `dtype`; built in extended precision where there is one, rounded once. Read-only: one map
+    shared by every panel of every mesh that asks for those points."""
+    exact = numpy.longdouble if LONG_EPS <= EPS / 100 else float
+    x = -1 + 2 * numpy.array(numerators, dtype=exact) / exact(denominator)
+    weights = (chebyshev.chebvander(x, degree) @ sample_rule(degree, exact)[3]).T.astype(dtype)
     weights.flags.writeable = False
     return weights
+
+
+def uniform_weights(degree, per_panel):
+    """fraction_weights at per_panel equally spaced points from the left end, in float64."""
+    return fraction_weights(degree, tuple(range(per_panel)), per_panel)
+
+
+def at_fractions(half, values, offsets, numerators, denominator):
+    """The antiderivatives of `values` (components, panels, degree), whose values at the panels' left
+    ends are `offsets`, at x = -1 + 2 k / denominator (k in `numerators`) of every panel of half
+    widths `half`: (components, panels, points), in the values' precision, by one product."""
+    dtype = values.dtype
+    found = product(values * half.astype(dtype)[:, None], fraction_weights(values.shape[2], tuple(numerators),
+                                                                            denominator, dtype))
+    found += offsets[:, :, None]
+    return found
 
 
 def antiderivative_at(grid, values, offsets, points):
@@ -315,7 +362,7 @@ def antiderivative_at(grid, values, offsets, points):
     evaluation, cheaper than building the per-sample maps of a Mesh."""
     dtype, edges = values.dtype, grid.edges
     points = numpy.asarray(points, dtype=float).reshape(-1)
-    coefficients = (values @ sample_rule(grid.degree, dtype)[3].T) * grid.half.astype(dtype)[:, None]
+    coefficients = product(values, sample_rule(grid.degree, dtype)[3].T) * grid.half.astype(dtype)[:, None]
     found = numpy.empty((values.shape[0], points.size), dtype=dtype)
     for first in range(0, points.size, CHUNK):
         chunk = points[first:first + CHUNK]
@@ -360,10 +407,10 @@ def integrate(grid, values, start, points=True, angle=False):
         return _integrate_dense(grid, values, start, points, angle)
     scaled = values * grid.half[:, None]
     if points:
-        both = scaled @ grid.at_points  # (components, panels, degree + 1): at the points, then at the end
+        both = product(scaled, grid.at_points)  # (components, panels, degree + 1): at the points, then at the end
         at_points, increments = both[..., :-1], both[..., -1]
     else:
-        increments = scaled @ grid.total
+        increments = product(scaled, grid.total)
     extended = grid.half.size > 64 and values.dtype != numpy.longdouble  # many panels: sum in extended precision
     partial = increments.cumsum(axis=1, dtype=numpy.longdouble if extended else None)
     for row, value in enumerate(start):
@@ -385,7 +432,7 @@ def _integrate_dense(grid, values, start, points, angle):
     components, panels, degree = values.shape
     count = panels * degree
     dense = grid.dense if points else grid.dense[:, count:]
-    found = values.reshape(components, count) @ dense
+    found = product(values.reshape(components, count), dense)
     for row, value in enumerate(start):
         if value:
             found[row] += value
@@ -416,7 +463,7 @@ def at_samples(grid, values, offsets, out=None):
     if components not in grid._where:
         where = (grid.sample_panel * components)[None, :] + numpy.arange(components)[:, None]
         grid._where[components] = where * grid.blocks.shape[2] + grid.slot
-    products = numpy.matmul(values.transpose(1, 0, 2), grid.blocks)  # (panels, components, fullest)
+    products = product(values.transpose(1, 0, 2), grid.blocks)  # (panels, components, fullest)
     products += offsets.T[:, :, None]  # each panel's left-end value, before the samples are gathered
     return products.reshape(-1).take(grid._where[components], out=out)
 
@@ -426,7 +473,7 @@ def _at_aligned_samples(grid, values, offsets, out):
     left ends added; the last sample is the end of the last panel."""
     components, panels, degree = values.shape
     scaled = values * grid.half[:, None]
-    products = scaled @ grid.layout  # (components, panels, per panel)
+    products = product(scaled, grid.layout)  # (components, panels, per panel)
     products += offsets[:, :, None]
     out[:, :-1] = products.reshape(components, -1)
     out[:, -1] = offsets[:, -1] + scaled[:, -1, :] @ grid.total
