@@ -15,7 +15,7 @@ import numpy
 from ..scene.expressions import linear_coefficients
 from ..scene.errors import SceneError
 from ..scene.features import breakpoints
-from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, TWO_PI, Mesh, antiderivative, antiderivative_at, at_fractions, at_samples,
+from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, MESH_SAMPLES, TWO_PI, Mesh, antiderivative, antiderivative_at, at_fractions, at_samples,
                        integrate, mesh, node_integration, nodes)
 
 FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from (then bisected where needed)
@@ -290,8 +290,8 @@ EQUAL_TRIES = 3  # equal meshes measured (each twice as fine as the last) before
 
 def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
     """The fewest equal panels whose x differs from x on twice as many by well within the tolerance
-    (float64 comparisons, no extended precision), rounded up to a count that divides the samples
-    evenly (one shared sample map, see spectral.aligned); then its error measured once
+    (float64 comparisons, no extended precision), for many samples rounded up to a count that
+    divides them evenly (one shared sample map, see spectral.aligned); then its error measured once
     (`extended_error`). None when no such mesh is found within the node budget."""
     first = max(1, math.ceil(length / FIRST_PANEL))
     found, spent = {}, [0]
@@ -325,7 +325,7 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
     if floor_of(panels) > tolerance / 2:  # below the conditioning floor: the adaptive mesh says so
         return None
     for _ in range(EQUAL_TRIES):
-        panels = _dividing(panels, samples)
+        panels = _dividing(panels, samples) if len(samples) > MESH_SAMPLES else panels
         grid = mesh(numpy.linspace(0.0, length, panels + 1), samples)
         error, floor = with_floor(extended_error(grid, turning_rate, alpha, x0, samples), grid, turning_rate, alpha,
                                   x0, samples)
@@ -432,7 +432,7 @@ def extended_error(grid, turning_rate, alpha, x0, samples):
     if grid.layout is not None and grid.sample_count == samples.size:  # by shared maps, at a spread of the samples
         measured, same, fine, moved = _on_layout(grid, extended, samples, inside)
         ours = at_samples(grid, values[1:], offsets[1:])[:, measured], ours_inside
-        moved *= math.sin(alpha)  # |dx/ds| = sin(alpha): what the maps' points being off moves x by
+        moved = [math.sin(alpha) * part for part in moved]  # |dx/ds| = sin(alpha): what the points being off moves x by
     else:
         spread = _spread(samples)  # every panel is looked inside anyway: a spread of the samples is enough
         if grid.sample_count == samples.size:
@@ -442,19 +442,20 @@ def extended_error(grid, turning_rate, alpha, x0, samples):
         ours = chosen, ours_inside
         same, fine = ((antiderivative_at(on, values[1:], offsets[1:], spread), antiderivative_at(on, values[1:], offsets[1:], inside))
                       for on, values, offsets in extended)
-        moved = 0.0
+        moved = 0.0, 0.0
     # rounding of the extended sums, and of theta carried into x (uncorrelated from point to point)
     on, _, offsets = extended[1]
     nodes, length = on.points.size, float(grid.edges[-1])
     largest = max(float(numpy.abs(part).max()) for part in fine)
     rounding = LONG_EPS * (math.sqrt(nodes) * largest + length * float(numpy.abs(offsets[0]).max()) / math.sqrt(nodes))
-    on_samples, between = (_measured(*parts) for parts in zip(ours, same, fine))
-    return max(on_samples, between) + rounding + moved
+    on_samples, between = (_measured(*parts) for parts in zip(ours, same, fine, moved))
+    return max(on_samples, between) + rounding
 
 
-def _measured(ours, same, fine):
-    """|ours - fine| (rounding and truncation) + |same - fine| (bounds fine's own truncation), at most."""
-    return float(numpy.abs(ours - fine).max() + numpy.abs(same - fine).max())
+def _measured(ours, same, fine, moved):
+    """|ours - fine| (rounding and truncation) + how far the point x_fine was taken at is from ours,
+    point by point, + |same - fine| (bounds fine's own truncation), at most."""
+    return float((numpy.abs(ours - fine) + moved).max() + numpy.abs(same - fine).max())
 
 
 def _on_layout(grid, extended, samples, inside):
@@ -482,9 +483,10 @@ def _on_layout(grid, extended, samples, inside):
     step = chosen.astype(numpy.longdouble) / per_panel
     placed = numpy.append((lo[:, None] + (hi - lo)[:, None] * step).reshape(-1), hi[-1])
     quarters = (lo[:, None] + (hi - lo)[:, None] * numpy.array([0.25, 0.5, 0.75], dtype=numpy.longdouble)).reshape(-1)
-    moved = (float(numpy.abs(placed - samples[measured]).max()) + float(numpy.abs(quarters - inside).max())
-             + float(numpy.abs((lo + hi) / 2 - halves.edges[1:-1:2]).max()))
-    return measured, (same, same_inside), (fine, fine_inside.reshape(2, -1)), 2 * moved
+    middles = float(numpy.abs((lo + hi) / 2 - halves.edges[1:-1:2]).max())  # the bisection's middles, rounded
+    moved = (numpy.abs(placed - samples[measured]).astype(float) + middles,
+             numpy.abs(quarters - inside).astype(float) + middles)
+    return measured, (same, same_inside), (fine, fine_inside.reshape(2, -1)), moved
 
 
 def _ended(grid, values, offsets, found):

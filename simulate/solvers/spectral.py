@@ -244,8 +244,10 @@ class Mesh:
     The samples of each panel are evaluated by one small matrix product per panel: `blocks` holds
     the panel's weights padded to the fullest panel's count, `slot` where each sample lands. When
     padding would more than double the work (a few panels hold most samples), `weights` is used
-    instead, gathered per sample. Beyond MESH_SAMPLES samples neither is kept: they are built a
-    chunk at a time when used. A mesh of few panels also keeps `dense`, the whole integration as
+    instead, gathered per sample. Beyond MESH_SAMPLES samples neither is kept: equal panels
+    holding the same equally spaced samples share one map, `layout` (its points are the samples to
+    the samples' own rounding, which extended_error counts); else the maps are built a chunk at a
+    time when used. A mesh of few panels also keeps `dense`, the whole integration as
     one matrix, which `integrate` then applies in one product instead of panel sums.
     """
     edges: numpy.ndarray  # (panels + 1,) float64
@@ -287,8 +289,9 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
     flat = (lo[:, None] + half[:, None] * (points[None, :] + 1)).reshape(-1)
     dense = _dense(half, at_points) if half.size <= DENSE_PANELS else None
     samples = numpy.asarray(samples, dtype=float)
-    per_panel = aligned(edges, samples) if numpy.dtype(dtype) == numpy.dtype(float) else None
-    if per_panel is not None:  # one map shared by every panel, whatever the number of samples
+    # beyond MESH_SAMPLES, one map shared by every panel where the samples allow it (else built a chunk at a time)
+    per_panel = aligned(edges, samples) if samples.size > MESH_SAMPLES and numpy.dtype(dtype) == numpy.dtype(float) else None
+    if per_panel is not None:
         return Mesh(edges, flat, half, at_points, total, None, None, None, None, None, dense,
                     layout=uniform_weights(degree, per_panel))
     if samples.size > MESH_SAMPLES:  # the maps are built a chunk at a time when used: memory stays bounded

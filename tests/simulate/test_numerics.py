@@ -163,3 +163,95 @@ def test_evaluating_by_coefficients_takes_many_points_a_chunk_at_a_time_and_any_
     assert numpy.max(numpy.abs(antiderivative_at(grid, values, offsets, many)[0] - numpy.sin(many))) < 1e-13
     square = many[:12].reshape(3, 4)
     assert antiderivative_at(grid, values, offsets, square).shape == (1, 12)
+
+
+def _integrand_tail(integrand, lo, hi):
+    """max over components of the last three Chebyshev coefficients of the integrand on [lo, hi], times the width."""
+    from simulate.solvers.spectral import DEGREE, TAIL, _coefficients
+
+    coefficients = _coefficients(integrand, numpy.array([lo]), numpy.array([hi]), DEGREE)
+    return float(numpy.abs(coefficients[:, 0, -TAIL:]).max()) * (hi - lo)
+
+
+def test_panel_tails_add_up_linearly_and_the_noisy_ones_in_quadrature():
+    from simulate.solvers.spectral import EPS, _assemble
+
+    lo, hi = numpy.array([0.0, 1.0, 3.0, 4.0]), numpy.array([1.0, 3.0, 4.0, 6.0])
+    coefficients = numpy.zeros((1, 4, 32))
+    coefficients[0, :, 0] = [1.0, 0.5, 2.0, 1.0]  # constant integrands: increments 1, 1, 2, 2
+    tails, noisy = numpy.array([1e-9, 2e-9, 3e-12, 4e-12]), numpy.array([False, False, True, True])
+    found = _assemble(coefficients, lo, hi, tails, noisy, None, 128, True)
+    running = numpy.abs(numpy.cumsum([1.0, 1.0, 2.0, 2.0])).max()
+    assert found.truncation == pytest.approx(3e-9 + 5e-12 + 2 * EPS * running, rel=1e-12)
+    assert found.rounding == pytest.approx(2 * EPS * running, rel=1e-12)
+    assert found.end[0] == pytest.approx(6.0, rel=1e-15)
+
+
+def test_the_tolerance_is_shared_over_the_panels_in_proportion_to_their_width():
+    """Every panel kept meets its share tolerance x width / L, and every panel it was cut from did not:
+    the refinement stops where, and only where, the share is met."""
+    integrand = lambda s: (numpy.cos(3 * s) / (1 + 0.5 * numpy.sin(s)))[None, :]
+    length, tolerance = 20.0, 1e-9
+    result = antiderivative(integrand, length, tolerance, panel_length=8.0)
+    start = numpy.linspace(0.0, length, 4)  # ceil(20 / 8) = 3 first panels
+    first = start[1] - start[0]
+    cut = 0
+    for lo, hi in zip(result.edges[:-1], result.edges[1:]):
+        width = hi - lo
+        assert _integrand_tail(integrand, lo, hi) <= tolerance * width / length
+        if width < first * (1 - 1e-12):  # cut from the panel twice as wide on the bisection lattice
+            root = start[numpy.searchsorted(start, lo, side="right") - 1]
+            parent = root + 2 * width * numpy.floor((lo - root) / (2 * width) + 1e-9)
+            assert _integrand_tail(integrand, parent, parent + 2 * width) > tolerance * 2 * width / length
+            cut += 1
+    assert cut > 0  # the case refines somewhere
+
+
+def test_the_panels_graded_at_a_dip_are_kept_in_the_centerline_mesh():
+    from simulate.scene.features import breakpoints
+    from simulate.solvers.centerline import decide_mesh
+
+    profile = _profile("0.01 + 0.99*tanh((s - 30)/0.2)**2")
+    rate = lambda s: 0.3 / profile(s)
+    edges = breakpoints(profile, 60.0)
+    assert edges
+    decision = decide_mesh(rate, 1.2, 2.0, 60.0, 1e-10, 10**7, edges, numpy.linspace(0.0, 60.0, 601))
+    assert numpy.all(numpy.isin(edges, decision.grid.edges))
+    assert decision.error <= 1e-10 and decision.note == ""
+
+
+def test_a_narrow_stiff_bump_is_found_with_its_width():
+    from simulate.scene.features import features
+
+    (where, width), = features(_profile("1 + 0.5*exp(-((s - 65)/0.02)**2)"), 130.0)
+    assert where == pytest.approx(65.0, abs=1e-12) and width == pytest.approx(0.02, rel=1e-9)
+    (where, width), = features(_profile("2 - 0.3*exp(-((s - 20)/0.13)**2)"), 130.0)  # a shallow narrow dip too
+    assert where == pytest.approx(20.0, abs=1e-12) and width == pytest.approx(0.13, rel=1e-9)
+
+
+def test_an_oscillation_or_a_gentle_profile_is_no_feature():
+    from simulate.scene.features import features
+
+    assert features(_profile("1 + 0.1*sin(10*s)"), 130.0) == []
+    assert features(_profile("1 + 0.1*sin(0.04*s + 2)"), 1e4) == []
+    assert features(_profile("1 + 1e-9*exp(-((s - 65)/0.02)**2)"), 130.0) == []  # a bump of 1e-9 is rounding's size
+
+
+def test_equal_panels_that_divide_uniform_samples_share_one_map_whatever_their_number():
+    from simulate.solvers.spectral import MESH_SAMPLES, antiderivative_at, at_samples, integrate, mesh
+
+    length = 100.0
+    for count in (MESH_SAMPLES + 1, 4 * MESH_SAMPLES + 1):
+        samples = numpy.linspace(0.0, length, count)
+        grid = mesh(numpy.linspace(0.0, length, 5), samples)
+        assert grid.layout is not None and grid.weights is None and grid.layout.shape == (32, (count - 1) // 4)
+        assert grid.sample_count == count
+        values = numpy.stack([numpy.cos(grid.points / 7), numpy.sin(grid.points / 3)]).reshape(2, 4, -1)
+        _, offsets, _ = integrate(grid, values, (1.0, 0.0), points=False)
+        found = at_samples(grid, values, offsets)
+        exact = numpy.stack([7 * numpy.sin(samples / 7) + 1, 3 * (1 - numpy.cos(samples / 3))])
+        assert numpy.max(numpy.abs(found - exact)) < 1e-13
+        some = samples[::997]
+        assert numpy.max(numpy.abs(found[:, ::997] - antiderivative_at(grid, values, offsets, some))) < 1e-13
+    uneven = mesh(numpy.linspace(0.0, length, 4), numpy.linspace(0.0, length, MESH_SAMPLES + 1))  # 2^16 over 3 panels
+    assert uneven.layout is None and uneven.weights is None  # built a chunk at a time
