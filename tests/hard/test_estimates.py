@@ -16,6 +16,7 @@ import pytest
 import rods
 from bench.problems import SCENES, problem
 from bench.reference import periodic_sampled, sampled
+from simulate.scene.expressions import Profile, parse
 
 TIGHT = 10.0
 # every shipped scene whose centerline is a turning-angle integral with a high-precision reference
@@ -119,3 +120,38 @@ def test_the_measured_error_of_a_mesh_too_coarse_is_still_an_upper_bound(panels)
     error = float(numpy.abs(ours - exact[:, :2].T).max())
     measured = extended_error(grid, target, numpy.pi / 2, x0, numpy.array([0.0, length]))  # only the ends asked for
     assert error <= measured <= TIGHT * error
+
+
+@pytest.mark.parametrize("curvature", [1e-6, 1e-3])
+def test_a_nearly_straight_helix_counts_the_rounding_of_its_axial_coordinate(curvature, achieved):
+    """As k_F(0) -> 0 the helix tends to its axis and x, y to their closed forms: what is left is
+    z = cos(alpha) s, rounded, which the estimate must cover (and stay tight about)."""
+    scene = rods.load(SCENES / "fig2c.toml")
+    scene = dataclasses.replace(scene, want=("centerline",), settings={**scene.settings, "initial_curvature": curvature})
+    result = rods.compute(scene)
+    _judge(achieved, f"fig2c, k_F(0) = {curvature:g}", result, lambda s: sampled(problem(scene), s))
+    alpha = result.summary["axis_angle"]
+    with mpmath.workdps(30):
+        exact = [mpmath.cos(mpmath.mpf(alpha)) * mpmath.mpf(s) for s in result.s[::13]]
+    z_error = max(abs(float(mpmath.mpf(z) - e)) for z, e in zip(result["centerline"][::13, 2], exact))
+    achieved(f"k_F(0) = {curvature:g}: error of z, at most the estimate", z_error,
+             result.summary["computed"]["centerline"]["error_estimate"])
+
+
+@pytest.mark.parametrize("width", [0.1, 0.02])
+def test_a_narrow_stiff_bump_is_resolved_and_estimated_honestly(width, achieved):
+    """B = 1 + 0.5 exp(-((s - 65)/w)^2): theta' drops by a third over a width w; the features
+    seed the mesh there as at a dip. The reference sees the bump through the samples around it."""
+    scene = rods.load(SCENES / "fig2c.toml")
+    bending = Profile(parse(f"1 + 0.5*exp(-((s - 65)/{width!r})**2)", {}, "test"), "bump", "test")
+    scene = dataclasses.replace(scene, want=("centerline",), bending=bending)
+    result = rods.compute(scene)
+    assert result.summary["warnings"] == []
+    estimate = result.summary["computed"]["centerline"]["error_estimate"]
+    assert estimate <= scene.tolerance
+    near = numpy.flatnonzero((result.s > 64.0) & (result.s < 66.0))
+    every = numpy.r_[near[::2], result.s.size - 1]
+    exact = numpy.array([[float(v) for v in row] for row in sampled(problem(scene), result.s[every])])
+    error = float(numpy.abs(result["centerline"][every] - exact).max())
+    achieved(f"bump of width {width:g}: true error, at most the estimate {estimate:.2g}", error, estimate)
+    achieved(f"bump of width {width:g}: estimate / true error (tight)", estimate / error, TIGHT)

@@ -32,6 +32,7 @@ JACOBI_KERNELS = "tests/generated/test_jacobi_kernels.py"
 ELASTICA = "tests/simulate/test_elastica.py"
 STABILITY = "tests/simulate/test_stability.py"
 ESTIMATES = "tests/hard/test_estimates.py"
+NUMERICS = "tests/simulate/test_numerics.py"
 
 FAULTS = (
     # the derivation (regenerated)
@@ -109,12 +110,35 @@ FAULTS = (
           "if verdict.zero is True:", "if verdict.zero is not None:", (EQUATIONS,)),
     # the numerics and the user path
     Fault("estimate-at-samples-only", "the measured error looks at the samples only, not inside the panels",
-          "simulate/solvers/centerline.py", "where = numpy.union1d(samples, (lo[:, None]", "where = numpy.union1d(samples, 0 * (lo[:, None]",
-          (ESTIMATES,)),
+          "simulate/solvers/centerline.py", "    return max(on_samples, between) + rounding\n",
+          "    return on_samples + rounding\n", (ESTIMATES,)),
     Fault("estimate-no-truncation", "the measured error leaves out the mesh's truncation", "simulate/solvers/centerline.py",
-          "numpy.abs(ours - fine).max() + numpy.abs(same - fine).max()", "numpy.abs(ours - same).max()", (ESTIMATES,)),
+          "(numpy.abs(ours - fine) + moved).max() + numpy.abs(same - fine).max()", "(numpy.abs(ours - same) + moved).max()",
+          (ESTIMATES,)),
     Fault("estimate-no-floor", "the conditioning floor is left out of the error", "simulate/solvers/centerline.py",
-          "        error += floor\n", "        error += 0 * floor\n", (ESTIMATES,)),
+          "    error += floor\n", "    error += 0 * floor\n", (ESTIMATES,)),
+    Fault("estimate-no-axial-rounding", "the rounding of z = cos(alpha) s is left out of the error",
+          "simulate/solvers/centerline.py", "    return (1.0 if abs(ca) == 1 else 1.5) * EPS",
+          "    return 0 * (1.0 if abs(ca) == 1 else 1.5) * EPS", (ESTIMATES + "::test_a_nearly_straight_helix_counts_the_rounding_of_its_axial_coordinate",)),
+    Fault("graded-panels-merged", "the panels graded at a dip are replaced by equal panels",
+          "simulate/solvers/centerline.py", "if not len(breaks) and LONG_EPS <= EPS / 100:", "if LONG_EPS <= EPS / 100:",
+          (NUMERICS + "::test_the_panels_graded_at_a_dip_are_kept_in_the_centerline_mesh",)),
+    Fault("tails-in-quadrature", "the panel tails above the noise are summed in quadrature, as if independent",
+          "simulate/solvers/spectral.py", "truncation = (float(tails[~noisy].sum())",
+          "truncation = (float(numpy.sqrt(numpy.sum(tails[~noisy] ** 2)))",
+          (NUMERICS + "::test_panel_tails_add_up_linearly_and_the_noisy_ones_in_quadrature",)),
+    Fault("tolerance-share", "each panel's share of the tolerance grows as the square root of its width",
+          "simulate/solvers/spectral.py", "share = tolerance * (hi - lo) / length",
+          "share = tolerance * numpy.sqrt((hi - lo) / length)",
+          (NUMERICS + "::test_the_tolerance_is_shared_over_the_panels_in_proportion_to_their_width",)),
+    Fault("shared-map-end", "the shared sample map leaves the last panel out of the last sample",
+          "simulate/solvers/spectral.py", "    out[:, -1] = offsets[:, -1] + scaled[:, -1, :] @ grid.total\n",
+          "    out[:, -1] = offsets[:, -1]\n",
+          (NUMERICS + "::test_equal_panels_that_divide_uniform_samples_share_one_map_whatever_their_number",)),
+    Fault("bumps-ignored", "only the minima of B are looked at: a narrow stiff bump is missed",
+          "simulate/scene/features.py", "    maxima = (inner > values[:-2]) & (inner >= values[2:])\n",
+          "    maxima = (inner > values[:-2]) & (inner >= values[2:]) & False\n",
+          (NUMERICS + "::test_a_narrow_stiff_bump_is_found_with_its_width",)),
     Fault("dense-left-end", "a few-panel mesh's dense map leaves the previous panel out of each left end",
           "simulate/solvers/spectral.py", "dense[rows, count + p + 1:] = whole", "dense[rows, count + p + 2:] = whole",
           ("tests/simulate/test_numerics.py", SCENES)),

@@ -17,4 +17,4 @@ def test_each_fault_changes_one_place_and_names_existing_guards(fault):
     assert (ROOT / fault.path).read_text().count(fault.old) == 1
     assert fault.old != fault.new and fault.guards
     for guard in fault.guards:
-        assert not isinstance(guard, str) or (ROOT / guard).is_file()
+        assert not isinstance(guard, str) or (ROOT / guard.split("::")[0]).is_file()  # a file, or a test in one

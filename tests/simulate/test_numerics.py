@@ -191,10 +191,14 @@ def test_the_tolerance_is_shared_over_the_panels_in_proportion_to_their_width():
     """Every panel kept meets its share tolerance x width / L, and every panel it was cut from did not:
     the refinement stops where, and only where, the share is met."""
     integrand = lambda s: (numpy.cos(3 * s) / (1 + 0.5 * numpy.sin(s)))[None, :]
-    length, tolerance = 20.0, 1e-9
-    result = antiderivative(integrand, length, tolerance, panel_length=8.0)
-    start = numpy.linspace(0.0, length, 4)  # ceil(20 / 8) = 3 first panels
+    length = 20.0
+    start = numpy.linspace(0.0, length, 4)  # ceil(20 / 8) = 3 first panels, each a third of the rod
     first = start[1] - start[0]
+    # the first panel's tail between its share (a third of the tolerance) and the square root of a third
+    # of it: a share in proportion to the width cuts it, a share growing slower than the width would not
+    tolerance = _integrand_tail(integrand, 0.0, first) / 0.45
+    result = antiderivative(integrand, length, tolerance, panel_length=8.0)
+    assert result.edges[1] < first
     cut = 0
     for lo, hi in zip(result.edges[:-1], result.edges[1:]):
         width = hi - lo
