@@ -15,8 +15,8 @@ import numpy
 from ..scene.expressions import linear_coefficients
 from ..scene.errors import SceneError
 from ..scene.features import breakpoints
-from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, MESH_SAMPLES, TWO_PI, Mesh, antiderivative, antiderivative_at, at_fractions, at_samples,
-                       integrate, mesh, node_integration, nodes)
+from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, MESH_SAMPLES, TWO_PI, Mesh, antiderivative, aligned, antiderivative_at, at_fractions, at_samples,
+                       fraction_values, integrate, mesh, node_integration, nodes)
 
 FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from (then bisected where needed)
 MEASURED_SAMPLES = 4096  # at most this many samples (and three points inside every panel) measure the error
@@ -290,8 +290,8 @@ EQUAL_TRIES = 3  # equal meshes measured (each twice as fine as the last) before
 
 def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
     """The fewest equal panels whose x differs from x on twice as many by well within the tolerance
-    (float64 comparisons, no extended precision), for many samples rounded up to a count that
-    divides them evenly (one shared sample map, see spectral.aligned); then its error measured once
+    (float64 comparisons, no extended precision), rounded up to a count that divides the samples
+    evenly where one is near (shared sample maps, see spectral.aligned); then its error measured once
     (`extended_error`). None when no such mesh is found within the node budget."""
     first = max(1, math.ceil(length / FIRST_PANEL))
     found, spent = {}, [0]
@@ -325,7 +325,7 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
     if floor_of(panels) > tolerance / 2:  # below the conditioning floor: the adaptive mesh says so
         return None
     for _ in range(EQUAL_TRIES):
-        panels = _dividing(panels, samples) if len(samples) > MESH_SAMPLES else panels
+        panels = _dividing(panels, samples, 2.0 if len(samples) > MESH_SAMPLES else 1.25)
         grid = mesh(numpy.linspace(0.0, length, panels + 1), samples)
         error, floor = with_floor(extended_error(grid, turning_rate, alpha, x0, samples), grid, turning_rate, alpha,
                                   x0, samples)
@@ -338,12 +338,13 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
     return None
 
 
-def _dividing(panels, samples):
-    """The smallest count from `panels` to 2 `panels` that divides the sample intervals evenly, else `panels`."""
+def _dividing(panels, samples, most):
+    """The smallest count from `panels` to `most` times as many that divides the sample intervals
+    evenly (one map then serves every panel's samples), else `panels`."""
     intervals = len(samples) - 1
     if intervals < 1:
         return panels
-    counts = numpy.arange(panels, 2 * panels + 1)
+    counts = numpy.arange(panels, math.floor(most * panels) + 1)
     even = counts[intervals % counts == 0]
     return int(even[0]) if even.size else panels
 
@@ -429,10 +430,10 @@ def extended_error(grid, turning_rate, alpha, x0, samples):
         extended.append((on, values, offsets))
     values, offsets = on_mesh(grid, turning_rate, alpha, x0)  # float64 as every call evaluates it
     ours_inside = antiderivative_at(grid, values[1:], offsets[1:], inside)  # anywhere: from the coefficients
-    if grid.layout is not None and grid.sample_count == samples.size:  # by shared maps, at a spread of the samples
-        measured, same, fine, moved = _on_layout(grid, extended, samples, inside)
+    per_panel = aligned(grid.edges, samples) if grid.sample_count == samples.size else None
+    if per_panel is not None:  # by maps shared by every panel, at a spread of the samples
+        measured, same, fine = _on_layout(grid, extended, samples, inside, per_panel)
         ours = at_samples(grid, values[1:], offsets[1:])[:, measured], ours_inside
-        moved = [math.sin(alpha) * part for part in moved]  # |dx/ds| = sin(alpha): what the points being off moves x by
     else:
         spread = _spread(samples)  # every panel is looked inside anyway: a spread of the samples is enough
         if grid.sample_count == samples.size:
@@ -442,56 +443,62 @@ def extended_error(grid, turning_rate, alpha, x0, samples):
         ours = chosen, ours_inside
         same, fine = ((antiderivative_at(on, values[1:], offsets[1:], spread), antiderivative_at(on, values[1:], offsets[1:], inside))
                       for on, values, offsets in extended)
-        moved = 0.0, 0.0
     # rounding of the extended sums, and of theta carried into x (uncorrelated from point to point)
     on, _, offsets = extended[1]
     nodes, length = on.points.size, float(grid.edges[-1])
     largest = max(float(numpy.abs(part).max()) for part in fine)
     rounding = LONG_EPS * (math.sqrt(nodes) * largest + length * float(numpy.abs(offsets[0]).max()) / math.sqrt(nodes))
-    on_samples, between = (_measured(*parts) for parts in zip(ours, same, fine, moved))
+    on_samples, between = (_measured(*parts) for parts in zip(ours, same, fine))
     return max(on_samples, between) + rounding
 
 
-def _measured(ours, same, fine, moved):
-    """|ours - fine| (rounding and truncation) + how far the point x_fine was taken at is from ours,
-    point by point, + |same - fine| (bounds fine's own truncation), at most."""
-    return float((numpy.abs(ours - fine) + moved).max() + numpy.abs(same - fine).max())
+def _measured(ours, same, fine):
+    """|ours - fine| (rounding and truncation) + |same - fine| (bounds fine's own truncation), at most."""
+    return float(numpy.abs(ours - fine).max() + numpy.abs(same - fine).max())
 
 
-def _on_layout(grid, extended, samples, inside):
-    """x in extended precision at a spread of the samples of an aligned grid (see spectral.aligned)
-    and at its inside points, on the grid and on its bisection, by products with maps shared by every
-    panel: (the samples measured, same, fine, how far the maps' points lie from those samples and
-    inside points, at most: the bisection's middles are rounded, the samples too)."""
+def _on_layout(grid, extended, samples, inside, per_panel):
+    """x in extended precision at a spread of the samples, which lie alike in every panel (see
+    spectral.aligned), and at the inside points, on the grid and on its bisection, by products with
+    maps shared by every panel: (the samples measured, same, fine). The maps' points are the samples
+    to the samples' rounding: each value is moved to its sample along the tangent (to first order:
+    the second is below 1e-25 of x)."""
     (coarse, values, offsets), (halves, fine_values, fine_offsets) = extended
-    per_panel, panels = grid.layout.shape[1], grid.panels
+    panels = grid.panels
     every = max(1, math.ceil(panels * per_panel / MEASURED_SAMPLES))
     chosen = numpy.arange(0, per_panel, every)
     measured = numpy.append((numpy.arange(panels)[:, None] * per_panel + chosen).reshape(-1), samples.size - 1)
-    left, right = chosen[2 * chosen < per_panel], chosen[2 * chosen >= per_panel]
-    v, o, fv, fo = values[1:], offsets[1:], fine_values[1:], fine_offsets[1:]
+    targets = samples[measured[:-1]].astype(numpy.longdouble).reshape(panels, -1)
+    quarters = inside.astype(numpy.longdouble).reshape(panels, 3)
+    left, right = 2 * chosen < per_panel, 2 * chosen >= per_panel
+    lefts, rights = slice(0, None, 2), slice(1, None, 2)
     # the point k / per_panel of a panel is the point 2 k / per_panel of its left half, 2 k - per_panel of its right one
-    same = _ended(coarse, v, o, at_fractions(coarse.half, v, o, chosen, per_panel))
-    fine = _ended(halves, fv, fo, numpy.concatenate(
-        [at_fractions(halves.half[0::2], fv[:, 0::2], fo[:, 0::2], 2 * left, per_panel),
-         at_fractions(halves.half[1::2], fv[:, 1::2], fo[:, 1::2], 2 * right - per_panel, per_panel)], axis=2))
-    same_inside = at_fractions(coarse.half, v, o, (1, 2, 3), 4).reshape(2, -1)
-    fine_inside = numpy.concatenate([at_fractions(halves.half[0::2], fv[:, 0::2], fo[:, 0::2], (2,), 4),
-                                     at_fractions(halves.half[1::2], fv[:, 1::2], fo[:, 1::2], (0, 2), 4)], axis=2)
-    # where the maps put the points, in extended precision, against the samples and inside points
-    lo, hi = coarse.edges[:-1].astype(numpy.longdouble), coarse.edges[1:].astype(numpy.longdouble)
-    step = chosen.astype(numpy.longdouble) / per_panel
-    placed = numpy.append((lo[:, None] + (hi - lo)[:, None] * step).reshape(-1), hi[-1])
-    quarters = (lo[:, None] + (hi - lo)[:, None] * numpy.array([0.25, 0.5, 0.75], dtype=numpy.longdouble)).reshape(-1)
-    middles = float(numpy.abs((lo + hi) / 2 - halves.edges[1:-1:2]).max())  # the bisection's middles, rounded
-    moved = (numpy.abs(placed - samples[measured]).astype(float) + middles,
-             numpy.abs(quarters - inside).astype(float) + middles)
-    return measured, (same, same_inside), (fine, fine_inside.reshape(2, -1)), moved
+    same = _moved(coarse, values, offsets, slice(None), chosen, per_panel, targets)
+    fine = numpy.concatenate([_moved(halves, fine_values, fine_offsets, lefts, 2 * chosen[left], per_panel, targets[:, left]),
+                              _moved(halves, fine_values, fine_offsets, rights, 2 * chosen[right] - per_panel, per_panel,
+                                     targets[:, right])], axis=2)
+    same_inside = _moved(coarse, values, offsets, slice(None), (1, 2, 3), 4, quarters)
+    fine_inside = numpy.concatenate([_moved(halves, fine_values, fine_offsets, lefts, (2,), 4, quarters[:, :1]),
+                                     _moved(halves, fine_values, fine_offsets, rights, (0, 2), 4, quarters[:, 1:])], axis=2)
+    return measured, (_ended(coarse, values, offsets, same), same_inside.reshape(2, -1)), \
+        (_ended(halves, fine_values, fine_offsets, fine), fine_inside.reshape(2, -1))
+
+
+def _moved(on, values, offsets, which, numerators, denominator, targets):
+    """x at x = -1 + 2 k / denominator of the panels `which` of the mesh `on`, moved along the
+    tangent to `targets` (panels, points): (2, panels, points)."""
+    half, lo = on.half[which], on.edges[:-1][which].astype(values.dtype)
+    numerators = numpy.asarray(numerators)
+    found = at_fractions(half, values[1:, which], offsets[1:, which], numerators, denominator)
+    # the move is a few units of rounding of s: the tangent along it is needed to a few digits only
+    tangent = values[1:, which].astype(float) @ fraction_values(on.degree, tuple(numerators), denominator)
+    placed = lo[:, None] + 2 * half[:, None] * (numerators.astype(values.dtype) / denominator)
+    return found + tangent * (targets - placed)
 
 
 def _ended(grid, values, offsets, found):
-    """found (components, panels, points) flattened, with the value at the grid's end appended."""
-    end = at_fractions(grid.half[-1:], values[:, -1:], offsets[:, -1:], (1,), 1)[:, 0, :]
+    """found (components, panels, points) flattened, with x at the grid's end appended."""
+    end = at_fractions(grid.half[-1:], values[1:, -1:], offsets[1:, -1:], (1,), 1)[:, 0, :]
     return numpy.concatenate([found.reshape(found.shape[0], -1), end], axis=1)
 
 

@@ -342,6 +342,17 @@ def fraction_weights(degree, numerators, denominator, dtype=numpy.dtype(float)):
     return weights
 
 
+@lru_cache(maxsize=256)
+def fraction_values(degree, numerators, denominator, dtype=numpy.dtype(float)):
+    """(degree, len(numerators)): values at a panel's points -> the interpolant's values at
+    x = -1 + 2 k / denominator (as fraction_weights, without integrating)."""
+    exact = numpy.longdouble if LONG_EPS <= EPS / 100 else float
+    x = -1 + 2 * numpy.array(numerators, dtype=exact) / exact(denominator)
+    weights = (rule(degree, exact)[1] @ chebyshev.chebvander(x, degree - 1).T).astype(dtype)
+    weights.flags.writeable = False
+    return weights
+
+
 def uniform_weights(degree, per_panel):
     """fraction_weights at per_panel equally spaced points from the left end, in float64."""
     return fraction_weights(degree, tuple(range(per_panel)), per_panel)
