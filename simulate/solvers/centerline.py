@@ -16,7 +16,7 @@ from ..scene.expressions import linear_coefficients
 from ..scene.errors import SceneError
 from ..scene.features import breakpoints
 from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, MESH_SAMPLES, TWO_PI, Mesh, antiderivative, aligned, antiderivative_at, at_fractions, at_samples,
-                       fraction_values, integrate, mesh, node_integration, nodes)
+                       fraction_values, integrate, mesh, node_integration, nodes, product)
 
 FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from (then bisected where needed)
 MEASURED_SAMPLES = 4096  # at most this many samples (and three points inside every panel) measure the error
@@ -387,7 +387,7 @@ def reduced_angle(edges, turning_rate):
     read as unresolved coefficients and make the mesh finer for nothing."""
     grid = mesh(edges, numpy.zeros(0))
     rates = turning_rate(grid.points).reshape(1, grid.panels, grid.degree)
-    increments = (rates @ grid.total) * grid.half
+    increments = product(rates, grid.total) * grid.half
     partial = increments.cumsum(axis=1, dtype=numpy.longdouble) - increments
     offsets = (partial % TWO_PI[partial.dtype]).astype(float)
     return lambda s: antiderivative_at(grid, rates, offsets, s)[0]
@@ -491,7 +491,7 @@ def _moved(on, values, offsets, which, numerators, denominator, targets):
     numerators = numpy.asarray(numerators)
     found = at_fractions(half, values[1:, which], offsets[1:, which], numerators, denominator)
     # the move is a few units of rounding of s: the tangent along it is needed to a few digits only
-    tangent = values[1:, which].astype(float) @ fraction_values(on.degree, tuple(numerators), denominator)
+    tangent = product(values[1:, which].astype(float), fraction_values(on.degree, tuple(numerators), denominator))
     placed = lo[:, None] + 2 * half[:, None] * (numerators.astype(values.dtype) / denominator)
     return found + tangent * (targets - placed)
 
@@ -531,11 +531,11 @@ def fixed_end_point(turning_rate, alpha, x0, length, panels, degree=DEGREE):
     half = length / (2 * panels)
     integrate, weights = node_integration(degree)
     rates = turning_rate(_mesh(float(length), panels, degree)).reshape(panels, degree)
-    increments = half * (rates @ weights)
+    increments = half * product(rates, weights)
     long = panels > 64  # many panels: sum in extended precision
     offsets = (numpy.cumsum(increments, dtype=numpy.longdouble).astype(float) if long else numpy.cumsum(increments)) - increments
-    theta = half * (rates @ integrate) + offsets[:, None]
-    sines, cosines = numpy.sin(theta) @ weights, numpy.cos(theta) @ weights
+    theta = half * product(rates, integrate) + offsets[:, None]
+    sines, cosines = product(numpy.sin(theta), weights), product(numpy.cos(theta), weights)
     if long:
         sines, cosines = sines.astype(numpy.longdouble), cosines.astype(numpy.longdouble)
     sa = math.sin(alpha)

@@ -43,7 +43,7 @@ def product(a, b):
     """a @ b, on one BLAS thread when it is float64 and big enough to be split: the products here
     are too small to gain from threads, and on a loaded 2-core machine OpenBLAS's two threads made
     them 30-70x slower (measured: (2, 160, 32) @ (32, 625) 48-98 ms on two threads, 1.4 ms on one)."""
-    if a.dtype == numpy.float64 and a.size * b.shape[-1] > SERIAL_WORK:
+    if a.dtype == numpy.float64 and a.size * (b.shape[-1] if b.ndim > 1 else 1) > SERIAL_WORK:
         controller = _blas()
         if controller is not None:
             with controller.limit(limits=1, user_api="blas"):
@@ -158,7 +158,7 @@ def _assemble(coefficients, lo, hi, tails, noisy, start, evaluations, converged,
     Tails above the noise add up linearly (truncation); tails at the noise level and the rounding
     of the running sum add up like independent errors, in quadrature (probabilistic rounding model).
     """
-    series = coefficients @ rule(coefficients.shape[2])[2].T  # zero at each panel's left end
+    series = product(coefficients, rule(coefficients.shape[2])[2].T)  # zero at each panel's left end
     series *= ((hi - lo) / 2)[None, :, None]
     increments = series.sum(axis=2)
     components = coefficients.shape[0]
@@ -302,7 +302,7 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
                     samples, dense)
     panel = numpy.clip(numpy.searchsorted(edges, samples, side="right") - 1, 0, half.size - 1)
     x = numpy.clip((2 * samples.astype(dtype) - lo[panel] - hi[panel]) / (hi[panel] - lo[panel]), -1, 1)
-    weights = half[panel][:, None] * (chebyshev.chebvander(x, degree) @ to_antiderivative)  # T_k by their recurrence
+    weights = half[panel][:, None] * product(chebyshev.chebvander(x, degree), to_antiderivative)  # T_k by their recurrence
     counts = numpy.bincount(panel, minlength=half.size)
     fullest = int(counts.max()) if samples.size else 0
     blocks = slot = None
