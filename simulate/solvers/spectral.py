@@ -287,7 +287,7 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
     lo, hi = edges[:-1].astype(dtype), edges[1:].astype(dtype)
     half = (hi - lo) / 2
     flat = (lo[:, None] + half[:, None] * (points[None, :] + 1)).reshape(-1)
-    dense = _dense(half, at_points) if half.size <= DENSE_PANELS else None
+    dense = _kept_dense(half.tobytes(), half.dtype.str, degree) if half.size <= DENSE_PANELS else None
     samples = numpy.asarray(samples, dtype=float)
     # beyond MESH_SAMPLES, one map shared by every panel where the samples allow it (else built a chunk at a time)
     per_panel = aligned(edges, samples) if samples.size > MESH_SAMPLES and numpy.dtype(dtype) == numpy.dtype(float) else None
@@ -386,6 +386,16 @@ def antiderivative_at(grid, values, offsets, points):
         basis = chebyshev.chebvander(x, grid.degree)
         found[:, first:first + CHUNK] = offsets[:, panel] + numpy.einsum("sk,csk->cs", basis, coefficients[:, panel, :])
     return found
+
+
+@lru_cache(maxsize=256)
+def _kept_dense(half, dtype, degree):
+    """_dense for the half widths `half` (their bytes, in `dtype`), built once and read-only: the equal
+    meshes of a decision and of every scene of the same length share it."""
+    half = numpy.frombuffer(half, dtype=numpy.dtype(dtype))
+    dense = _dense(half, _at_points_and_end(degree, numpy.dtype(dtype)))
+    dense.flags.writeable = False
+    return dense
 
 
 def _dense(half, at_points):
