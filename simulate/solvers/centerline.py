@@ -329,7 +329,7 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
         grid = mesh(numpy.linspace(0.0, length, panels + 1), samples)
         error, floor = with_floor(extended_error(grid, turning_rate, alpha, x0, samples), grid, turning_rate, alpha,
                                   x0, samples)
-        spent[0] += 3 * grid.points.size
+        spent[0] += 5 * grid.points.size  # the rate in float64 twice (x, the floor), in extended precision thrice
         if error <= tolerance:
             return _decision(grid, error, floor, MEASURED, tolerance, alpha, samples, spent[0])
         panels *= 2
