@@ -36,13 +36,16 @@ def work_precision_png(records):
 
 def user_path_png(in_length, in_tolerance):
     """user_path.png: seconds per call against L (left) and against the tolerance at L = 130 (right),
-    for rods.compute (again and first call), the best fixed mesh and DOP853 (hollow: tolerance missed)."""
+    for a new scene, the repeated call, the closed-form script, the best fixed mesh and DOP853 (hollow: tolerance missed)."""
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.6), dpi=100)
     for axis, rows, key, label in ((axes[0], in_length, "length", "rod length L"),
                                    (axes[1], in_tolerance, "tolerance", "tolerance (L = 130)")):
         x = [r[key] for r in rows]
-        axis.loglog(x, [r["ours_seconds"] for r in rows], marker="o", label="rods.compute (again)")
-        axis.loglog(x, [r["ours_first_call_seconds"] for r in rows], marker="o", linestyle=":", label="rods.compute (first call)")
+        axis.loglog(x, [r["new_seconds"] for r in rows], marker="o", label="rods.compute, a new scene")
+        axis.loglog(x, [r["repeated_seconds"] for r in rows], marker="o", linestyle=":", label="rods.compute, repeated call")
+        script = [(v, r["script_seconds"]) for v, r in zip(x, rows) if r["script_seconds"]]
+        if script:
+            axis.loglog(*zip(*script), marker="D", label="closed-form Gauss-Legendre script")
         fixed = [(v, r["fixed_seconds"]) for v, r in zip(x, rows) if r["fixed_seconds"]]
         if fixed:
             axis.loglog(*zip(*fixed), marker="s", label="best fixed mesh (same samples)")
@@ -57,7 +60,7 @@ def user_path_png(in_length, in_tolerance):
         axis.set_ylabel("seconds per call (loop median)")
         axis.grid(True, which="major", alpha=0.3)
         axis.legend(fontsize=7)
-    axes[0].set_title("fig2c, 1301 samples, tolerance 1e-10")
+    axes[0].set_title("fig2c, tolerance 1e-10 (1301 samples at L = 130, one every 0.1 beyond)")
     axes[1].set_title("fig2c, L = 130, 1301 samples")
     fig.tight_layout()
     buffer = io.BytesIO()
