@@ -1,8 +1,8 @@
 """Stiffness profiles from scene text: the parsed tree (simulate.scene.formula) and its derivatives.
 
 A profile evaluates B(s) from its tree with numpy, proves it positive over [0, L] by interval
-arithmetic and says whether it is linear, all without SymPy; its derivatives B', B'', ... are
-taken by SymPy (imported then) and brought back to trees. `parse` and `S` give the SymPy view of a
+arithmetic and says whether it is linear, and takes its derivatives B', B'', ... on the tree
+(simulate.scene.formula.derivative), all without SymPy. `parse` and `S` give the SymPy view of a
 scene expression for those who want it (the checks, the tests).
 """
 import numpy
@@ -12,7 +12,7 @@ from .errors import SceneError
 from .formula import FUNCTIONS  # noqa: F401  (the parser's vocabulary, re-exported)
 from .intervals import NotEnclosable, compile_interval, pieces_for, prove
 
-MAX_OPERATIONS = 5000  # size of a derivative's expression (sympy count_ops)
+MAX_OPERATIONS = 5000  # size of a derivative's tree (formula.size: nodes, the work of one evaluation)
 
 
 def __getattr__(name):
@@ -45,25 +45,21 @@ class Profile:
         return self.derivative(0)
 
     def derivative(self, order):
-        """The order-th derivative as a SymPy expression (computed once, refused when it grows too large)."""
+        """The order-th derivative as a SymPy expression (the SymPy view of its tree)."""
         if order not in self._derivatives:
-            if order == 0:
-                self._derivatives[0] = formula.to_sympy(self.tree)
-                return self._derivatives[0]
-            if order > self.orders:
-                raise ValueError(f"{self.symbol} has derivatives up to order {self.orders} only")
-            from sympy import count_ops
-
-            value = self.derivative(order - 1).diff(formula.symbol())
-            if count_ops(value) > MAX_OPERATIONS:
-                raise SceneError(self.where, f"{self.text!r}: {self.derivative_name(order)} grows to more than "
-                                             f"{MAX_OPERATIONS} operations; write the profile more simply")
-            self._derivatives[order] = value
+            self._derivatives[order] = formula.to_sympy(self._tree(order))
         return self._derivatives[order]
 
     def _tree(self, order):
+        """The order-th derivative's tree, taken on the tree (formula.derivative), refused when it grows too large."""
         if order not in self._trees:
-            self._trees[order] = formula.from_sympy(self.derivative(order))
+            if order > self.orders:
+                raise ValueError(f"{self.symbol} has derivatives up to order {self.orders} only")
+            value = formula.derivative(self._tree(order - 1))
+            if formula.size(value) > MAX_OPERATIONS:
+                raise SceneError(self.where, f"{self.text!r}: {self.derivative_name(order)} grows to more than "
+                                             f"{MAX_OPERATIONS} operations; write the profile more simply")
+            self._trees[order] = value
         return self._trees[order]
 
     def _numeric(self, order):

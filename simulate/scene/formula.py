@@ -249,6 +249,102 @@ def to_text(node):
     return f"delta({to_text(node[1])}, {node[2]})"
 
 
+# --- derivatives ----------------------------------------------------------------------------
+
+def _chain(name, inner):
+    """d f(u) / du for f = name, as a node in u (the rules SymPy applies for a real u)."""
+    if name == "sin":
+        return apply("cos", inner)
+    if name == "cos":
+        return mul(number(-1), apply("sin", inner))
+    if name == "tan":
+        return add(ONE, power(apply("tan", inner), number(2)))
+    if name == "exp":
+        return apply("exp", inner)
+    if name == "log":
+        return power(inner, number(-1))
+    if name == "sinh":
+        return apply("cosh", inner)
+    if name == "cosh":
+        return apply("sinh", inner)
+    if name == "tanh":
+        return add(ONE, mul(number(-1), power(apply("tanh", inner), number(2))))
+    if name == "abs":
+        return apply("sign", inner)
+    if name == "sign":
+        return mul(number(2), ("delta", inner, 0))
+    if name == "heaviside":
+        return ("delta", inner, 0)
+    raise NotATree(f"the function {name}")
+
+
+def _split(term):
+    """(rational coefficient, the rest as a tuple of factors) of a term."""
+    factors = term[1] if term[0] == "mul" else (term,)
+    if factors[0][0] == "number":
+        return factors[0][1], factors[1:]
+    return Fraction(1), factors
+
+
+def collected_sum(terms):
+    """A sum with like terms gathered (2 x + 3 x = 5 x): what keeps repeated derivatives small."""
+    flat = []
+    for term in terms:
+        flat += term[1] if term[0] == "add" else [term]
+    gathered = {}
+    for term in flat:
+        coefficient, rest = _split(term)
+        gathered[rest] = gathered.get(rest, Fraction(0)) + coefficient
+    return add(*(mul(("number", c), *rest) for rest, c in gathered.items() if c != 0)) if gathered else ZERO
+
+
+def collected_product(factors):
+    """A product with powers of one base gathered (u u^-2 = u^-1), for rational exponents."""
+    flat = []
+    for factor in factors:
+        flat += factor[1] if factor[0] == "mul" else [factor]
+    exponents, order = {}, []
+    for factor in flat:
+        base, exponent = (factor[1], factor[2][1]) if factor[0] == "pow" and factor[2][0] == "number" else (factor, None)
+        if exponent is None and factor[0] != "number":
+            exponent = Fraction(1)
+        if exponent is None:  # a rational constant: mul folds it
+            order.append(factor)
+            continue
+        if base not in exponents:
+            order.append(base)
+            exponents[base] = Fraction(0)
+        exponents[base] += exponent
+    return mul(*(f if f[0] == "number" else power(f, ("number", exponents[f])) for f in order
+                 if f[0] == "number" or exponents[f] != 0))
+
+
+def derivative(node):
+    """d node / ds as a node (sum, product, power and chain rules; constants folded, like terms and
+    powers of one base gathered): a profile's derivatives without SymPy."""
+    kind = node[0]
+    if kind == "s":
+        return ONE
+    if is_constant(node):
+        return ZERO
+    if kind == "add":
+        return collected_sum([derivative(term) for term in node[1]])
+    if kind == "mul":
+        factors = node[1]
+        terms = []
+        for i, factor in enumerate(factors):
+            rate = derivative(factor)
+            if rate != ZERO:
+                terms.append(collected_product([*factors[:i], rate, *factors[i + 1:]]))
+        return collected_sum(terms)
+    if kind == "pow":
+        base, exponent = node[1], node[2]
+        return collected_product([exponent, power(base, add(exponent, number(-1))), derivative(base)])
+    if kind == "apply":
+        return collected_product([_chain(node[1], node[2]), derivative(node[2])])
+    return collected_product([("delta", node[1], node[2] + 1), derivative(node[1])])  # delta(u, k)' = delta(u, k + 1) u'
+
+
 # --- evaluation ------------------------------------------------------------------------------
 
 _NUMPY = {"sin": numpy.sin, "cos": numpy.cos, "tan": numpy.tan, "exp": numpy.exp, "log": numpy.log,

@@ -33,6 +33,7 @@ ELASTICA = "tests/simulate/test_elastica.py"
 STABILITY = "tests/simulate/test_stability.py"
 ESTIMATES = "tests/hard/test_estimates.py"
 NUMERICS = "tests/simulate/test_numerics.py"
+BENCH_ROWS = "tests/bench/test_rows.py"
 
 FAULTS = (
     # the derivation (regenerated)
@@ -151,8 +152,13 @@ FAULTS = (
     Fault("tolerance-warning", "an unmet tolerance warns only when the integral did not converge", "simulate/compute.py",
           "if not shape.converged or not error <= scene.tolerance:", "if not shape.converged:", (BAD_INPUT,)),
     Fault("profile-derivative", "B' computed with a wrong factor", "simulate/scene/expressions.py",
-          "value = self.derivative(order - 1).diff(formula.symbol())",
-          "value = self.derivative(order - 1).diff(formula.symbol()) * 1.001", (SCENES,)),
+          "value = formula.derivative(self._tree(order - 1))",
+          "value = formula.mul(formula.number(1.001), formula.derivative(self._tree(order - 1)))", (SCENES,)),
+    Fault("tree-derivative-cos-sign", "cos' = sin on the tree", "simulate/scene/formula.py",
+          'return mul(number(-1), apply("sin", inner))', 'return apply("sin", inner)', ("tests/simulate/test_formula.py",)),
+    Fault("tree-derivative-powers-gathered", "powers of one base gathered by multiplying their exponents",
+          "simulate/scene/formula.py", "exponents[base] += exponent", "exponents[base] *= exponent",
+          ("tests/simulate/test_formula.py",)),
     Fault("folder-not-retired", "the old folder is not moved aside before the swap", "simulate/output/files.py",
           "if target.exists() or target.is_symlink():", "if False:", (BAD_INPUT,)),
     Fault("json-nan", "summary.json may hold NaN", "simulate/output/files.py",
@@ -180,4 +186,21 @@ FAULTS = (
           "simulate/families.py", "return canonical[1], x0 - canonical[0]", "return canonical[1], canonical[0] - x0", (ELASTICA,)),
     Fault("stability-straight-full", "the straight rod tested on the full, degenerate system", "simulate/solvers/stability.py",
           'if scene.family == "straight":', "if False:", (STABILITY,)),
+    # the bench's rows
+    Fault("bench-ratio-inverted", "a ratio taken as faster / slower", "bench/user_path.py",
+          "statistics.median(a / b for a, b in zip(rounds[slower], rounds[faster]))",
+          "statistics.median(b / a for a, b in zip(rounds[slower], rounds[faster]))", (BENCH_ROWS,)),
+    Fault("bench-estimate-factor-inverted", "estimate factors taken as error / estimate", "bench/user_path.py",
+          'r["ours_estimate"] / r["ours_error"] if', 'r["ours_error"] / r["ours_estimate"] if', (BENCH_ROWS,)),
+    Fault("bench-fewest-off-by-one", "the bisection stops one short, reporting a count that may be one too many",
+          "bench/user_path.py", "while high - low > 1:", "while high - low > 2:", (BENCH_ROWS,)),
+    Fault("bench-fewest-uncapped", "the doubling passes the most allowed", "bench/user_path.py",
+          "high = min(2 * high, most)", "high = 2 * high", (BENCH_ROWS,)),
+    Fault("bench-goal-direction", "an at-least goal judged as at-most and the reverse", "bench/run.py",
+          "(measured >= target if at_least else measured <= target)",
+          "(measured <= target if at_least else measured >= target)", (BENCH_ROWS,)),
+    Fault("bench-script-half-width", "the script's Gauss-Legendre points spread over twice each gap", "bench/user_path.py",
+          "half = numpy.diff(samples)[:, None] / 2", "half = numpy.diff(samples)[:, None]", (BENCH_ROWS,)),
+    Fault("bench-jacobi-moment-sign", "the hand-written Jacobi system with M x w of the wrong sign", "bench/stability.py",
+          "compliance @ (dM + numpy.cross(moment, w.T).T)", "compliance @ (dM - numpy.cross(moment, w.T).T)", (BENCH_ROWS,)),
 )

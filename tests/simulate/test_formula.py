@@ -10,7 +10,8 @@ from sympy import lambdify
 
 from derive.model import s
 from simulate.scene.expressions import Profile
-from simulate.scene.formula import degree, from_sympy, mpmath_function, numpy_function, parse, to_sympy
+from simulate.scene.formula import (degree, derivative, from_sympy, mpmath_function, numpy_function, parse, symbol,
+                                    to_sympy, to_text)
 from tests.strategies import LENGTH, stiffness_profiles
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -54,6 +55,34 @@ def _modules_after(want):
     return found.stdout.strip()
 
 
-def test_a_centerline_never_imports_sympy_and_a_derivative_brings_it_in():
+def test_neither_a_centerline_nor_a_derivative_of_b_imports_sympy():
     assert _modules_after(["centerline"]) == "False"  # parse, prove B > 0, integrate: no SymPy
-    assert _modules_after(["force"]) == "True"  # B' and B'' are SymPy's derivatives
+    assert _modules_after(["force"]) == "False"  # B' and B'' are taken on the tree (formula.derivative)
+
+
+def _agree_with_sympy(tree, expr, points, orders=3):
+    """The tree's derivatives against SymPy's, relative to the size of SymPy's values."""
+    node = tree
+    for order in range(1, orders + 1):
+        node = derivative(node)
+        theirs = numpy_function(from_sympy(expr.diff(symbol(), order)))(points)
+        mine = numpy_function(node)(points)
+        scale = max(float(numpy.max(numpy.abs(theirs))), 1e-300)
+        assert float(numpy.max(numpy.abs(mine - theirs))) <= 1e-12 * scale, (to_text(node), order)
+
+
+@settings(max_examples=150, deadline=None)
+@given(stiffness_profiles)
+def test_derivatives_on_the_tree_are_sympys(profile):
+    tree = from_sympy(profile.subs(s, symbol()))
+    _agree_with_sympy(tree, to_sympy(tree), POINTS)
+
+
+def test_every_function_has_its_chain_rule():
+    points = numpy.linspace(0.05, 2.95, 59) + 0.013  # away from the kink of abs at s = 1.5
+    for text in ("2 + tan(0.3*s)*log(1 + s)", "sqrt(1 + s**2)*cosh(0.1*s) + tanh(s) + sinh(s/3)",
+                 "1 + abs(s - 1.5)**3 + abs(s - 1.5)", "(1 + s)**(-2.5)*exp(-s/10) + s**pi", "1/(3 + cos(2*pi*s)*sin(s))"):
+        tree = parse(text, {}, "test")
+        _agree_with_sympy(tree, to_sympy(tree), points)
+    assert derivative(parse("7 + 0*s", {}, "test")) == ("number", 0)
+    assert derivative(parse("s*s*s", {}, "test")) == parse("3*s**2", {}, "test")  # like terms and powers gathered
