@@ -207,7 +207,7 @@ def _markdown(records, summary):
         lines.append(f"| {row['scene']} | {cell(row['ours_seconds'], '{:.3g}')} | {cell(row['dop853_seconds'], '{:.3g}')} | "
                      f"{cell(row['dop853_rtol'], '{:g}')} | {cell(row['ratio'], '{:.0f}')} |")
     lines += ["", "## Symbolic phases (fresh interpreter)", "", "| phase | seconds |", "|---|---|"]
-    lines += [f"| {k} | {v:.2f} |" for k, v in summary["phases"].items()]
+    lines += [f"| {k} | {v:.2f} |" for k, v in summary["phases"].items()] or ["| (full run only) | - |"]
     lines += ["", "## Kernel throughput", "", "| kernel | implementation | points | points/s |", "|---|---|---|---|"]
     lines += [f"| {r['kernel']} | {r['implementation']} | {r['points']} | {r['points_per_second']:.3g} |" for r in summary["throughput"]]
     lines += ["", "## References", ""]
@@ -269,7 +269,7 @@ def bench(out, quick=False, strict=False, log=print):
         the_map = plain(sweep_bench.stability_map())
         log(f"  one worker {the_map['workers_1']['seconds']:.3g} s, two {the_map['workers_2']['seconds']:.3g} s")
     log("symbolic phases and kernel throughput:")
-    phases = costs.phase_seconds()
+    phases = {} if quick else costs.phase_seconds()  # the derivation and the checks: full run only
     rates = costs.throughput(points=10 ** 5 if quick else 10 ** 6, mp_points=10 ** 3 if quick else 10 ** 5)
     warnings = [f"{r.scene} spectral-adaptive asked for {r.setting:g} returned an error of {r.error:.3g}"
                 for r in unvouched(records)]

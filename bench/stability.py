@@ -131,7 +131,7 @@ def hand_jacobi(scene, rtol):
     return solve
 
 
-def jacobi_to(scene, reference, relative=RELATIVE, start=1e-6):
+def jacobi_to(scene, reference, relative=RELATIVE, start=1e-8):
     """The hand-written Jacobi system at the loosest half-decade rtol from `start` whose root is within
     `relative` of the reference (else its most accurate run, met = False)."""
     tried = []
@@ -184,7 +184,7 @@ def rows(quick):
     found = [{"method": "rods.compute", "setting": stability.RELATIVE_TARGET, "seconds": loop_seconds(call, repeats=3),
               "critical_length": summary["critical_length"], "estimate": summary["critical_length_error"],
               "error": abs(summary["critical_length"] - reference)}]
-    for rtol in (RTOLS[-2:] if quick else RTOLS):
+    for rtol in (RTOLS[-2:-1] if quick else RTOLS):
         value, seconds = _once(brute_force(scene, rtol))
         found.append({"method": "DOP853 shooting (finite differences)", "setting": rtol, "seconds": seconds,
                       "critical_length": value, "estimate": None, "error": abs(value - reference) if value else None})
