@@ -102,7 +102,7 @@ def measure(quick):
             "direct_ms_per_point": 1e3 * seconds["direct"] / points, "sweep_ms_per_point": 1e3 * seconds["one"] / points,
             "sweep_over_direct": ratio, "goal": GOAL, "goal_met": ratio <= GOAL,
             "speedup_two_workers": round_ratio(rounds, "one", "two"), "figure_seconds": figure,
-            "failed_points": sum(sweep.failed(row) for row in tables[-1])}
+            "failed_points": sum(sweep.failed(row) for row in tables[-1]), "rounds": rounds}
 
 
 def stability_map(side=MAP_SIDE):
