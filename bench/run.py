@@ -308,7 +308,7 @@ def bench(out, quick=False, strict=False, log=print):
         + (f"{worse['ratio']:.0f}x" if worse["ratio"] else "not measured"))
     log(f"load average at the start {about['load_average_start']}, at the end {summary['load_average_end']}; "
         f"BLAS threads {about['blas_threads']}")
-    log("phases: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases.items()))
+    log("phases: " + (", ".join(f"{k} {v:.2f} s" for k, v in phases.items()) or "full run only"))
     for warning in warnings:
         log(f"warning: {warning}")
     log(f"wrote {out}/work_precision.csv, work_precision.png, user_path.png, summary.json, RESULTS.md in {summary['seconds']:.1f} s")
