@@ -94,7 +94,7 @@ def measure(quick):
     direct()  # warm: imports and the generated kernels
     tables = []
     calls = {"direct": direct, "one": _swept(the_study, 1, tables), "two": _swept(the_study, 2, tables)}
-    seconds, rounds = side_by_side(calls, 3, numbers={name: 1 for name in calls})
+    seconds, rounds = side_by_side(calls, 5 if quick else 3, numbers={name: 1 for name in calls})
     ratio = round_ratio(rounds, "one", "direct")
     figure = figure_seconds(dataclasses.replace(the_study, want=the_study.want + ("figure",)), tables[-1])
     return {"study": the_study.name, "points": points, "direct_seconds": seconds["direct"],

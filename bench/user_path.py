@@ -259,6 +259,10 @@ def fewest_script_points(problem_, samples, tolerance, error_of, most=16):
     return points, solve, error_of(solve())
 
 
+RATIOS = [("ratio", "dop853", "new"), ("repeated_ratio", "dop853", "repeated"), ("over_script", "new", "script"),
+          ("over_fixed", "new", "fixed"), ("repeated_over_fixed", "repeated", "fixed")]  # (name, slower, faster)
+
+
 def ratios(rounds, pairs):
     """name -> the median over the rounds of slower / faster, for each (name, slower, faster) whose two loops ran."""
     return {name: round_ratio(rounds, slower, faster) if slower in rounds and faster in rounds else None
@@ -288,9 +292,7 @@ def row(name, length, tolerance=None, quad=True, script=True):
     slow = theirs["once"] > SLOW_SECONDS
     seconds, rounds = side_by_side(calls, repeats=1 if theirs["once"] > 20 * SLOW_SECONDS else 3 if slow else REPEATS,
                                    numbers={"dop853": 1} if slow else None)
-    found = ratios(rounds, [("ratio", "dop853", "new"), ("repeated_ratio", "dop853", "repeated"),
-                            ("over_script", "new", "script"), ("over_fixed", "new", "fixed"),
-                            ("repeated_over_fixed", "repeated", "fixed")])
+    found = ratios(rounds, RATIOS)
     careful = {"epsabs": None, "seconds": None, "error": None}
     if quad and length <= 1e3:  # nested quad costs the square of the panels: only the short rod
         for epsabs in EPSABS:

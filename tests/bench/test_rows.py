@@ -12,7 +12,7 @@ from bench import design as design_bench
 from bench import sweep as sweep_bench
 from bench.problems import problem
 from bench.run import goal_rows
-from bench.user_path import (best_fixed, check_points, closed_form_theta, estimate_factors, fewest,
+from bench.user_path import (RATIOS, best_fixed, check_points, closed_form_theta, estimate_factors, fewest,
                              fewest_script_points, fixed_sampled, gauss_legendre_script, ratios, round_ratio,
                              samples_for, scene_text, variant)
 
@@ -41,6 +41,33 @@ def test_a_ratio_is_the_median_of_slower_over_faster_round_by_round():
     # not the ratio of the medians (4 / 1): each round's pair ran back to back
     found = ratios(rounds, [("ratio", "dop853", "new"), ("over_script", "new", "script"), ("missing", "new", "fixed")])
     assert found == {"ratio": 3.0, "over_script": statistics.median([0.25, 1.0, 2.0]), "missing": None}
+
+
+def test_each_reported_ratio_is_named_for_what_it_divides():
+    rounds = {"new": [1.0], "repeated": [0.01], "dop853": [30.0], "script": [0.5], "fixed": [0.25]}
+    assert ratios(rounds, RATIOS) == {"ratio": 30.0, "repeated_ratio": 3000.0, "over_script": 2.0, "over_fixed": 4.0,
+                                      "repeated_over_fixed": pytest.approx(0.04)}
+
+
+def test_the_stability_and_design_rows_divide_the_baseline_by_the_new_scene(monkeypatch):
+    from bench import stability as stability_bench
+
+    known = {"new": [0.02, 0.03, 0.01], "repeated": [0.02, 0.02, 0.02], "jacobi": [0.1, 0.6, 0.2]}
+    monkeypatch.setattr(stability_bench, "side_by_side", lambda calls, repeats: (
+        {k: statistics.median(v) for k, v in known.items()}, known))
+    monkeypatch.setattr(stability_bench, "jacobi_to", lambda scene, reference: {
+        "rtol": 1e-10, "solve": None, "once": 0.2, "critical_length": 30.0, "error": 1e-9, "met": True})
+    summary = rods.compute(rods.load(stability_bench.SCENES / "fig2b.toml"), want=["stability"]).summary
+    found = stability_bench.new_scene_row(summary["critical_length"], quick=True)
+    assert found["ratio"] == 20.0 and found["repeated_ratio"] == 10.0 and found["goal_met"]  # medians of 5, 20, 20 and 5, 30, 10
+    known["jacobi"] = [0.1, 0.2, 0.05]
+    assert stability_bench.new_scene_row(summary["critical_length"], quick=True)["goal_met"] is False  # 5, 6.7, 5: 5x
+    rounds = {"design": [0.3, 0.1, 0.2], "forward": [0.1, 0.1, 0.1], "with_figure": [1.0, 1.0, 1.0]}
+    monkeypatch.setattr(design_bench, "new_scene", lambda text, key: lambda: None)
+    monkeypatch.setattr(design_bench, "side_by_side", lambda calls, repeats: (
+        {k: statistics.median(v) for k, v in rounds.items()}, rounds))
+    found = design_bench.measure(quick=True)
+    assert found["ratio"] == pytest.approx(2.0) and found["figure_over_design"] == pytest.approx(5.0) and found["goal_met"]
 
 
 def test_estimate_factors_divide_the_estimate_by_the_true_error():

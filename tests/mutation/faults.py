@@ -201,6 +201,10 @@ FAULTS = (
           "(measured <= target if at_least else measured >= target)", (BENCH_ROWS,)),
     Fault("bench-script-half-width", "the script's Gauss-Legendre points spread over twice each gap", "bench/user_path.py",
           "half = numpy.diff(samples)[:, None] / 2", "half = numpy.diff(samples)[:, None]", (BENCH_ROWS,)),
+    Fault("bench-jacobi-ratio-inverted", "the stability row divides the new scene by the Jacobi system", "bench/stability.py",
+          'ratio = round_ratio(rounds, "jacobi", "new")', 'ratio = round_ratio(rounds, "new", "jacobi")', (BENCH_ROWS,)),
+    Fault("bench-ratio-pair-swapped", "the script's ratio reported as script / new scene", "bench/user_path.py",
+          '("over_script", "new", "script")', '("over_script", "script", "new")', (BENCH_ROWS,)),
     Fault("bench-jacobi-moment-sign", "the hand-written Jacobi system with M x w of the wrong sign", "bench/stability.py",
           "compliance @ (dM + numpy.cross(moment, w.T).T)", "compliance @ (dM - numpy.cross(moment, w.T).T)", (BENCH_ROWS,)),
 )
