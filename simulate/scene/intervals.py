@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import mpmath
 from mpmath import iv
+from mpmath.libmp import from_float, fzero, mpf_abs, mpf_le, mpf_lt
 
 from .formula import numeric_constant
 LIMIT = 1e300  # beyond this a value is not usable in float64 kernels
@@ -19,6 +20,7 @@ EXP_LIMIT = math.log(LIMIT)
 MAX_PIECES = 4000
 WORK = 200_000  # operations evaluated per proof (about 5 s of iv arithmetic): pieces = WORK / size, at most MAX_PIECES
 UNBOUNDED = None  # the enclosure of a piece where the expression is undefined or beyond LIMIT
+_LIMIT = from_float(LIMIT)  # the end points below are compared exactly on mpmath's raw binary numbers
 
 
 class NotEnclosable(ValueError):
@@ -41,9 +43,20 @@ def _interval(low, high):
 def _bounded(x):
     if x is UNBOUNDED:
         return UNBOUNDED
-    if not (abs(x.a) < LIMIT and abs(x.b) < LIMIT):
+    low, high = x._mpi_  # exact end points (a NaN compares false: unbounded)
+    if not (mpf_lt(mpf_abs(low), _LIMIT) and mpf_lt(mpf_abs(high), _LIMIT)):
         return UNBOUNDED
     return x
+
+
+def _above_zero(x):
+    """Every value of the enclosure x is > 0 (its lower end point, exactly)."""
+    return mpf_lt(fzero, x._mpi_[0])
+
+
+def _at_most_zero(x):
+    """Every value of the enclosure x is <= 0 (its upper end point, exactly)."""
+    return mpf_le(x._mpi_[1], fzero)
 
 
 def _monotone(function, increasing=True):
@@ -205,7 +218,7 @@ def _describe(value):
 
 def _fails(enclose, point, positive):
     at = enclose(iv.mpf(point))
-    return at is UNBOUNDED or (positive and at.b <= 0), at
+    return at is UNBOUNDED or (positive and _at_most_zero(at)), at
 
 
 def _search(enclose, start, end, positive, budget):
@@ -216,7 +229,7 @@ def _search(enclose, start, end, positive, budget):
         a, b = stack.pop()
         pieces += 1
         value = enclose(_interval(a, b))
-        if value is not UNBOUNDED and (not positive or value.a > 0):
+        if value is not UNBOUNDED and (not positive or _above_zero(value)):
             continue
         for point in (a, (a + b) / 2, b):
             failed, at = _fails(enclose, point, positive)
