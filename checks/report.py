@@ -1,5 +1,7 @@
 """Terminal tables and the JSON report of `rods check`."""
+import hashlib
 import json
+import math
 
 from derive.files import write_atomic
 
@@ -40,13 +42,47 @@ def counts(statuses):
     return ", ".join(f"{n} {status}" for status, n in tally.items())
 
 
+def decade(value):
+    """A residual by its decade ("1e-33"), "0" or "-": what a fingerprint may hold of a float."""
+    if value is None:
+        return "-"
+    value = abs(float(value))
+    return "0" if value == 0 else f"1e{math.floor(math.log10(value))}"
+
+
+def decided(row):
+    """What a judge decided on, as canonical text: its verdict, layer, steps, residual (by decade), sizes, threshold."""
+    record = {key: row.get(key) for key in ("status", "method", "detail", "residuals", "threshold")}
+    record["residual"] = decade(row.get("max_residual"))
+    if "derived" in row:  # an equation row: the two forms it compared
+        record["compared"] = [None if row[side] is None else row[side]["srepr"] for side in ("printed", "derived")]
+    return json.dumps(record, sort_keys=True, ensure_ascii=True)
+
+
+def fingerprint(row):
+    """A stable hash of decided(row): the same on every machine, run and PYTHONHASHSEED."""
+    return hashlib.sha256(decided(row).encode("utf-8")).hexdigest()[:16]
+
+
 def baseline(sections):
-    """section -> {row name or label: status}: what a baseline records of a report."""
-    return {name: {row.get("label", row.get("name")): row["status"] for row in rows} for name, rows in sections.items()}
+    """section -> {row name or label: {status, fingerprint}}: what a baseline records of a report."""
+    return {name: {row.get("label", row.get("name")): {"status": row["status"], "fingerprint": fingerprint(row)}
+                   for row in rows} for name, rows in sections.items()}
+
+
+def _recorded(entry):
+    """A baseline entry; one written before fingerprints were recorded holds the status alone."""
+    if isinstance(entry, dict):
+        return entry.get("status", "absent"), entry.get("fingerprint")
+    return entry, None
 
 
 def compare_baseline(current, path):
-    """Every verdict that differs from the baseline at `path`, appeared or disappeared, as a sentence."""
+    """Every verdict that differs from the baseline at `path`, appeared or disappeared, as a sentence.
+
+    A verdict whose status is unchanged but whose fingerprint moved is a change too: the judge
+    computed something else (fewer residuals, another threshold, a step gone) and still agreed.
+    """
     try:
         with open(path, encoding="utf-8") as stream:
             recorded = json.load(stream)
@@ -59,9 +95,12 @@ def compare_baseline(current, path):
             changes.append(f"{section}: not in the baseline")
             continue
         for name in sorted(set(before) | set(rows)):
-            old, new = before.get(name, "absent"), rows.get(name, "absent")
+            (old, old_print), (new, new_print) = (_recorded(table.get(name, "absent")) for table in (before, rows))
             if old != new:
                 changes.append(f"{section} {name}: {old} -> {new}")
+            elif old_print != new_print:
+                changes.append(f"{section} {name}: still {new}, but what the judge computed changed "
+                               f"(fingerprint {old_print or 'not recorded'} -> {new_print})")
     return changes
 
 

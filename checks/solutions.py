@@ -192,7 +192,7 @@ def verdict(name, residuals, extra_method=""):
     status = {True: VERIFIED, False: FAILED, None: UNDECIDED}[test.zero]
     method = test.method if test.method.startswith("numeric") else f"symbolic ({test.method})"
     return {"name": name, "status": status, "method": method + extra_method,
-            "max_residual": float(test.residual), "detail": ""}
+            "max_residual": float(test.residual), "detail": "", "residuals": len(residuals)}
 
 
 def check_solution(solution):
@@ -271,7 +271,9 @@ def check_integrated(solution, digits=30):
     """The vector equations at `digits` digits on a concrete profile, angles integrated by quadrature."""
     bending, twisting, values = _concrete_case(solution)
     worst = numeric_residuals(solution, bending, twisting, values, digits=digits, vector=True)
-    status = VERIFIED if worst < mpmath.mpf(10) ** (5 - digits) else FAILED
+    threshold = 5 - digits
+    status = VERIFIED if worst < mpmath.mpf(10) ** threshold else FAILED
     return {"name": f"{solution.name}: integrated frame", "status": status,
             "method": f"numeric ({digits} digits, 4 points, xi and theta by quadrature)",
-            "max_residual": float(worst), "detail": f"vector form with B = {bending}, C = {twisting}"}
+            "max_residual": float(worst), "detail": f"vector form with B = {bending}, C = {twisting}",
+            "residuals": len(vector_residuals(solution)), "threshold": f"1e{threshold}"}

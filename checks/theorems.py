@@ -19,7 +19,8 @@ def _row(name, statement, checks, method):
     status = VERIFIED if all(x is True for x in statuses) else FAILED if any(x is False for x in statuses) else UNDECIDED
     detail = statement + " Checked: " + "; ".join(f"{what} [{'ok' if ok is True else 'NO' if ok is False else '?'}]"
                                                      for what, ok in checks)
-    return {"name": name, "status": status, "method": method, "max_residual": None, "detail": detail}  # a proof, not a residual
+    return {"name": name, "status": status, "method": method, "max_residual": None, "detail": detail,  # a proof, not a residual
+            "residuals": len(checks)}
 
 
 def _identity(expr):

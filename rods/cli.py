@@ -58,8 +58,8 @@ def _derive(args):
 def _check(args):
     from checks import report
 
-    chosen = [name for name in ("equations", "solutions", "theorems") if getattr(args, name, False)]
-    chosen = chosen or ["equations", "solutions", "theorems"]
+    chosen = [name for name in ("equations", "solutions", "theorems", "beyond") if getattr(args, name, False)]
+    chosen = chosen or ["equations", "solutions", "theorems", "beyond"]
     quiet = getattr(args, "quiet", False)
     sections, status = {}, 0
     for name in chosen:
@@ -73,13 +73,14 @@ def _check(args):
             rows = [v.as_json() for v in verdicts]
             bad = [row for row in rows if row["status"] == "undecided"]
         else:
+            from checks.beyond import check_beyond
             from checks.solutions import check_solutions
             from checks.theorems import check_theorems
 
-            rows = check_solutions() if name == "solutions" else check_theorems()
+            rows = {"solutions": check_solutions, "theorems": check_theorems, "beyond": check_beyond}[name]()
             if not quiet:
                 print(report.verdict_table(rows))
-            if name == "theorems" and not quiet:
+            if name in ("theorems", "beyond") and not quiet:
                 for row in rows:
                     print(f"  {row['name']}: {row['detail']}")
             bad = [row for row in rows if row["status"] != "verified"]
@@ -297,6 +298,7 @@ def parser():
     check.add_argument("--equations", action="store_true", help="the printed-vs-derived equation audit")
     check.add_argument("--solutions", action="store_true", help="closed-form solutions in the full equations")
     check.add_argument("--theorems", action="store_true", help="the paper's theorems, proved by computation")
+    check.add_argument("--beyond", action="store_true", help="the derivations beyond the paper, each by a route of its own")
     check.add_argument("--json", metavar="FILE", help="also write the verdicts as JSON")
     check.add_argument("--quiet", action="store_true", help="print the counts only, not the tables")
     check.add_argument("--baseline", metavar="FILE", help="compare every verdict with a recorded baseline; exit 1 on any change")

@@ -99,7 +99,7 @@ FAULTS = (
     Fault("solutions-no-directors", "the vector form drops d_i' = k x d_i", "checks/solutions.py",
           "residuals += list(derivative(d) - k_lab.cross(d))", "residuals += []", (JUDGES,)),
     Fault("integrated-tolerance-loose", "the 30-digit check accepts 1e-15", "checks/solutions.py",
-          "worst < mpmath.mpf(10) ** (5 - digits)", "worst < mpmath.mpf(10) ** (15 - digits)", (JUDGES,)),
+          "threshold = 5 - digits", "threshold = 15 - digits", (JUDGES, BASELINE)),
     Fault("undecided-counts-as-verified", "an undecided solution row reads verified", "checks/solutions.py",
           "{True: VERIFIED, False: FAILED, None: UNDECIDED}[test.zero]",
           "{True: VERIFIED, False: FAILED, None: VERIFIED}[test.zero]", (JUDGES,)),
