@@ -64,8 +64,8 @@ def test_a_baseline_records_every_verdict_and_any_change_fails(tmp_path, capsys)
     assert main(["check", "--equations", "--quiet", "--write-baseline", str(recorded)]) == 0
     assert main(["check", "--equations", "--quiet", "--baseline", str(recorded)]) == 0
     baseline = json.loads(recorded.read_text())
-    assert baseline["equations"]["dif3r"] == "misprint" and baseline["equations"]["dif_1"] == "match"
-    baseline["equations"]["dif3r"] = "match"  # as if the misprint had been transcribed away
+    assert baseline["equations"]["dif3r"]["status"] == "misprint" and baseline["equations"]["dif_1"]["status"] == "match"
+    baseline["equations"]["dif3r"]["status"] = "match"  # as if the misprint had been transcribed away
     recorded.write_text(json.dumps(baseline))
     capsys.readouterr()
     assert main(["check", "--equations", "--quiet", "--baseline", str(recorded)]) == 1
