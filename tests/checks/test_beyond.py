@@ -65,6 +65,13 @@ def test_the_half_width_row_fails_on_a_wrong_half_width(change):
     assert row["status"] == FAILED and step(row, "is M3^2 at s0 -+ h") == "NO"
 
 
+def test_the_half_width_row_fails_when_b_stays_positive_beyond_the_edges():
+    square = planted("lancret_B_of_w", lambda e: Eq(e.lhs, lam * (M3 - w(s)) ** 2 * w(s) ** 2))  # never negative
+    row = beyond.check_lancret_half_width(square)
+    assert row["status"] == FAILED and step(row, "B < 0 at s0 -+ 11h/10") == "NO"
+    assert step(row, "is M3^2 at s0 -+ h") == "ok" and step(row, "> 0 at s0") == "ok"
+
+
 def test_the_quadrature_row_fails_on_the_other_turning_point_or_a_wrong_integrand():
     other = planted("lancret_quadrature", lambda e: Eq(e.lhs, Integral(e.rhs.function,
                                                                        (e.rhs.limits[0][0], derived("lancret_turning_point")[1], w(s)))))

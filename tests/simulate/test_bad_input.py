@@ -2,6 +2,7 @@
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -225,22 +226,37 @@ def test_concurrent_runs_on_one_folder_leave_one_whole_run(tmp_path):
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["shared"]
 
 
+PAUSED_RUN = """
+import sys
+from simulate.output.files import write_folder
+
+class Paused(dict):
+    def items(self):  # one file staged, then the run waits (for ever) until it is terminated
+        yield "curvature.csv", "s,k\\n0,1\\n"
+        print("staged", flush=True)
+        sys.stdin.read()
+        yield "summary.json", "{}"
+
+write_folder(sys.argv[1], Paused())
+"""
+
+
 def test_a_terminated_run_leaves_no_temporary_files_and_a_dead_runs_staging_is_cleared(tmp_path):
-    slow = variant(tmp_path, "fig2c", "slow", {("output", "samples"): 1000000, ("output", "want"): ["frenet-frame", "curvature"]})
     out = tmp_path / "out"
     out.mkdir()
     dead = out / ".slow.partial-999999999-x"
     dead.mkdir()
     (dead / "curvature.csv").write_text("half")
-    process = _run_in_background(slow, out)
+    # the run stops at a known point (a file staged, the folder not swapped): no race with the clock
+    process = subprocess.Popen([sys.executable, "-c", PAUSED_RUN, str(out / "slow")], cwd=ROOT, stdin=subprocess.PIPE,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     staged = lambda: [p for p in out.iterdir() if p.name.startswith(f".slow.partial-{process.pid}-")]
-    deadline = time.monotonic() + 120
-    while not staged() and process.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.01)
-    assert staged(), "the run never staged its folder"
+    assert process.stdout.readline() == "staged\n", process.stderr.read()
+    assert len(staged()) == 1 and (staged()[0] / "curvature.csv").is_file()
     process.terminate()
-    assert process.wait(timeout=60) != 0  # stopped while writing
-    assert not staged() and not (out / "slow").exists()
+    assert process.wait(timeout=60) == 128 + signal.SIGTERM  # stopped while writing, through SystemExit
+    process.stdin.close()
+    assert not staged() and not (out / "slow").exists() and dead.exists()  # a live run never touches others' staging
     quick = variant(tmp_path, "fig2c", "slow", {("output", "want"): ["curvature"]})
     assert main(["scene", str(quick), "--out", str(out)]) == 0
     assert sorted(p.name for p in out.iterdir()) == ["slow"]
