@@ -34,6 +34,9 @@ STABILITY = "tests/simulate/test_stability.py"
 ESTIMATES = "tests/hard/test_estimates.py"
 NUMERICS = "tests/simulate/test_numerics.py"
 BENCH_ROWS = "tests/bench/test_rows.py"
+INTERVALS = "tests/simulate/test_intervals.py"
+BEYOND = "tests/checks/test_beyond.py"
+FINGERPRINTS = "tests/checks/test_baseline.py"
 
 FAULTS = (
     # the derivation (regenerated)
@@ -206,4 +209,49 @@ FAULTS = (
           '("over_script", "new", "script")', '("over_script", "script", "new")', (BENCH_ROWS,)),
     Fault("bench-jacobi-moment-sign", "the hand-written Jacobi system with M x w of the wrong sign", "bench/stability.py",
           "compliance @ (dM + numpy.cross(moment, w.T).T)", "compliance @ (dM - numpy.cross(moment, w.T).T)", (BENCH_ROWS,)),
+    # the interval proofs: ends, interior minima, strictness, the first point
+    Fault("proof-right-end-dropped", "a piece's right end is not among the points that may refute", "simulate/scene/intervals.py",
+          "for point in (a, (a + b) / 2, b):", "for point in (a, (a + b) / 2):", (INTERVALS,)),
+    Fault("proof-zero-is-positive", "an exact zero passes as positive (< for <=)", "simulate/scene/intervals.py",
+          "return at is UNBOUNDED or (positive and at.b <= 0), at", "return at is UNBOUNDED or (positive and at.b < 0), at",
+          (INTERVALS,)),
+    Fault("cosh-ends-only", "cosh enclosed from its ends, its interior minimum 1 missed", "simulate/scene/intervals.py",
+          "bottom = 1 if x.a <= 0 <= x.b else min(value(iv.mpf(x.a)).a, value(iv.mpf(x.b)).a)",
+          "bottom = min(value(iv.mpf(x.a)).a, value(iv.mpf(x.b)).a)", (INTERVALS,)),
+    Fault("abs-ends-only", "abs enclosed from its ends, its interior minimum 0 missed", "simulate/scene/intervals.py",
+          "    return abs(x)", "    return _interval(min(abs(x.a), abs(x.b)), max(abs(x.a), abs(x.b)))", (INTERVALS,)),
+    Fault("refutation-not-narrowed", "the refutation reports the first failing sample, not the first zero",
+          "simulate/scene/intervals.py", "    if outcome.proved or not outcome.decided:", "    if True:", (INTERVALS,)),
+    Fault("terminated-run-not-cleaned", "SIGTERM kills the run without removing its staging folder",
+          "simulate/output/files.py", "previous = signal.signal(signal.SIGTERM, stop)",
+          "previous = signal.getsignal(signal.SIGTERM)", (BAD_INPUT,)),
+    # the judges beyond the paper and the baseline's fingerprints
+    Fault("beyond-jacobi-frenet-unjudged", "the Jacobi row judges jac_system only, not jac_frenet", "checks/beyond.py",
+          'for label, state, basis in (("jac_system", _director_state, "the directors"), ("jac_frenet", _frenet_state, "(n, b, t)")):',
+          'for label, state, basis in (("jac_system", _director_state, "the directors"),):', (BEYOND,)),
+    Fault("beyond-half-width-outside-vacuous", "the half width row no longer asks B < 0 beyond the edges", "checks/beyond.py",
+          "outside = outside and bending(", "outside = True or bending(", (BEYOND,)),
+    Fault("beyond-quadrature-limit-vacuous", "the quadrature row accepts any lower limit", "checks/beyond.py",
+          "turning = turning and abs(lower_value - start)", "turning = True or abs(lower_value - start)", (BEYOND,)),
+    Fault("beyond-lancret-d-zero", "the Lancret trajectories drawn with D = 0 (the D^2 term of |F| unjudged)", "checks/beyond.py",
+          "D: _number(rng, -0.5, 0.5)}", "D: 0 * _number(rng, -0.5, 0.5)}", (BEYOND,)),
+    Fault("beyond-elastica-tension-vacuous", "the elastica row compares f3 with itself", "checks/beyond.py",
+          'along(result("elastica_tension").rhs - force.dot(tangent))',
+          'along(result("elastica_tension").rhs - result("elastica_tension").rhs)', (BEYOND,)),
+    Fault("beyond-start-force-y-vacuous", "the starting force row no longer compares F_y", "checks/beyond.py",
+          "all_zero([recovered[1] - Fy]).zero", "all_zero([0 * recovered[1]]).zero", (BEYOND,)),
+    Fault("beyond-eq-b1-unjudged", "the helix stiffness row no longer puts B into (eq_B1)", "checks/beyond.py",
+          'first = all_zero([on_family(derived("eq_B1"))]).zero', "first = True", (BEYOND,)),
+    Fault("beyond-zero-loose", "the rows beyond the paper take 1e-5 of the scale for zero", "checks/beyond.py",
+          "ZERO, NONZERO = 10 - DIGITS, -DIGITS // 3", "ZERO, NONZERO = -5, -DIGITS // 3", (BEYOND, BASELINE)),
+    Fault("fingerprint-status-only", "the fingerprint holds the status alone", "checks/report.py",
+          'for key in ("status", "method", "detail", "residuals", "threshold")}', 'for key in ("status",)}',
+          (FINGERPRINTS,)),
+    Fault("fingerprint-raw-float", "the fingerprint holds the residual's float bits", "checks/report.py",
+          'record["residual"] = decade(row.get("max_residual"))', 'record["residual"] = row.get("max_residual")',
+          (FINGERPRINTS,)),
+    Fault("baseline-ignores-fingerprint", "a moved fingerprint with an unchanged status is no change", "checks/report.py",
+          "elif old_print != new_print:", "elif False:", (FINGERPRINTS,)),
+    Fault("verdict-count-unrecorded", "a solution row does not record how many residuals it judged", "checks/solutions.py",
+          '"detail": "", "residuals": len(residuals)}', '"detail": "", "residuals": None}', (FINGERPRINTS,)),
 )
