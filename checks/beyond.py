@@ -21,8 +21,12 @@ import mpmath
 from sympy import Derivative, Dummy, Matrix, Rational, Symbol, cos, lambdify, sin, sqrt
 from sympy.core.function import AppliedUndef
 
+from derive.elastica import START_RATES, Fx, Fy
+from derive.inverse import q
+from derive.jacobi import Fb, Fn
 from derive.model import B, C, D, M3, beta, energy, f1, f2, f3, k1, k2, k3, kF, lam, s, s0, tau, theta, w
 from derive.registry import result as derived
+from derive.rewrite import solve_linear
 
 from .solutions import FAILED, UNDECIDED, VERIFIED
 from .zero import all_zero
@@ -156,8 +160,6 @@ def _frenet_state(rng):
     curvature, torsion, moment3 = _number(rng, 0.1, 2), _number(rng, -2, 2), _number(rng, -2, 2)
     normal, binormal, axial = (_number(rng, -2, 2) for _ in range(3))
     bending, twisting = _number(rng, 0.3, 3), _number(rng, 0.3, 3)
-    from derive.jacobi import Fb, Fn
-
     values = {kF(s): curvature, tau(s): torsion, M3: moment3, Fn(s): normal, Fb(s): binormal, f3(s): axial,
               B(s): bending, C(s): twisting}
     frenet = mpmath.eye(3)
@@ -233,12 +235,10 @@ def check_lancret_half_width(result=derived, samples=3):
                 residual, f"1e{ZERO}")
 
 
-def _lancret_trajectory(rng, digits):
-    """Parameters with D != 0 and w integrated from the turning point turning[0] (w' = 0 at s = 0)."""
+def _lancret_trajectory(rng):
+    """Random parameters with D != 0 and w'' as a function of w from (lancret_first_integral), which T6 judges."""
     values = {lam: _number(rng, 1, 5), energy: _number(rng, 0.05, 1), beta: _number(rng, 0.2, 3), D: _number(rng, -0.5, 0.5)}
-    law = derived("lancret_first_integral")  # the judge integrates the equation the family solves, w'' = ...
-    from derive.rewrite import solve_linear
-
+    law = derived("lancret_first_integral")
     second = _evaluator(solve_linear(law.lhs - law.rhs, Derivative(w(s), (s, 2))).subs(values), [w(s)])
     return values, second
 
@@ -253,7 +253,7 @@ def _lancret_samples(samples, digits=30, points=(Rational(1, 2), Rational(3, 2))
     found = []
     with mpmath.workdps(digits):
         for _ in range(samples):
-            values, second = _lancret_trajectory(rng, digits)
+            values, second = _lancret_trajectory(rng)
             E_, D_, a_ = _mp(values[energy]), _mp(values[D]), _mp((1 + values[beta] ** 2) / values[lam] ** 2)
             start = (-D_ - mpmath.sqrt(D_**2 + 8 * E_ * a_)) / (4 * E_)
             path = mpmath.odefun(lambda t, y: [y[1], second(y[0])], 0, [start, mpmath.mpf(0)])
@@ -293,7 +293,8 @@ def check_lancret_force(result=derived, samples=2, digits=30):
         with mpmath.workdps(digits):
             claimed = _mp(size.subs(values).evalf(digits + 10))
             for _, value, slope, curvature in trajectory:
-                pairs.append((squared(curvature, slope, value) - claimed, abs(claimed) + 1))
+                along = squared(curvature, slope, value)
+                pairs.append((along - claimed, abs(along) + abs(claimed)))
     zero, residual = _relative_at(pairs, digits)
     checks = [("|F|^2 of (lancret_force) is the constant of (lancret_force_magnitude) at two points of each trajectory",
                zero)]
@@ -315,8 +316,6 @@ def _relative_at(pairs, digits):
 
 def _planar_balance():
     """F = (F_x, F_y) fixed, t = (cos theta, sin theta), M = B theta' z with M' = F x t: v', v'' of v = B k_F."""
-    from derive.elastica import Fx, Fy
-
     force = Matrix([Fx, Fy, 0])
     tangent, normal = Matrix([cos(theta(s)), sin(theta(s)), 0]), Matrix([-sin(theta(s)), cos(theta(s)), 0])
     rate = force.cross(tangent)[2]
@@ -354,8 +353,6 @@ def check_elastica(result=derived):
 
 def check_inverse_force(result=derived):
     """(inverse_force_x), (inverse_force_y): at the start (theta = 0) v' = (F x t) . z, v'' = k_F (F x n) . z."""
-    from derive.elastica import START_RATES, Fx, Fy
-
     force, tangent, normal, rate, second = _planar_balance()
     start_curvature = Symbol("kappa_start", positive=True)
     at_start = {theta(s): 0, kF(s): start_curvature}
@@ -367,7 +364,7 @@ def check_inverse_force(result=derived):
                 "moment balance.", checks, "symbolic")
 
 
-def _q_rates(energy_relation, q):
+def _q_rates(energy_relation):
     """q'' and q''' as functions of (q, q') on the energy relation q^2 q'^2 = R(q) (differentiated)."""
     Q0, Q1 = Symbol("Q0"), Symbol("Q1", positive=True)
     right = energy_relation.rhs.subs(q(s), Q0)
@@ -378,12 +375,10 @@ def _q_rates(energy_relation, q):
 
 def check_inverse_helix(result=derived, samples=4):
     """(inverse_helix_stiffness) with tau_F = q^-2 in the paper's (eq_B1) for any q, and in (eq_B2) on (inverse_helix_energy)."""
-    from derive.inverse import q
-
     stiffness, relation = result("inverse_helix_stiffness").rhs, result("inverse_helix_energy")
     on_family = lambda e: e.subs(B(s), stiffness).subs(tau(s), q(s) ** -2).doit()
     first = all_zero([on_family(derived("eq_B1"))]).zero
-    Q0, Q1, right, second, third = _q_rates(relation, q)
+    Q0, Q1, right, second, third = _q_rates(relation)
     residual = on_family(derived("eq_B2"))
     keys = [Derivative(q(s), (s, 3)), Derivative(q(s), (s, 2)), Derivative(q(s), s), q(s)]
     rng = random.Random(SEED)

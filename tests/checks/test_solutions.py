@@ -46,7 +46,9 @@ def test_check_writes_solutions_and_theorems_to_the_json(tmp_path):
     report = json.loads(target.read_text())
     assert set(report) == {"solutions", "theorems"}
     for row in report["solutions"] + report["theorems"]:
-        assert set(row) == {"name", "status", "method", "max_residual", "detail"}
+        assert {"name", "status", "method", "max_residual", "detail"} <= set(row)
+        assert set(row) <= {"name", "status", "method", "max_residual", "detail", "residuals", "threshold"}
+        assert isinstance(row["residuals"], int) and row["residuals"] > 0  # what the fingerprint counts
         assert row["status"] == "verified"
 
 
