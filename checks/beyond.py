@@ -23,7 +23,7 @@ from sympy.core.function import AppliedUndef
 
 from derive.elastica import START_RATES, Fx, Fy
 from derive.inverse import q
-from derive.jacobi import Fb, Fn
+from derive.jacobi import AXIAL, Fb, Fn
 from derive.model import B, C, D, M3, beta, energy, f1, f2, f3, k1, k2, k3, kF, lam, s, s0, tau, theta, w
 from derive.registry import result as derived
 from derive.rewrite import solve_linear
@@ -155,9 +155,10 @@ def _director_state(rng):
     return values, base
 
 
-def _frenet_state(rng):
-    """A random state in the Frenet basis (n, b, t), the directors turned by a random xi about t."""
+def _frenet_state(rng, straight=False):
+    """A random state in the Frenet basis (n, b, t), the directors turned by a random xi about t (k_F = 0 if straight)."""
     curvature, torsion, moment3 = _number(rng, 0.1, 2), _number(rng, -2, 2), _number(rng, -2, 2)
+    curvature = 0 * curvature if straight else curvature
     normal, binormal, axial = (_number(rng, -2, 2) for _ in range(3))
     bending, twisting = _number(rng, 0.3, 3), _number(rng, 0.3, 3)
     values = {kF(s): curvature, tau(s): torsion, M3: moment3, Fn(s): normal, Fb(s): binormal, f3(s): axial,
@@ -170,6 +171,20 @@ def _frenet_state(rng):
     return values, base
 
 
+def _straight_state(rng):
+    return _frenet_state(rng, straight=True)
+
+
+def _embedded(matrix, dropped):
+    """A reduced system back in the twelve unknowns: the dropped ones constant (zero rows) and feeding nothing."""
+    kept = [i for i in range(12) if i not in dropped]
+    full = mpmath.matrix(12, 12)
+    for row, i in enumerate(kept):
+        for column, j in enumerate(kept):
+            full[i, j] = matrix[row, column]
+    return full
+
+
 def _jacobi_pairs(system, state, samples=3):
     rng = random.Random(SEED)
     pairs, evaluate = [], None
@@ -179,15 +194,18 @@ def _jacobi_pairs(system, state, samples=3):
             keys = sorted(values, key=str)
             evaluate = evaluate or _evaluator(system, keys)
             matrix = mpmath.matrix(evaluate(*(values[key] for key in keys)).tolist())
+            matrix = _embedded(matrix, AXIAL) if matrix.rows == 12 - len(AXIAL) else matrix
             unknowns = mpmath.matrix([_mp(_number(rng, -1, 1)) for _ in range(12)])
             pairs.append(_first_order(base, unknowns, matrix * unknowns))
     return pairs
 
 
 def check_jacobi(result=derived):
-    """jac_system (director basis) and jac_frenet (Frenet basis) against the linearised nonlinear statics."""
+    """jac_system (director basis), jac_frenet (Frenet basis) and jac_straight (k_F = 0, the two axial unknowns
+    constant and feeding nothing) against the linearised nonlinear statics."""
     checks, worst = [], 0
-    for label, state, basis in (("jac_system", _director_state, "the directors"), ("jac_frenet", _frenet_state, "(n, b, t)")):
+    for label, state, basis in (("jac_system", _director_state, "the directors"), ("jac_frenet", _frenet_state, "(n, b, t)"),
+                                ("jac_straight", _straight_state, "(n, b, t) with k_F = 0")):
         zero, residual = _relative(_jacobi_pairs(result(label), state))
         checks.append((f"({label}) Y' = A Y is the first order of the lab statics, Y in {basis}, 3 random states", zero))
         worst = max(worst, residual)

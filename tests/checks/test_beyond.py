@@ -53,6 +53,16 @@ def test_the_jacobi_row_fails_when_d3_is_held_fixed_in_the_moment_balance():
 def test_the_jacobi_row_fails_on_a_wrong_frenet_system(change):
     row = beyond.check_jacobi(planted("jac_frenet", change))
     assert row["status"] == FAILED and step(row, "(jac_frenet)") == "NO" and step(row, "(jac_system)") == "ok"
+    assert step(row, "(jac_straight)") == "ok"
+
+
+@pytest.mark.parametrize("change", [
+    lambda a: a + Matrix(10, 10, lambda i, j: tau(s) if (i, j) == (0, 1) else 0),
+    lambda a: Matrix.vstack(a[:7, :], -a[7:, :]),
+])
+def test_the_jacobi_row_fails_on_a_wrong_straight_system(change):
+    row = beyond.check_jacobi(planted("jac_straight", change))
+    assert row["status"] == FAILED and step(row, "(jac_straight)") == "NO" and step(row, "(jac_frenet)") == "ok"
 
 
 @pytest.mark.parametrize("change", [

@@ -227,8 +227,8 @@ FAULTS = (
           "previous = signal.getsignal(signal.SIGTERM)", (BAD_INPUT,)),
     # the judges beyond the paper and the baseline's fingerprints
     Fault("beyond-jacobi-frenet-unjudged", "the Jacobi row judges jac_system only, not jac_frenet", "checks/beyond.py",
-          'for label, state, basis in (("jac_system", _director_state, "the directors"), ("jac_frenet", _frenet_state, "(n, b, t)")):',
-          'for label, state, basis in (("jac_system", _director_state, "the directors"),):', (BEYOND,)),
+          'for label, state, basis in (("jac_system", _director_state, "the directors"), ("jac_frenet", _frenet_state, "(n, b, t)"),',
+          'for label, state, basis in (("jac_system", _director_state, "the directors"),', (BEYOND,)),
     Fault("beyond-half-width-outside-vacuous", "the half width row no longer asks B < 0 beyond the edges", "checks/beyond.py",
           "outside = outside and bending(", "outside = True or bending(", (BEYOND,)),
     Fault("beyond-quadrature-limit-vacuous", "the quadrature row accepts any lower limit", "checks/beyond.py",
