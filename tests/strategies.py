@@ -47,3 +47,14 @@ def nonconstant(profile):
 
 
 nonconstant_profiles = stiffness_profiles.filter(nonconstant)
+
+
+# Changes of units for the metamorphic tests: lengths multiplied by lambda, forces by phi (so moments by
+# phi lambda, stiffnesses by phi lambda^2); decades drawn uniformly, the 0.002 among them.
+unit_changes = st.tuples(st.floats(-1.5, 1.5), st.floats(-3.0, 3.0)).map(lambda exponents: (10.0 ** exponents[0], 10.0 ** exponents[1]))
+
+# k_F(0) of an elastica on its way to the straight rod (either sign)
+small_curvatures = st.tuples(st.floats(-6.0, -2.0), st.sampled_from([1.0, -1.0])).map(lambda e: e[1] * 10.0 ** e[0])
+
+# amplitude of a stiffness 1 + a sin(omega s) whose homogenised value is sqrt(1 - a^2) (harmonic mean)
+oscillation_amplitudes = _rationals(0.1, 0.6).map(float)
