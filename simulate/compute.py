@@ -22,7 +22,7 @@ from .scene.features import breakpoints
 from .plan import GRAPH, plan
 from .scene.schema import WANTS, check_wants
 from .solvers.spectral import DEGREE, antiderivative
-from .solvers.stability import critical_length, jacobi_matrix
+from .solvers.stability import RELATIVE_TARGET, Refused, critical_length, inherit, jacobi_matrix
 
 EQUILIBRIUM, NOT_EQUILIBRIUM = "equilibrium", "not-an-equilibrium"
 PANEL_LENGTH = 8.0  # the adaptive integrals' first mesh: one panel per 8 units of length
@@ -209,13 +209,36 @@ def stiffness(state):
 
 
 def stability(state):
-    scene = state.scene
-    found = critical_length(jacobi_matrix(scene, state.fields), scene.length, whole_rod="figure" in scene.want)
+    scene, fields = state.scene, state.fields
+    try:
+        found = critical_length(jacobi_matrix(scene, fields), scene.length, whole_rod="figure" in scene.want)
+        if fields.refined is not None:  # a computed equilibrium: the critical length inherits its error
+            inherit(found, critical_length(jacobi_matrix(scene, fields.refined()), scene.length), scene.length)
+    except Refused as refused:
+        raise _refusal(scene, refused) from None
     state.values["stability"] = found
-    if found.note:
-        state.warnings.append(f"stability: relative accuracy 1e-10 not met (error estimate {found.error:.3g}): {found.note}")
+    if found.root is not None and found.error > RELATIVE_TARGET * found.root:
+        state.warnings.append(f"stability: relative accuracy {RELATIVE_TARGET:g} not met (error estimate {found.error:.3g})"
+                              + (f": {found.note}" if found.note else ""))
+    elif found.note:
+        state.warnings.append(f"stability: {found.note}")
+    if found.within_error:
+        state.warnings.append(f"stability: {found.within_error}")
     return "clamped conjugate points of the Jacobi equations (jac_frenet): order-6 Magnus, pencil Newton", \
         found.error, 3 * found.steps
+
+
+def _refusal(scene, refused):
+    """The stability test's refusal as a scene error, naming the stiffness that varies fastest where the mesh gave out."""
+    where, rates = f"scene {scene.path.name}: [rod] length = {scene.length:g}", {}
+    for key, profile in (("bending", scene.bending), ("twisting", scene.twisting)):
+        if refused.at is not None and isinstance(profile, Profile):
+            at = numpy.array([refused.at])
+            rates[key] = abs(float(profile(at, 1)[0] / profile(at)[0]))
+    if rates and max(rates.values()) > 0:
+        key = max(rates, key=rates.get)
+        where = f"scene {scene.path.name}: [rod] {key} = {getattr(scene, key).text!r}"
+    return SceneError(where, f"stability: {refused.reason}")
 
 
 def figure(state):

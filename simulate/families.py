@@ -31,6 +31,8 @@ class Fields:
     equilibrium_source: str = ""
     admissible: list = None  # where the family's own B is positive, when the family brings B
     curve: object = None  # the turning angle and canonical centerline, when the family computes them itself
+    straight: bool = False  # k_F = 0 identically, by the family's own data (the stability test uses jac_straight)
+    refined: Callable = None  # the same equilibrium on a finer mesh, when the family computes it numerically
 
 
 def _zeros(points):  # float64, or extended precision kept
@@ -133,9 +135,12 @@ def circular_helix(scene):
 
 
 def straight(scene):
+    pull = scene.settings.get("tension", 0.0)  # F = F_t t: any constant axial force keeps the straight rod in equilibrium
+    tension = (lambda x: numpy.full_like(numpy.asarray(x, dtype=float), pull)) if pull else _zeros
     return Fields(curvature=_zeros, curvature_d1=_zeros, curvature_d2=_zeros, torsion=_zeros, torsion_d1=_zeros,
-                  tension=_zeros, tension_d1=_zeros, bending=scene.bending, turning_rate=_zeros, axis_angle=0.0,
-                  initial_radius=0.0, constants={"torsional_moment": scene.torsional_moment})
+                  tension=tension, tension_d1=_zeros, bending=scene.bending, turning_rate=_zeros, axis_angle=0.0,
+                  initial_radius=0.0, constants={"torsional_moment": scene.torsional_moment, "tension": float(pull)},
+                  straight=True)
 
 
 def _kernel(name, values):
@@ -244,10 +249,15 @@ def elastica(scene):
     note = "" if path.converged else f"the step budget ({path.steps} steps) was reached"
     shape = Curve(path.angle, position, "Runge-Kutta 4 on (elastica_angle), mesh doubled to tolerance",
                           path.error, 4 * path.steps, path.converged, note)
+    straight = k0 == 0 and fy == 0  # theta = 0 solves (elastica_angle) exactly: the straight rod under F_t = fx
+
+    def refined():  # the same elastica on twice the steps (forward's first mesh set to this one's, no tolerance)
+        finer = forward(B, k0, fx, fy, scene.length, math.inf, path.steps + 1)
+        return Fields(**_elastica_fields(scene, B, finer.moment, finer.angle, fx, fy), initial_radius=0.0, constants={})
     return Fields(**_elastica_fields(scene, B, path.moment, path.angle, fx, fy), initial_radius=0.0,
                   constants={"force_x": fx, "force_y": fy, "moment_at_0": v0, "force_magnitude": math.hypot(fx, fy),
                              "moment_balance_residual": balance, "steps": path.steps},
-                  curve=shape)
+                  curve=shape, straight=straight, refined=None if straight else refined)
 
 
 def _helix_design(scene):

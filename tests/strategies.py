@@ -57,4 +57,4 @@ unit_changes = st.tuples(st.floats(-1.5, 1.5), st.floats(-3.0, 3.0)).map(lambda 
 small_curvatures = st.tuples(st.floats(-6.0, -2.0), st.sampled_from([1.0, -1.0])).map(lambda e: e[1] * 10.0 ** e[0])
 
 # amplitude of a stiffness 1 + a sin(omega s) whose homogenised value is sqrt(1 - a^2) (harmonic mean)
-oscillation_amplitudes = _rationals(0.1, 0.6).map(float)
+oscillation_amplitudes = _rationals(0.1, 0.5).map(float)

@@ -16,7 +16,7 @@ FAMILIES = {
     "planar": {"moment_constant", "initial_curvature", "closed"},
     "generalized-helix": {"lancret_ratio", "initial_curvature"},
     "circular-helix": {"curvature", "torsion"},
-    "straight": set(),
+    "straight": {"tension"},
     "lancret": {"lambda", "energy", "D", "s0", "lancret_ratio", "branch"},
     "elastica": {"initial_curvature", "force", "initial_curvature_d1", "initial_curvature_d2"},
     "design": {"target_curvature", "target_csv", "member", "uniform_value", "B0", "B0_d1", "B0_d2", "closed",
@@ -306,6 +306,8 @@ def _validate_family(scene, label):
             raise SceneError(f"{where} branch", "the inner branch 0 < u < M3 needs M3 > 0")
     if scene.family == "elastica":
         _validate_elastica(scene, where, label)
+    if scene.family == "straight" and "tension" in settings:
+        settings["tension"] = float(_number(f"{where} tension", settings["tension"]))
     if scene.family == "design":
         _validate_design(scene, where, label)
     if "stiffness" in scene.want and scene.family != "design":

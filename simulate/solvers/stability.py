@@ -5,32 +5,60 @@ The rod is clamped at s = 0: the kinematic half of Y (w, delta x) starts at 0 an
 point is an s > 0 where its kinematic block J = P Phi is singular; the first one in (0, L] is the
 critical length (B, C > 0, the Legendre condition of jac_legendre, is proved before this runs).
 
+- Units: Y is rescaled by its dimensions (w by 1, delta x by a length l, delta F by beta / l^2, delta M
+  by beta / l, beta the stiffness that couples w' to delta M), a diagonal similarity that leaves every
+  conjugate point where it is; l is the one, on a grid of powers of 2^(1/4) times L, that makes
+  ||A|| smallest. A change of units of length, force and stiffness then changes nothing but s, so
+  the step count is the same in every unit system.
 - Phi is integrated by sixth-order Magnus steps and its columns are re-orthonormalised (QR) after
-  every step: that keeps the column space, on which singularity depends, and its conditioning.
-- The measure det(J) / sqrt(det(Phi^T Phi)) is continuous, lies in [-1, 1] and vanishes exactly
-  at the conjugate points; it changes sign at a simple one and only touches zero at a double one
-  (symmetric equilibria), so roots are located from the pencil J + t J' (J' = P A Phi) at every
-  node, not from sign changes, and refined by Newton steps on that pencil.
-- The critical length is computed on two meshes (n and 2n steps); the finer value is reported
-  with the estimate |difference| / 31 (twice the asymptotic error of a sixth-order method) plus
-  sqrt(2n) eps s for the rounding of the steps, the floor of what can be vouched for.
+  every few steps: that keeps the column space, on which singularity depends, and its conditioning.
+  A mesh resolves A when h times the change of A over each step (its Legendre moments) is at most
+  RESOLVED; a mesh that does not is refined, and refused when resolving it needs more than the step
+  budget (a stiffness that varies faster than the budget resolves is never "stable").
+- The measure det(J) / sqrt(det(Phi^T Phi)) vanishes exactly at the conjugate points; it changes sign
+  at a simple one and only touches zero at a double one (symmetric equilibria), so roots are located
+  from the pencil J + t J' (J' = P A Phi) at every node, not from sign changes, and refined by Newton
+  steps on that pencil, safeguarded by bisection on the sign of the pencil's step once a root is
+  bracketed (two conjugate points a hair apart, a nearly symmetric equilibrium, stall plain Newton).
+- The critical length is computed on two meshes (n and 2n steps); the finer value is reported with
+  the estimate |difference| / 31 (twice the asymptotic error of a sixth-order method), plus
+  sqrt(steps) eps s for the rounding of the steps and what Newton's last step or the bracket leaves.
+  A conjugate point is in (0, L] when it is at most L; when it is within its estimate of L the
+  verdict is reported with a warning that it is within the error.
+- Budgets: each mesh marches at most MAX_STEPS steps, and the meshes double, so one test costs at
+  most 2 MAX_STEPS steps (plus the whole-rod measure, MAX_STEPS more); beyond that it ends in a
+  warning (target not met, measure cut) or a refusal (`Refused`) that names the budget.
 - A straight rod keeps delta x . t and delta F . t constant (jac_straight), so J is singular at
-  every s on the full system; the straight family is decided on the ten unknowns left.
+  every s on the full system; the straight rods (the family says which) are decided on the ten
+  unknowns left.
 """
+import math
 from dataclasses import dataclass, field
 
 import numpy
 
 from generated import numpy_kernels as kernels
 
-from .magnus import GAUSS3, expm, linear_propagators, magnus6, transported
+from .magnus import GAUSS3, expm, magnus6, transported
 
 BLOCK, SUBCHUNK = 64, 8  # steps per evaluation of A, steps between re-orthonormalisations
-STEP_NORM = 0.5  # first mesh: h ||A|| at most this
+STEP_NORM = 0.5  # first mesh: h ||A|| at most this (A nondimensionalised)
+RESOLVED = 0.05  # every step: h (||A(c) - A(a)|| + ||A(a) - 2 A(b) + A(c)||) at most this (Gauss points a < b < c)
 RELATIVE_TARGET = 1e-10
-MAX_STEPS = 1 << 17
-NEWTON_ITERATIONS = 30
+MAX_STEPS = 1 << 17  # steps one mesh may march
+NEWTON_ITERATIONS = 60
 ROUNDING = 2.3e-16  # float64 unit roundoff, rounded up
+PROBE = 257  # points of [0, L] where A is sampled to choose the units and the first mesh
+LENGTH_GRID = numpy.arange(-160, 17) / 4  # log2 of the candidate length units, over L
+BALANCE = 1.25  # the unit chosen is the shortest whose ||A|| is within this factor of the least
+
+
+class Refused(Exception):
+    """The test cannot be decided within its budget; `at` is where the mesh gave out (None: everywhere)."""
+
+    def __init__(self, reason, at=None):
+        super().__init__(reason)
+        self.reason, self.at = reason, at
 
 
 @dataclass
@@ -41,7 +69,9 @@ class Stability:
     nodes: numpy.ndarray = None  # the measure on the finest mesh, when the whole rod was integrated
     measure: numpy.ndarray = None
     conjugate_points: list = field(default_factory=list)
-    note: str = ""
+    note: str = ""  # a budget that was reached
+    within_error: str = ""  # the first conjugate point is within its estimate of L: the verdict may go either way
+    root: float = None  # the first conjugate point found, also when it lies past L (within half a step)
 
 
 def jacobi_matrix(scene, fields):
@@ -52,11 +82,37 @@ def jacobi_matrix(scene, fields):
         kF, tau = fields.curvature(x), fields.torsion(x)
         normal = kernels.force_normal(B(x), B(x, 1), kF, fields.curvature_d1(x))
         binormal = kernels.force_binormal(B(x), kF, tau, M3)
-        if scene.family == "straight":
+        if fields.straight:
             return kernels.jacobi_matrix_straight(B(x), C(x), tau, normal, binormal, fields.tension(x), M3)
         return kernels.jacobi_matrix(B(x), C(x), kF, tau, normal, binormal, fields.tension(x), M3)
 
     return matrix
+
+
+def _blocks(size):
+    """Which of w, delta x, delta F, delta M each unknown is: twelve, or ten without the axial pair (jac_straight)."""
+    counts = (3, 3, 3, 3) if size == 12 else (3, 2, 2, 3)
+    return numpy.repeat(numpy.arange(4), counts)
+
+
+def _norms(matrices):
+    return numpy.max(numpy.sum(numpy.abs(matrices), axis=-1), axis=-1)  # row-sum norm of each
+
+
+def balanced(matrix, length):
+    """(A in dimensionless unknowns, max ||A|| over [0, L]): Y scaled by (1, l, beta / l^2, beta / l) per block."""
+    probe = matrix(numpy.linspace(0.0, length, PROBE))
+    blocks = _blocks(probe.shape[-1])
+    coupling = numpy.max(numpy.abs(probe[:, blocks == 0][:, :, blocks == 3]))  # w' = delta M / B, delta M / C
+    stiffness = 1.0 / coupling
+    units = length * 2.0 ** LENGTH_GRID
+    scales = numpy.stack([numpy.ones_like(units), units, stiffness / units ** 2, stiffness / units], axis=1)[:, blocks]
+    worst = [float(numpy.max(_norms(probe * (scale[None, :] / scale[:, None])))) for scale in scales]
+    # ||A|| is often flat towards long units (no force: only 1/l terms fall off); the shortest unit within
+    # BALANCE of the least norm keeps the scaled unknowns of comparable size, and Phi well conditioned
+    best = int(numpy.argmax(numpy.array(worst) <= BALANCE * min(worst)))
+    ratio = scales[best][None, :] / scales[best][:, None]  # (D^-1 A D)_ij = A_ij d_j / d_i
+    return (lambda points: matrix(points) * ratio), worst[best]
 
 
 def _orthonormal(phi):
@@ -69,42 +125,79 @@ def _measure(phi, half):
     return numpy.linalg.det(phi[..., :half, :]) / numpy.sqrt(numpy.linalg.det(numpy.swapaxes(phi, -1, -2) @ phi))
 
 
+@dataclass
+class _Run:
+    nodes: numpy.ndarray
+    bases: numpy.ndarray
+    roots: list  # (root, uncertainty), sorted
+    h: float
+    complete: bool  # the march reached L
+    unresolved_at: float = None  # where a step did not resolve A (the march ended there)
+
+
 def _march(matrix, length, steps, stop_after_first):
-    """Bases of the clamped solutions at the nodes, and the conjugate points found.
+    """Bases of the clamped solutions at the nodes, and the conjugate points found (those up to L + h/2).
 
     Propagators come BLOCK steps at a time; within a block Phi is carried by prefix products over
     SUBCHUNK steps and re-orthonormalised at the end of each (singularity and the pencil depend
     only on the column space). With stop_after_first the march ends with the block in which the
-    first root is confirmed.
+    first root is confirmed; it ends at the budget, or at a step that does not resolve A.
     """
     h = length / steps
-    half = matrix(numpy.zeros(1)).shape[-1] // 2
-    phi = numpy.vstack([numpy.zeros((half, half)), numpy.eye(half)])
-    bases, roots = [phi[None]], []
-    for first in range(0, steps, BLOCK):
-        propagators = linear_propagators(matrix, (first + numpy.arange(min(BLOCK, steps - first))) * h, h)
-        for start in range(0, propagators.shape[0], SUBCHUNK):
+    size = matrix(numpy.zeros(1)).shape[-1]
+    half = size // 2
+    marched = min(steps, MAX_STEPS)
+    bases = numpy.empty((marched + 1, size, half))
+    phi = bases[0] = numpy.vstack([numpy.zeros((half, half)), numpy.eye(half)])
+    roots, done, unresolved = [], 0, None
+    for first in range(0, marched, BLOCK):
+        count = min(BLOCK, marched - first)
+        starts = (first + numpy.arange(count)) * h
+        values = matrix((starts[:, None] + h * GAUSS3).reshape(-1)).reshape(count, 3, size, size)
+        variation = h * (_norms(values[:, 2] - values[:, 0]) + _norms(values[:, 2] - 2 * values[:, 1] + values[:, 0]))
+        if not numpy.all(variation <= RESOLVED):
+            unresolved = float(starts[numpy.argmax(~(variation <= RESOLVED))])
+            break
+        propagators = expm(magnus6(values, h))
+        for start in range(0, count, SUBCHUNK):
             carried = transported(propagators[start:start + SUBCHUNK], phi)
-            bases.append(carried)
+            bases[first + start + 1:first + start + 1 + carried.shape[0]] = carried
             phi = _orthonormal(carried[-1])
-        done = numpy.concatenate(bases)
-        nodes = numpy.arange(done.shape[0]) * h
+        done = first + count
+        nodes = numpy.arange(done + 1) * h
         fresh = slice(max(first - 1, 0), None)  # the block's nodes and the one before it
-        roots += [r for r in _roots(matrix, nodes, done, h, half, length, fresh) if all(abs(r - q) > 1e-9 * r for q in roots)]
+        found = _roots(matrix, nodes, bases[:done + 1], h, half, length + h / 2, fresh)
+        roots += [r for r in found if all(abs(r[0] - q[0]) > 1e-9 * r[0] for q in roots)]
         if stop_after_first and roots:
             break
-    return nodes, done, sorted(roots)
+    nodes = numpy.arange(done + 1) * h
+    return _Run(nodes, bases[:done + 1], sorted(roots), h, unresolved is None and done == steps, unresolved)
+
+
+SHIFT = 0.1  # the pencil is solved as J + mu (J' - sigma J), sigma = SHIFT / s, t = mu / (1 - sigma mu)
+
+
+def _pencil(kinematic, rate, at):
+    """The t (complex) with J + t J' singular, for each of a stack: (n, half), nan where it cannot be solved.
+
+    J' alone may be singular at a root of J (a straight rod under a push: Euler's two planes), so the
+    pencil is shifted: J' - sigma J is regular there, and t = mu / (1 - sigma mu) maps its eigenvalues back.
+    """
+    sigma = (SHIFT / numpy.maximum(at, 1e-300))[:, None, None]  # J ~ s J': the shift is a tenth of J' at a root of J
+    shifted = rate - sigma * kinematic
+    steps = numpy.full(kinematic.shape[:2], numpy.nan, dtype=complex)
+    usable = numpy.abs(numpy.linalg.det(shifted)) > 1e-300
+    if usable.any():
+        mu = -numpy.linalg.eigvals(numpy.linalg.solve(shifted[usable], kinematic[usable]))
+        with numpy.errstate(divide="ignore", invalid="ignore"):
+            steps[usable] = mu / (1 - sigma[usable, :, 0] * mu)
+    return steps
 
 
 def _pencil_steps(matrix, at, phi, half):
-    """The t (complex) with J(at) + t J'(at) singular, for each node: (n, half), nan where J' is singular."""
+    """The pencil's t at each node: (n, half)."""
     a = matrix(at)
-    kinematic, rate = phi[:, :half, :], (a @ phi)[:, :half, :]
-    steps = numpy.full((at.size, half), numpy.nan, dtype=complex)
-    usable = numpy.abs(numpy.linalg.det(rate)) > 1e-300
-    if usable.any():
-        steps[usable] = -numpy.linalg.eigvals(numpy.linalg.solve(rate[usable], kinematic[usable]))
-    return steps
+    return _pencil(phi[:, :half, :], (a @ phi)[:, :half, :], at)
 
 
 def _candidates(matrix, nodes, bases, h, half, where=slice(None)):
@@ -128,70 +221,152 @@ def _basis_and_pencil(matrix, nodes, bases, h, point, half):
     step = point - nodes[k]
     values = matrix(numpy.concatenate([nodes[k] + step * GAUSS3, [point]]))
     phi = bases[k] if step == 0 else expm(magnus6(values[None, :3], step))[0] @ bases[k]
-    kinematic, rate = phi[:half], (values[3] @ phi)[:half]
-    if not abs(numpy.linalg.det(rate)) > 1e-300:
-        return numpy.zeros(0, dtype=complex)
-    return -numpy.linalg.eigvals(numpy.linalg.solve(rate, kinematic))
+    return _pencil(phi[None, :half], (values[3] @ phi)[None, :half], numpy.array([point]))[0]
+
+
+def _nearest_step(matrix, nodes, bases, h, point, half):
+    """The pencil's nearest predicted step from `point` (complex), or None."""
+    steps = _basis_and_pencil(matrix, nodes, bases, h, point, half)
+    steps = steps[numpy.isfinite(steps)]
+    return steps[numpy.argmin(numpy.abs(steps))] if steps.size else None
 
 
 def _refine(matrix, nodes, bases, h, guess, half):
-    """Newton steps on the pencil from `guess`: the root, or None when they leave its neighbourhood or
-    settle where the pencil's nearest pair stays complex (the measure comes close to zero but misses it)."""
-    point = guess
+    """(root, uncertainty) from `guess` by Newton steps on the pencil, or None when they leave its neighbourhood or
+    settle where the pencil's nearest pair stays complex (the measure comes close to zero but misses it).
+
+    The sign of the predicted step says on which side the root is; once Newton has been on both sides
+    and stops halving its step (two roots a hair apart pull it to and fro), the bracket is bisected.
+    """
+    point, below, above, last = guess, None, None, math.inf
     for _ in range(NEWTON_ITERATIONS):
-        steps = _basis_and_pencil(matrix, nodes, bases, h, point, half)
-        steps = steps[numpy.isfinite(steps)]
-        if steps.size == 0:
+        step = _nearest_step(matrix, nodes, bases, h, point, half)
+        if step is None:
             return None
-        step = steps[numpy.argmin(numpy.abs(steps))]
-        if abs(step) <= 1e-13 * max(point, 1.0):
-            return point + step.real  # Newton converges quadratically: the error is of order step^2
+        if abs(step) <= 1e-13 * point:  # a pair that rounding leaves complex counts here
+            return point + step.real, abs(step)  # Newton converges quadratically: the error is of order step^2
         if abs(step.imag) > 0.3 * abs(step):
             return None  # the nearest pair stays complex: the measure comes close to zero but misses it
-        point += step.real
+        step = step.real
+        if step > 0 and (above is None or point < above):
+            below = point if below is None else max(below, point)
+        elif step < 0 and (below is None or point > below):
+            above = point if above is None else min(above, point)
+        bracketed = below is not None and above is not None and below < above
+        if bracketed and above - below <= 1e-14 * point:
+            return (below + above) / 2, above - below
+        following = point + step
+        if bracketed and (not below < following < above or abs(step) > 0.5 * last):
+            following = (below + above) / 2
+        last, point = abs(step), following
         if abs(point - guess) > 2 * h or point <= 0:
             return None
     return None
 
 
-def _roots(matrix, nodes, bases, h, half, length, where=slice(None)):
+def _roots(matrix, nodes, bases, h, half, limit, where=slice(None)):
     found = []
     for guess in _candidates(matrix, nodes, bases, h, half, where):
         root = _refine(matrix, nodes, bases, h, guess, half)
-        if root is not None and root <= length * (1 + 1e-12) and all(abs(root - r) > 1e-9 * root for r in found):
+        if root is not None and root[0] <= limit and all(abs(root[0] - r[0]) > 1e-9 * root[0] for r in found):
             found.append(root)
     return sorted(found)
 
 
-def _first_steps(matrix, length):
-    probe = matrix(numpy.linspace(0.0, length, 257))
-    norm = float(numpy.max(numpy.sum(numpy.abs(probe), axis=-1)))
-    return max(16, int(numpy.ceil(length * norm / STEP_NORM)))
+def _first(run, limit):
+    """The first (root, uncertainty) of a run up to `limit`, or None."""
+    return next((r for r in run.roots if r[0] <= limit), None)
+
+
+def _unresolved(at, steps, length):
+    return Refused(f"A(s) changes by more than {RESOLVED:g} within a step near s = {at:.6g} even on {steps} steps "
+                   f"(h = {length / steps:.3g}); resolving it needs more than the step budget of {MAX_STEPS} steps", at)
 
 
 def critical_length(matrix, length, whole_rod=False, target=RELATIVE_TARGET, refinement=1):
     """The first conjugate point in (0, L] of the clamped Jacobi system, refined until its estimate meets target.
 
-    `refinement` multiplies the first mesh (a finer reference for benchmarks).
+    `refinement` multiplies the first mesh (finer references for benchmarks, coarser ones for tests).
+    Raises Refused when a budget leaves the verdict undecided.
     """
-    steps = refinement * _first_steps(matrix, length)
-    previous = coarse = object()  # nothing computed yet
+    scaled, norm = balanced(matrix, length)
+    steps = max(16, math.ceil(refinement * length * norm / STEP_NORM))
+    previous, note = None, ""
     while True:
-        nodes, bases, roots = _march(matrix, length, steps, stop_after_first=not whole_rod)
-        half = bases.shape[-1]
-        first = roots[0] if roots else None
-        if previous is not coarse:
-            if (first is None) == (previous is None):
-                # truncation (the sixth-order Richardson estimate, doubled) plus a random walk of rounding over the steps
-                error = 0.0 if first is None else abs(first - previous) / 31 + ROUNDING * steps ** 0.5 * first
-                if first is None or error <= target * first or 2 * steps > MAX_STEPS:
-                    result = Stability(first, error, steps, conjugate_points=roots)
-                    if whole_rod:
-                        result.nodes, result.measure = nodes, _measure(bases, half)
-                    if first is not None and error > target * first:
-                        result.note = f"step budget {MAX_STEPS} reached"
-                    return result
-        previous = first
-        steps *= 2
-        if steps > MAX_STEPS:
-            raise RuntimeError("the conjugate-point search did not settle within the step budget")
+        run = _march(scaled, length, steps, stop_after_first=True)
+        if run.unresolved_at is not None:
+            if 2 * run.unresolved_at / run.h > MAX_STEPS:
+                raise _unresolved(run.unresolved_at, steps, length)
+            previous, steps = None, 2 * steps
+            continue
+        limit = length + run.h / 2
+        first = _first(run, limit)
+        if first is None and not run.complete:
+            raise Refused(f"no conjugate point in (0, {run.nodes[-1]:.6g}], but the rest of [0, {length:g}] needs more "
+                          f"than the step budget of {MAX_STEPS} steps ({steps} steps over the rod)")
+        if previous is not None:
+            before = _first(previous, limit)
+            if (first is None) == (before is None):
+                if first is None:
+                    return _whole_rod(scaled, length, steps, Stability(None, 0.0, steps)) if whole_rod else Stability(None, 0.0, steps)
+                marched = first[0] / run.h
+                # truncation (the sixth-order Richardson estimate, doubled), a random walk of rounding over the
+                # steps, and what the root finder leaves
+                error = abs(first[0] - before[0]) / 31 + ROUNDING * marched ** 0.5 * first[0] + first[1]
+                if error <= target * first[0] or 2 * marched > MAX_STEPS:
+                    if error > target * first[0]:
+                        note = f"the step budget of {MAX_STEPS} steps was reached"
+                    break
+            elif 2 * (run.nodes[-1] / run.h) > MAX_STEPS:
+                raise Refused(f"the meshes of {steps // 2} and {steps} steps disagree on whether a conjugate point lies "
+                              f"in (0, {length:g}], and a finer one needs more than the step budget of {MAX_STEPS} steps")
+        elif 2 * (run.nodes[-1] / run.h) > MAX_STEPS:
+            raise Refused(f"a second mesh for the error estimate needs more than the step budget of {MAX_STEPS} steps")
+        previous, steps = run, 2 * steps
+    result = _decided(Stability(None, error, steps, note=note, root=first[0]), length)
+    if whole_rod:
+        _whole_rod(scaled, length, steps, result)
+    return result
+
+
+def _decided(result, length):
+    """The verdict from the first conjugate point and its estimate: in (0, L] when it is at most L, with a
+    warning when it is within its estimate of L."""
+    root, error = result.root, result.error
+    result.critical_length = root if root is not None and root <= length else None
+    result.within_error = ""
+    if root is not None and abs(root - length) <= error:
+        result.within_error = (f"the first conjugate point {root:.15g} is within its error estimate {error:.3g} of "
+                               f"L = {length:.15g}: the verdict clamped_stable = {root > length} is within the error")
+    return result
+
+
+def inherit(found, finer, length, order=4):
+    """Add the error of the equilibrium the test ran on: `finer` is the test on it computed on a mesh twice as fine
+    by a method of this order; the estimate is twice Richardson's, 2^order / (2^order - 1) |difference|."""
+    if (found.root is None) != (finer.root is None):
+        other = found.root if finer.root is None else finer.root
+        found.error = max(found.error, abs(other - length))  # the finer equilibrium moves the root across L
+    elif found.root is not None:
+        found.error += 2 * 2 ** order / (2 ** order - 1) * abs(found.root - finer.root) + finer.error
+    if found.root is None:
+        return found
+    points = found.conjugate_points
+    _decided(found, length)
+    found.conjugate_points = points if found.critical_length is not None or not points else points[1:]
+    return found
+
+
+def _whole_rod(scaled, length, steps, result):
+    """The measure and every conjugate point over [0, L] on the final mesh, cut where a budget ends."""
+    run = _march(scaled, length, steps, stop_after_first=False)
+    result.nodes, result.measure = run.nodes, _measure(run.bases, run.bases.shape[-1])
+    first = result.critical_length
+    later = [r for r, _ in run.roots if r <= length and (first is None or r > first * (1 + 1e-9))]
+    result.conjugate_points = ([] if first is None else [first]) + later
+    if run.unresolved_at is not None:
+        result.note = f"the measure is shown on [0, {run.nodes[-1]:.6g}]: A is not resolved past it on {steps} steps"
+    elif not run.complete:
+        result.note = (f"the measure over [0, {length:g}] needs {steps} steps, above the step budget of {MAX_STEPS}: "
+                       f"it and the conjugate points are shown on [0, {run.nodes[-1]:.6g}]")
+    return result

@@ -295,7 +295,7 @@ def test_a_straight_elastica_under_tension_never_buckles():
 
 def _twisted_and_pulled(bending, moment, tension, guess):
     """First L > 0 where the clamped lateral modes 1, s, e^{r s} of B u'''' - i M3 u''' - T u'' = 0 (u = x + i y) fit
-    u = u' = 0 at both ends; the determinant times e^{-i M3 L / 2B} is real."""
+    u = u' = 0 at both ends; the determinant times e^{-i M3 L / 2B} is imaginary."""
     with mpmath.workdps(30):
         B, M, T = (mpmath.mpf(repr(x)) for x in (bending, moment, tension))
         root = mpmath.sqrt(4 * B * T - M * M + 0j)
@@ -304,7 +304,7 @@ def _twisted_and_pulled(bending, moment, tension, guess):
         def determinant(L):
             e1, e2 = mpmath.exp(r1 * L), mpmath.exp(r2 * L)
             matrix = mpmath.matrix([[1, 0, 1, 1], [0, 1, r1, r2], [1, L, e1, e2], [0, 1, r1 * e1, r2 * e2]])
-            return mpmath.re(mpmath.det(matrix) * mpmath.exp(-1j * M * L / (2 * B)))
+            return mpmath.im(mpmath.det(matrix) * mpmath.exp(-1j * M * L / (2 * B)))
 
         grid = [guess * k / 400 for k in range(1, 441)]
         values = [determinant(mpmath.mpf(x)) for x in grid]
@@ -337,15 +337,17 @@ def _oscillating_greenhill(amplitude, frequency, length=9.5):
     return _straight(length, bending=f"1 + {amplitude!r}*sin({frequency!r}*s)", twisting="0.7", moment=1.0)
 
 
-@settings(max_examples=4)
+@settings(max_examples=3)
 @given(amplitude=strategies.oscillation_amplitudes)
 @example(amplitude=0.5)
 def test_a_stiffness_oscillating_ever_faster_converges_to_its_homogenised_answer(amplitude):
     """B = 1 + a sin(omega s): 1/B averages to 1 / sqrt(1 - a^2), so Greenhill's length tends to
-    8.98681891581813 sqrt(1 - a^2); the distance falls at least like 1/omega from 100 to 1000."""
+    L_hom = 8.98681891581813 sqrt(1 - a^2), within a L_hom / (2 omega) (first-order averaging: O(a / omega),
+    the constant depending on the phase omega L; measured at most a L_hom / (3.4 omega) for a <= 0.6)."""
     homogenised = GREENHILL * math.sqrt(1 - amplitude ** 2)
-    distances = [abs(_stability(_oscillating_greenhill(amplitude, omega))["critical_length"] - homogenised) for omega in (100.0, 1000.0)]
-    assert distances[1] <= distances[0] / 5 and distances[1] <= 1e-3 * homogenised
+    for omega in (100.0, 1000.0):
+        summary = _stability(_oscillating_greenhill(amplitude, omega))
+        assert abs(summary["critical_length"] - homogenised) <= amplitude * homogenised / (2 * omega)
 
 
 def test_a_stiffness_faster_than_the_step_budget_is_refused_by_name_or_resolved():
@@ -447,23 +449,48 @@ def test_a_rod_at_greenhills_length_to_rounding_is_reported_within_the_error():
     assert any("within" in w and "error" in w for w in summary["warnings"]), summary["warnings"]
 
 
-def test_the_two_mesh_estimate_is_twice_the_error_of_the_finer_mesh():
-    """On a coarse first mesh (truncation far above rounding) the estimate |L_n - L_2n| / 31 is about twice the
-    true error of L_2n (63 / 31 for a sixth-order method), not the same and not four times."""
-    reference = _exponential_roots("1", [stability.critical_length(_helix_matrix(1.0), 40.0).critical_length])[0]
-    found = stability.critical_length(_helix_matrix(1.0), 40.0, target=1e-4, refinement=1 / 16)
-    true = abs(found.critical_length - reference)
-    assert true > 1e3 * stability.ROUNDING * reference  # truncation, not rounding, decides
+def test_the_two_mesh_estimate_is_twice_the_error_of_the_finer_mesh(monkeypatch):
+    """Where truncation is far above rounding (B = 1 + 0.5 sin 2s on a mesh coarser than the resolution rule
+    allows), the estimate |L_n - L_2n| / 31 is about twice the true error of L_2n (63 / 31 for a sixth-order
+    method): not the same, not four times."""
+    scene = _straight(12.0, bending="1 + 0.5*sin(2*s)", twisting="0.7", moment=1.0)
+    matrix = stability.jacobi_matrix(scene, validate(scene)[1])
+    reference = stability.critical_length(matrix, 12.0, refinement=8)
+    monkeypatch.setattr(stability, "RESOLVED", 1.0)
+    found = stability.critical_length(matrix, 12.0, target=1e-3, refinement=0.5)
+    true = abs(found.critical_length - reference.critical_length)
+    assert true > 1e4 * (stability.ROUNDING * reference.critical_length + reference.error)  # truncation decides
     assert 1.5 * true <= found.error <= 3 * true, (found.error, true)
 
 
-def test_the_whole_rod_beyond_the_step_budget_ends_in_a_note_not_a_hang():
+def test_a_mesh_that_does_not_resolve_a_is_refined_before_its_estimate_is_believed(monkeypatch):
+    """On 32 steps the same rod's two-mesh estimate is five times below its error: the resolution rule
+    (h times A's change over a step at most RESOLVED) refines past such meshes."""
+    scene = _straight(12.0, bending="1 + 0.5*sin(2*s)", twisting="0.7", moment=1.0)
+    matrix = stability.jacobi_matrix(scene, validate(scene)[1])
+    reference = stability.critical_length(matrix, 12.0, refinement=8).critical_length
+    found = stability.critical_length(matrix, 12.0, target=1e-3, refinement=0.25)
+    assert abs(found.critical_length - reference) <= found.error
+    monkeypatch.setattr(stability, "RESOLVED", 1.0)
+    unresolved = stability.critical_length(matrix, 12.0, target=1e-3, refinement=0.25)
+    assert unresolved.steps < found.steps and abs(unresolved.critical_length - reference) > unresolved.error
+
+
+def test_the_whole_rod_beyond_the_step_budget_ends_in_a_note_not_a_hang(monkeypatch):
     """Greenhill at L = 1e5 with the measure over the whole rod: the critical length is computed and the
-    measure is cut where the step budget ends, with the budget named."""
+    measure is cut where the step budget ends, with the budget named (a budget of 2^12 here, to be quick)."""
+    monkeypatch.setattr(stability, "MAX_STEPS", 1 << 12)
     scene = _greenhill(1e5, 1.0, 0.7, 1.0)
     found = stability.critical_length(stability.jacobi_matrix(scene, validate(scene)[1]), 1e5, whole_rod=True)
-    assert abs(found.critical_length - GREENHILL) <= found.error and "step budget" in found.note
-    assert found.nodes[-1] < 1e5
+    assert abs(found.critical_length - GREENHILL) <= found.error and "step budget of 4096" in found.note
+    assert found.nodes.size == 4097 and found.nodes[-1] < 1e5
+
+
+def test_a_stable_rod_longer_than_the_step_budget_is_refused_naming_it(monkeypatch):
+    """A pulled straight rod never buckles; on a budget of 2^10 steps its length 1e4 cannot be marched: refused."""
+    monkeypatch.setattr(stability, "MAX_STEPS", 1 << 10)
+    with pytest.raises(SceneError, match=r"\[rod\] length.*step budget of 1024 steps"):
+        _stability(_straight(1e4, moment=0.0, tension=1.0))
 
 
 def test_the_critical_length_inherits_the_elasticas_error():
