@@ -26,7 +26,7 @@ critical length (B, C > 0, the Legendre condition of jac_legendre, is proved bef
   A conjugate point is in (0, L] when it is at most L; when it is within its estimate of L the
   verdict is reported with a warning that it is within the error.
 - Budgets: each mesh marches at most MAX_STEPS steps, and the meshes double, so one test costs at
-  most 2 MAX_STEPS steps (plus the whole-rod measure, MAX_STEPS more); beyond that it ends in a
+  most 2 MAX_STEPS steps (plus the whole-rod measure, FIGURE_STEPS more); beyond that it ends in a
   warning (target not met, measure cut) or a refusal (`Refused`) that names the budget.
 - A straight rod keeps delta x . t and delta F . t constant (jac_straight), so J is singular at
   every s on the full system; the straight rods (the family says which) are decided on the ten
@@ -46,6 +46,7 @@ STEP_NORM = 0.5  # first mesh: h ||A|| at most this (A nondimensionalised)
 RESOLVED = 0.05  # every step: h (||A(c) - A(a)|| + ||A(a) - 2 A(b) + A(c)||) at most this (Gauss points a < b < c)
 RELATIVE_TARGET = 1e-10
 MAX_STEPS = 1 << 17  # steps one mesh may march
+FIGURE_STEPS = 1 << 15  # steps the measure over the whole rod (for `figure`) may march
 NEWTON_ITERATIONS = 60
 ROUNDING = 2.3e-16  # float64 unit roundoff, rounded up
 PROBE = 257  # points of [0, L] where A is sampled to choose the units and the first mesh
@@ -135,7 +136,7 @@ class _Run:
     unresolved_at: float = None  # where a step did not resolve A (the march ended there)
 
 
-def _march(matrix, length, steps, stop_after_first):
+def _march(matrix, length, steps, stop_after_first, budget=None):
     """Bases of the clamped solutions at the nodes, and the conjugate points found (those up to L + h/2).
 
     Propagators come BLOCK steps at a time; within a block Phi is carried by prefix products over
@@ -146,7 +147,7 @@ def _march(matrix, length, steps, stop_after_first):
     h = length / steps
     size = matrix(numpy.zeros(1)).shape[-1]
     half = size // 2
-    marched = min(steps, MAX_STEPS)
+    marched = min(steps, MAX_STEPS if budget is None else budget)
     bases = numpy.empty((marched + 1, size, half))
     phi = bases[0] = numpy.vstack([numpy.zeros((half, half)), numpy.eye(half)])
     roots, done, unresolved = [], 0, None
@@ -359,7 +360,7 @@ def inherit(found, finer, length, order=4):
 
 def _whole_rod(scaled, length, steps, result):
     """The measure and every conjugate point over [0, L] on the final mesh, cut where a budget ends."""
-    run = _march(scaled, length, steps, stop_after_first=False)
+    run = _march(scaled, length, steps, stop_after_first=False, budget=FIGURE_STEPS)
     result.nodes, result.measure = run.nodes, _measure(run.bases, run.bases.shape[-1])
     first = result.critical_length
     later = [r for r, _ in run.roots if r <= length and (first is None or r > first * (1 + 1e-9))]
@@ -367,6 +368,6 @@ def _whole_rod(scaled, length, steps, result):
     if run.unresolved_at is not None:
         result.note = f"the measure is shown on [0, {run.nodes[-1]:.6g}]: A is not resolved past it on {steps} steps"
     elif not run.complete:
-        result.note = (f"the measure over [0, {length:g}] needs {steps} steps, above the step budget of {MAX_STEPS}: "
+        result.note = (f"the measure over [0, {length:g}] needs {steps} steps, above its step budget of {FIGURE_STEPS}: "
                        f"it and the conjugate points are shown on [0, {run.nodes[-1]:.6g}]")
     return result

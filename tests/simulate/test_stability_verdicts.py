@@ -252,11 +252,12 @@ def test_a_mesh_that_does_not_resolve_a_is_refined_before_its_estimate_is_believ
 
 def test_the_whole_rod_beyond_the_step_budget_ends_in_a_note_not_a_hang(monkeypatch):
     """Greenhill at L = 1e5 with the measure over the whole rod: the critical length is computed and the
-    measure is cut where the step budget ends, with the budget named (a budget of 2^12 here, to be quick)."""
-    monkeypatch.setattr(stability, "MAX_STEPS", 1 << 12)
+    measure is cut where its step budget ends, with the budget named (a budget of 2^12 here, to be quick)."""
+    monkeypatch.setattr(stability, "FIGURE_STEPS", 1 << 12)
     scene = _greenhill(1e5, 1.0, 0.7, 1.0)
     found = stability.critical_length(stability.jacobi_matrix(scene, validate(scene)[1]), 1e5, whole_rod=True)
     assert abs(found.critical_length - GREENHILL) <= found.error and "step budget of 4096" in found.note
+    assert found.conjugate_points[0] == found.critical_length and all(p < found.nodes[-1] for p in found.conjugate_points)
     assert found.nodes.size == 4097 and found.nodes[-1] < 1e5
 
 
