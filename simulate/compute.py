@@ -225,7 +225,7 @@ def stability(state):
     if found.within_error:
         state.warnings.append(f"stability: {found.within_error}")
     return "clamped conjugate points of the Jacobi equations (jac_frenet): order-6 Magnus, pencil Newton", \
-        found.error, 3 * found.steps
+        found.error, found.evaluations
 
 
 def _refusal(scene, refused):

@@ -73,6 +73,7 @@ class Stability:
     note: str = ""  # a budget that was reached
     within_error: str = ""  # the first conjugate point is within its estimate of L: the verdict may go either way
     root: float = None  # the first conjugate point found, also when it lies past L (within half a step)
+    evaluations: int = 0  # of A, three per step marched, over every mesh
 
 
 def jacobi_matrix(scene, fields):
@@ -292,9 +293,10 @@ def critical_length(matrix, length, whole_rod=False, target=RELATIVE_TARGET, ref
     """
     scaled, norm = balanced(matrix, length)
     steps = max(16, math.ceil(refinement * length * norm / STEP_NORM))
-    previous, note = None, ""
+    previous, note, evaluations = None, "", 0
     while True:
         run = _march(scaled, length, steps, stop_after_first=True)
+        evaluations += 3 * (run.nodes.size - 1)
         if run.unresolved_at is not None:
             if 2 * run.unresolved_at / run.h > MAX_STEPS:
                 raise _unresolved(run.unresolved_at, steps, length)
@@ -309,7 +311,8 @@ def critical_length(matrix, length, whole_rod=False, target=RELATIVE_TARGET, ref
             before = _first(previous, limit)
             if (first is None) == (before is None):
                 if first is None:
-                    return _whole_rod(scaled, length, steps, Stability(None, 0.0, steps)) if whole_rod else Stability(None, 0.0, steps)
+                    stable = Stability(None, 0.0, steps, evaluations=evaluations)
+                    return _whole_rod(scaled, length, steps, stable) if whole_rod else stable
                 marched = first[0] / run.h
                 # truncation (the sixth-order Richardson estimate, doubled), a random walk of rounding over the
                 # steps, and what the root finder leaves
@@ -324,7 +327,7 @@ def critical_length(matrix, length, whole_rod=False, target=RELATIVE_TARGET, ref
         elif 2 * (run.nodes[-1] / run.h) > MAX_STEPS:
             raise Refused(f"a second mesh for the error estimate needs more than the step budget of {MAX_STEPS} steps")
         previous, steps = run, 2 * steps
-    result = _decided(Stability(None, error, steps, note=note, root=first[0]), length)
+    result = _decided(Stability(None, error, steps, note=note, root=first[0], evaluations=evaluations), length)
     if whole_rod:
         _whole_rod(scaled, length, steps, result)
     return result
@@ -345,16 +348,14 @@ def _decided(result, length):
 def inherit(found, finer, length, order=4):
     """Add the error of the equilibrium the test ran on: `finer` is the test on it computed on a mesh twice as fine
     by a method of this order; the estimate is twice Richardson's, 2^order / (2^order - 1) |difference|."""
-    if (found.root is None) != (finer.root is None):
+    if (found.root is None) != (finer.root is None):  # the equilibrium's error moves the first root across L
         other = found.root if finer.root is None else finer.root
-        found.error = max(found.error, abs(other - length))  # the finer equilibrium moves the root across L
+        found.error = max(found.error, abs(other - length))
+        found.within_error = (f"on the equilibrium computed on twice the steps the first conjugate point is {other:.15g}: "
+                              f"the verdict clamped_stable = {found.root is None} is within the equilibrium's error")
     elif found.root is not None:
         found.error += 2 * 2 ** order / (2 ** order - 1) * abs(found.root - finer.root) + finer.error
-    if found.root is None:
-        return found
-    points = found.conjugate_points
-    _decided(found, length)
-    found.conjugate_points = points if found.critical_length is not None or not points else points[1:]
+        _decided(found, length)
     return found
 
 
@@ -362,6 +363,7 @@ def _whole_rod(scaled, length, steps, result):
     """The measure and every conjugate point over [0, L] on the final mesh, cut where a budget ends."""
     run = _march(scaled, length, steps, stop_after_first=False, budget=FIGURE_STEPS)
     result.nodes, result.measure = run.nodes, _measure(run.bases, run.bases.shape[-1])
+    result.evaluations += 3 * (run.nodes.size - 1)
     first = result.critical_length
     later = [r for r, _ in run.roots if r <= length and (first is None or r > first * (1 + 1e-9))]
     result.conjugate_points = ([] if first is None else [first]) + later
