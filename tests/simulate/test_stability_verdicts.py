@@ -107,36 +107,6 @@ def test_the_elastica_meets_euler_as_its_curvature_goes_to_zero(curvature):
     assert abs(summary["critical_length"] - EULER) <= 4 * amplitude ** 2 * EULER + summary["critical_length_error"]
 
 
-def _oscillating_greenhill(amplitude, frequency, length=9.5):
-    return _straight(length, bending=f"1 + {amplitude!r}*sin({frequency!r}*s)", twisting="0.7", moment=1.0)
-
-
-@settings(max_examples=3)
-@given(amplitude=strategies.oscillation_amplitudes)
-@example(amplitude=0.5)
-def test_a_stiffness_oscillating_ever_faster_converges_to_its_homogenised_answer(amplitude):
-    """B = 1 + a sin(omega s): 1/B averages to 1 / sqrt(1 - a^2), so Greenhill's length tends to
-    L_hom = 8.98681891581813 sqrt(1 - a^2), within a L_hom / (2 omega) (first-order averaging: O(a / omega),
-    the constant depending on the phase omega L; measured at most a L_hom / (3.4 omega) for a <= 0.6)."""
-    homogenised = GREENHILL * math.sqrt(1 - amplitude ** 2)
-    for omega in (100.0, 1000.0):
-        summary = _stability(_oscillating_greenhill(amplitude, omega))
-        assert abs(summary["critical_length"] - homogenised) <= amplitude * homogenised / (2 * omega)
-
-
-def test_a_stiffness_faster_than_the_step_budget_is_refused_by_name_or_resolved():
-    """1e4: never "stable, error 0". Either resolved (then nearer the homogenised value than 1e3 is) or refused
-    with the profile and the step budget named."""
-    homogenised = GREENHILL * math.sqrt(0.75)
-    try:
-        summary = _stability(_oscillating_greenhill(0.5, 1e4))
-    except SceneError as error:
-        assert "step budget" in str(error) and "sin(10000.0*s)" in str(error), str(error)
-        return
-    near = abs(_stability(_oscillating_greenhill(0.5, 1e3))["critical_length"] - homogenised)
-    assert summary["clamped_stable"] is False and abs(summary["critical_length"] - homogenised) <= near
-
-
 def _scaled_greenhill(lam, phi, bending="1", moment=1.0, length=12.0):
     return _straight(lam * length, bending=f"{phi * lam * lam!r}*({bending.format(s=f'(s/{lam!r})')})",
                      twisting=repr(0.7 * phi * lam * lam), moment=phi * lam * moment)
@@ -291,3 +261,34 @@ force = [-0.3, 0.0]
 want = ["stability"]
 tolerance = {tolerance!r}
 """
+
+
+# the slowest last: a guard run with -x reaches the quick ones first
+def _oscillating_greenhill(amplitude, frequency, length=9.5):
+    return _straight(length, bending=f"1 + {amplitude!r}*sin({frequency!r}*s)", twisting="0.7", moment=1.0)
+
+
+@settings(max_examples=3)
+@given(amplitude=strategies.oscillation_amplitudes)
+@example(amplitude=0.5)
+def test_a_stiffness_oscillating_ever_faster_converges_to_its_homogenised_answer(amplitude):
+    """B = 1 + a sin(omega s): 1/B averages to 1 / sqrt(1 - a^2), so Greenhill's length tends to
+    L_hom = 8.98681891581813 sqrt(1 - a^2), within a L_hom / (2 omega) (first-order averaging: O(a / omega),
+    the constant depending on the phase omega L; measured at most a L_hom / (3.4 omega) for a <= 0.6)."""
+    homogenised = GREENHILL * math.sqrt(1 - amplitude ** 2)
+    for omega in (100.0, 1000.0):
+        summary = _stability(_oscillating_greenhill(amplitude, omega))
+        assert abs(summary["critical_length"] - homogenised) <= amplitude * homogenised / (2 * omega)
+
+
+def test_a_stiffness_faster_than_the_step_budget_is_refused_by_name_or_resolved():
+    """1e4: never "stable, error 0". Either resolved (then nearer the homogenised value than 1e3 is) or refused
+    with the profile and the step budget named."""
+    homogenised = GREENHILL * math.sqrt(0.75)
+    try:
+        summary = _stability(_oscillating_greenhill(0.5, 1e4))
+    except SceneError as error:
+        assert "step budget" in str(error) and "sin(10000.0*s)" in str(error), str(error)
+        return
+    near = abs(_stability(_oscillating_greenhill(0.5, 1e3))["critical_length"] - homogenised)
+    assert summary["clamped_stable"] is False and abs(summary["critical_length"] - homogenised) <= near
