@@ -239,27 +239,29 @@ def test_a_stable_rod_longer_than_the_step_budget_is_refused_naming_it(monkeypat
 
 
 def test_the_critical_length_inherits_the_elasticas_error():
-    """At a loose tolerance the elastica is computed on a coarse mesh: the critical length's estimate
-    covers its distance to the critical length of an elastica computed at 1e-12."""
-    loose = rods.compute(rods.loads(_elastica_text(1e-5), "loose"), want=["stability"]).summary
-    tight = rods.compute(rods.loads(_elastica_text(1e-12), "tight"), want=["stability"]).summary
+    """A rod that softens twentyfold (B = 0.05 + 0.95 e^(-s/3)) on the coarsest elastica mesh (11 samples, tolerance
+    1e-3) moves its critical length by 2.6e-7 from the elastica at 1e-12: the estimate covers that distance, which
+    the conjugate-point search alone (about 1e-10) does not."""
+    loose = _stability(rods.loads(_elastica_text(1e-3), "loose"))
+    tight = _stability(rods.loads(_elastica_text(1e-12), "tight"))
     assert abs(loose["critical_length"] - tight["critical_length"]) <= loose["critical_length_error"]
-    assert loose["critical_length_error"] > tight["critical_length_error"]
+    assert abs(loose["critical_length"] - tight["critical_length"]) > 1e3 * tight["critical_length_error"]
 
 
 def _elastica_text(tolerance):
     return f"""
 [rod]
 length = 30
-bending = "1 - 0.5*s/30"
+bending = "0.05 + 0.95*exp(-s/3)"
 twisting = "1"
 [solution]
 family = "elastica"
-initial_curvature = 0.6
-force = [-0.3, 0.0]
+initial_curvature = 0.1
+force = [-0.05, 0.0]
 [output]
 want = ["stability"]
 tolerance = {tolerance!r}
+samples = 11
 """
 
 
