@@ -4,32 +4,41 @@
     result = rods.compute(scene, want=["centerline", "curvature"])
     result.s, result["centerline"], result.summary
 
-Nothing here touches the disk but `load`. Bad input raises rods.SceneError, whose message names
-the file, the table and the key. The imports are deferred, so `rods --help` stays quick.
+Nothing here touches the disk but `load` (and `compute` given a path). Bad input raises
+rods.SceneError, whose message names the file, the table and the key, as the command line does:
+`compute` validates every scene it is given, however it was made (`load`, `loads`,
+`dataclasses.replace`). The imports are deferred, so `rods --help` stays quick.
 """
 
 import functools
+import os
+
+from simulate.scene.errors import SceneError  # a small module: the error is there for `except rods.SceneError`
 
 __all__ = ["SceneError", "compute", "load", "loads"]
 
 
-def load(path):
-    """Read and validate a scene file (TOML) into a Scene."""
+def load(path, allowed_folders=()):
+    """Read and validate a scene file (TOML) into a Scene; the files it names are read from its folder
+    and below, or from `allowed_folders`."""
     from simulate.scene.schema import load as load_scene
 
-    return load_scene(path)
+    return load_scene(path, allowed_folders)
 
 
-def loads(text, name="scene.toml"):
-    """Validate scene text; `name` stands for the file in messages."""
+def loads(text, name="scene.toml", allowed_folders=()):
+    """Validate scene text; `name` stands for the file in messages (its folder for the files it names)."""
     from simulate.scene.schema import loads as loads_scene
 
-    return loads_scene(text, name)
+    return loads_scene(text, name, allowed_folders)
 
 
 def compute(scene, want=None):
     """Compute what the scene asks for (or `want`, a list of quantities) in memory: a Result with
-    `.s`, `result[name]` (an (n,) or (n, k) array, `result["figure"]` PNG bytes) and `.summary`."""
+    `.s`, `result[name]` (an (n,) or (n, k) array, `result["figure"]` PNG bytes, `result["stability"]`
+    the clamped test) and `.summary`. `scene` is a Scene or the path of a scene file (str or Path)."""
+    if isinstance(scene, (str, os.PathLike)):
+        scene = load(scene)
     return _compute_scene()(scene, want)
 
 
@@ -39,11 +48,3 @@ def _compute_scene():
     from simulate.compute import compute as compute_scene
 
     return compute_scene
-
-
-def __getattr__(name):
-    if name == "SceneError":
-        from simulate.scene.errors import SceneError
-
-        return SceneError
-    raise AttributeError(f"module 'rods' has no attribute {name!r}")

@@ -20,7 +20,7 @@ from .scene.formula import parse
 from .families import fields as family_fields
 from .scene.features import breakpoints
 from .plan import GRAPH, plan
-from .scene.schema import WANTS, check_wants
+from .scene.schema import WANTS, Scene, check, check_wants, nearest
 from .solvers.spectral import DEGREE, antiderivative
 from .solvers.stability import RELATIVE_TARGET, Refused, critical_length, inherit, jacobi_matrix
 
@@ -320,19 +320,26 @@ class Result:
     summary: dict
     figure: bytes = None
     stability_figure: bytes = None  # the singularity measure against s, with "stability" and "figure"
+    stability: object = None  # simulate.solvers.stability.Stability: critical_length, error, conjugate_points
 
     def __getitem__(self, name):
-        """The table `name` without its s column: (n,) for one column, else (n, columns)."""
-        if name == "figure" and self.figure is not None:
-            return self.figure
+        """The table `name` without its s column: (n,) for one column, else (n, columns); "figure" the PNG
+        bytes, "stability" the clamped test's result (`.critical_length`, `.error`, `.conjugate_points`)."""
+        if name in self._others():
+            return self._others()[name]
         if name not in self.tables:
-            available = ", ".join(list(self.tables) + (["figure"] if self.figure else []))
-            raise KeyError(f"{name!r} was not computed; computed: {available or 'nothing'}")
+            available = ", ".join(list(self.tables) + list(self._others()))
+            hint = nearest(str(name), WANTS) if name not in WANTS else ""
+            raise KeyError(f"{name!r} was not computed{hint}; computed: {available or 'nothing'}")
         columns = self.tables[name][1][1:]
         return columns[0].copy() if len(columns) == 1 else columns.T.copy()
 
     def __contains__(self, name):
-        return name in self.tables or (name == "figure" and self.figure is not None)
+        return name in self.tables or name in self._others()
+
+    def _others(self):
+        """What is not a table: the figure and the stability result, when computed."""
+        return {name: value for name, value in (("figure", self.figure), ("stability", self.stability)) if value is not None}
 
 
 def with_want(scene, want):
@@ -340,7 +347,8 @@ def with_want(scene, want):
     want = [want] if isinstance(want, str) else list(want)
     for item in want:
         if item not in WANTS:
-            raise SceneError(f"scene {scene.path.name}: want", f"unknown quantity {item!r}; any of: {', '.join(WANTS)}")
+            raise SceneError(f"scene {scene.path.name}: want", f"unknown quantity {item!r}{nearest(str(item), WANTS)}; "
+                                                               f"any of: {', '.join(WANTS)}")
     if not want:
         raise SceneError(f"scene {scene.path.name}: want", "asks for nothing")
     scene = dataclasses.replace(scene, want=tuple(dict.fromkeys(want)))
@@ -363,13 +371,17 @@ _PREPARED = weakref.WeakKeyDictionary()  # scene -> {want: (scene asking for it,
 
 def prepare(scene, want=None):
     """(the scene asking for `want`, its Prepared): validated once per scene and want, then kept."""
+    if not isinstance(scene, Scene):
+        raise TypeError(f"compute wants a Scene (from rods.load or rods.loads) or a scene file's path, "
+                        f"got {type(scene).__name__}")
     key = None if want is None else ((want,) if isinstance(want, str) else tuple(want))
     kept = _PREPARED.get(scene)
     if kept is None:
         kept = _PREPARED[scene] = {}
     if key in kept:
         return kept[key]
-    asked = scene if want is None else with_want(scene, want)
+    asked = check(scene)  # however the scene was made (loads, load, dataclasses.replace)
+    asked = asked if want is None else with_want(asked, want)
     quantities, fields = validate(asked)
     samples = numpy.linspace(0.0, asked.length, asked.samples)
     samples.flags.writeable = False
@@ -402,7 +414,8 @@ def compute(scene, want=None):
             state.computed["centerline"]["conditioning_floor"] = state.values["curve"].floor
     wanted = {name: table for name, table in state.tables.items() if name in scene.want}
     summary = _summary(state, quantities, time.perf_counter() - started)
-    return Result(state.s, wanted, summary, state.values.get("figure"), state.values.get("stability_figure"))
+    return Result(state.s, wanted, summary, state.values.get("figure"), state.values.get("stability_figure"),
+                  state.values.get("stability"))
 
 
 def _summary(state, quantities, seconds):

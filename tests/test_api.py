@@ -36,3 +36,77 @@ def test_bad_input_raises_the_scene_error_with_its_message():
                    '[output]\nwant = ["curvature"]')
     with pytest.raises(rods.SceneError, match="unknown quantity 'centreline'"):
         rods.compute(rods.load(SHIPPED / "fig2b.toml"), want=["centreline"])
+
+
+# every change a caller can make with dataclasses.replace, and the same change written into the file
+REPLACED = [
+    ({"length": -5}, ("rod", "length"), -5, r"\[rod\] length: must be positive, got -5"),
+    ({"length": float("inf")}, ("rod", "length"), float("inf"), r"\[rod\] length: inf is not a finite number"),
+    ({"tolerance": -1}, ("output", "tolerance"), -1, r"\[output\] tolerance: must be positive"),
+    ({"samples": 0}, ("output", "samples"), 0, r"\[output\] samples: must be between 2 and 10\^7, got 0"),
+    ({"samples": 1}, ("output", "samples"), 1, r"\[output\] samples: must be between 2 and 10\^7, got 1"),
+    ({"bending": "1 - s"}, ("rod", "bending"), "1 - s", r"\[rod\] bending: '1 - s': B is not positive"),
+    ({"bending": 2j}, ("rod", "bending"), [2], r"\[rod\] bending: expected an expression in s"),
+    ({"family": "ring"}, ("solution", "family"), "ring", r"\[solution\]: unknown key 'initial_curvature'"),
+    ({"family": "ring", "settings": {"curvature": 0.1}}, ("solution", "initial_curvature"), None,
+     r"\[rod\] bending: the ring family takes B\(s\)"),
+    ({"family": "rign"}, ("solution", "family"), "rign", r"unknown family 'rign' \(did you mean 'ring'\?\)"),
+    ({"want": ("centrline",)}, ("output", "want"), ["centrline"], r"unknown quantity 'centrline' \(did you mean 'centerline'\?\)"),
+    ({"max_nodes": 10}, ("output", "max_nodes"), 10, r"\[output\] max_nodes: must be between 64"),
+    ({"torsional_moment": "0.05"}, ("rod", "torsional_moment"), "0.05", r"\[rod\] torsional_moment: expected a number"),
+]
+
+
+@pytest.mark.parametrize("change, key, written, message", REPLACED, ids=[str(c[0]) for c in REPLACED])
+def test_a_replaced_scene_is_refused_by_compute_with_the_command_lines_message(tmp_path, capsys, change, key, written, message):
+    import dataclasses
+
+    from tests.simulate.scenes import variant
+
+    scene = rods.load(SHIPPED / "fig2c.toml")
+    with pytest.raises(rods.SceneError, match=message) as raised:
+        rods.compute(dataclasses.replace(scene, **change), want=["curvature"] if "want" not in change else None)
+    edits = {key: written} if "settings" not in change else {key: written, ("solution", "family"): "ring",
+                                                                 ("solution", "curvature"): 0.1}
+    path = variant(tmp_path, "fig2c", "fig2c", edits)
+    assert main(["scene", str(path), "--out", str(tmp_path / "out")]) == 3
+    printed = capsys.readouterr().err.strip()
+    if "bending" not in change or change["bending"] != 2j:  # TOML has no complex numbers; the file says [2]
+        assert printed == f"rods scene: {raised.value}"  # one validation: the very message
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_replaced_scene_computes_what_the_same_file_computes(tmp_path):
+    import dataclasses
+
+    from tests.simulate.scenes import variant
+
+    scene = rods.load(SHIPPED / "fig1.toml")
+    name, value = next(iter(scene.parameters.items()))
+    replaced = dataclasses.replace(scene, parameters={**{k: 1 for k in ()}, name: 0.25}, samples=50)
+    written = rods.load(variant(tmp_path, "fig1", "fig1", {("parameters", name): 0.25, ("output", "samples"): 50}))
+    a, b = rods.compute(replaced, want=["curvature"]), rods.compute(written, want=["curvature"])
+    assert numpy.array_equal(a["curvature"], b["curvature"]) and a.s.size == 50
+    assert not numpy.array_equal(a["curvature"], rods.compute(dataclasses.replace(scene, samples=50), want=["curvature"])["curvature"])
+
+
+def test_compute_takes_a_path_and_says_what_it_wants_otherwise():
+    by_path = rods.compute(str(SHIPPED / "fig2b.toml"), want=["curvature"])
+    by_scene = rods.compute(rods.load(SHIPPED / "fig2b.toml"), want=["curvature"])
+    assert numpy.array_equal(by_path["curvature"], by_scene["curvature"])
+    assert rods.compute(SHIPPED / "fig2b.toml", want=["curvature"]).summary["scene"] == "fig2b"
+    with pytest.raises(TypeError, match="compute wants a Scene .* or a scene file's path, got dict"):
+        rods.compute({"rod": {}})
+    with pytest.raises(rods.SceneError, match="nowhere.toml: file not found"):
+        rods.compute("nowhere.toml")
+
+
+def test_stability_is_reachable_from_the_result_and_the_error_is_listed():
+    result = rods.compute(rods.load(SHIPPED / "fig2c.toml"), want=["stability"])
+    found = result["stability"]
+    assert "stability" in result and found.critical_length == result.summary["critical_length"]
+    assert found.error == result.summary["critical_length_error"] and 0 < found.critical_length < 130
+    assert "stability" not in rods.compute(rods.load(SHIPPED / "fig2c.toml"), want=["curvature"])
+    with pytest.raises(KeyError, match=r"'curvatur' was not computed \(did you mean 'curvature'\?\); computed: stability"):
+        result["curvatur"]
+    assert "SceneError" in dir(rods) and "SceneError" in rods.__all__ and issubclass(rods.SceneError, ValueError)

@@ -2,6 +2,8 @@
 import difflib
 import math
 import tomllib
+import unicodedata
+import weakref
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -58,13 +60,15 @@ class Scene:
     initial_position: tuple = None
     parameters: dict = field(default_factory=dict)
     max_nodes: int = MAX_NODES  # budget of each adaptive integral
+    allowed_folders: tuple = ()  # folders besides the scene's own (and below) that it may read files from
 
     @property
     def name(self):
         return self.path.stem
 
 
-def _nearest(key, allowed):
+def nearest(key, allowed):
+    """' (did you mean ...?)' for the allowed name nearest to `key`, or ''."""
     near = difflib.get_close_matches(key, sorted(allowed), n=1, cutoff=0.6)
     return f" (did you mean {near[0]!r}?)" if near else ""
 
@@ -72,7 +76,7 @@ def _nearest(key, allowed):
 def _check_keys(where, table, allowed):
     for key in table:
         if key not in allowed:
-            raise SceneError(where, f"unknown key {key!r}{_nearest(key, allowed)}; allowed: {', '.join(sorted(allowed))}")
+            raise SceneError(where, f"unknown key {key!r}{nearest(key, allowed)}; allowed: {', '.join(sorted(allowed))}")
 
 
 def _number(where, value, positive=False, integer=False, nonnegative=False):
@@ -105,16 +109,17 @@ def _kind(value):
 
 
 def _vector(where, value):
-    if not isinstance(value, list) or len(value) != 3:
+    if not isinstance(value, (list, tuple)) or len(value) != 3:
         raise SceneError(where, f"expected a list of three numbers, got {value!r}")
     return tuple(float(_number(where, x)) for x in value)
 
 
-def load(path):
-    """Read and validate a scene file; every problem raises SceneError naming file, table and key."""
+def load(path, allowed_folders=()):
+    """Read and validate a scene file; every problem raises SceneError naming file, table and key.
+    Files it names (target_csv) are read from its folder and below, or from `allowed_folders`."""
     path = Path(path)
     label = f"scene {path.name}"
-    return loads(_read(path, label), path)
+    return loads(_read(path, label), path, allowed_folders)
 
 
 def _read(path, label):
@@ -124,7 +129,7 @@ def _read(path, label):
             raise SceneError(label, "is a folder, not a scene file")
         if size > MAX_FILE_BYTES:
             raise SceneError(label, f"{size} bytes: larger than a scene file can be ({MAX_FILE_BYTES} bytes)")
-        return path.read_bytes().decode("utf-8")
+        return path.read_bytes().decode("utf-8-sig")  # a byte-order mark is no part of the text
     except FileNotFoundError:
         raise SceneError(label, "file not found") from None
     except PermissionError:
@@ -135,7 +140,7 @@ def _read(path, label):
         raise SceneError(label, f"cannot be read ({error.strerror})") from None
 
 
-def loads(text, path="scene.toml"):
+def loads(text, path="scene.toml", allowed_folders=()):
     """Validate scene text (TOML); `path` names it in messages and gives the output folder's name."""
     path = Path(path)
     label = f"scene {path.name}"
@@ -145,10 +150,10 @@ def loads(text, path="scene.toml"):
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise SceneError(label, f"not valid TOML ({error})") from None
-    return from_document(data, path)
+    return from_document(data, path, allowed_folders)
 
 
-def from_document(data, path="scene.toml"):
+def from_document(data, path="scene.toml", allowed_folders=()):
     """Validate a scene already read from TOML (a dict of tables), as `loads` does."""
     path = Path(path)
     label = f"scene {path.name}"
@@ -159,90 +164,169 @@ def from_document(data, path="scene.toml"):
         if name in data and not isinstance(data[name], dict):
             raise SceneError(label, f"[{name}] must be a table, got {_kind(data[name])}")
 
-    parameters = {}
-    for key, value in data.get("parameters", {}).items():
-        where = f"{label}: [parameters] {key}"
-        if not key.isidentifier() or key in ("s", "pi") or key in FUNCTIONS:
-            raise SceneError(where, "a parameter name must be an identifier other than s, pi and the function names")
-        parameters[key] = exact_number(_number(where, value), where)
-
     rod, solution, output = data["rod"], data["solution"], data["output"]
     _check_keys(f"{label}: [rod]", rod, TABLES["rod"])
     _check_keys(f"{label}: [output]", output, TABLES["output"])
     if "family" not in solution:
         raise SceneError(f"{label}: [solution]", f"missing key 'family'; one of: {', '.join(FAMILIES)}")
-    family = solution["family"]
-    if not isinstance(family, str):
-        raise SceneError(f"{label}: [solution] family", f"expected a name, got {_kind(family)}; one of: {', '.join(FAMILIES)}")
-    if family not in FAMILIES:
-        raise SceneError(f"{label}: [solution] family", f"unknown family {family!r}{_nearest(str(family), FAMILIES)}; "
-                                                         f"one of: {', '.join(FAMILIES)}")
+    family = _family(label, solution["family"])
     _check_keys(f"{label}: [solution]", solution, FAMILIES[family] | COMMON_SOLUTION_KEYS)
-
     if "length" not in rod:
         raise SceneError(f"{label}: [rod]", "missing key 'length'")
-    length = float(_number(f"{label}: [rod] length", rod["length"], positive=True))
     if family in BRINGS_ITS_OWN_B and "bending" in rod:
         raise SceneError(f"{label}: [rod] bending", f"the {family} family takes B(s) from {BRINGS_ITS_OWN_B[family]}")
     if family not in BRINGS_ITS_OWN_B and "bending" not in rod:
         raise SceneError(f"{label}: [rod]", "missing key 'bending'")
-    bending_text = rod.get("bending", "1")
-    bending = Profile(parse(bending_text, parameters, f"{label}: [rod] bending"), str(bending_text), f"{label}: [rod] bending")
-    twisting_text = rod.get("twisting")
-    twisting = None
-    if twisting_text is not None:
-        twisting = Profile(parse(twisting_text, parameters, f"{label}: [rod] twisting"), str(twisting_text),
-                           f"{label}: [rod] twisting", orders=2, symbol="C")
-    moment = float(_number(f"{label}: [rod] torsional_moment", rod.get("torsional_moment", 0.0)))
-
-    settings = {}
-    for key in FAMILIES[family]:
-        if key in solution:
-            value = solution[key]
-            settings[key] = value if key in NON_NUMBERS else float(_number(f"{label}: [solution] {key}", value))
-    expect = solution.get("expect", "equilibrium")
-    if not isinstance(expect, str) or expect not in EXPECTATIONS:
-        raise SceneError(f"{label}: [solution] expect", f"must be one of {', '.join(EXPECTATIONS)}, got {expect!r}")
-    frame = None
-    if "initial_frame" in solution:
-        table = solution["initial_frame"]
-        where = f"{label}: [solution] initial_frame"
-        if not isinstance(table, dict):
-            raise SceneError(where, "expected a table with keys tangent and normal")
-        _check_keys(where, table, {"tangent", "normal"})
-        if set(table) != {"tangent", "normal"}:
-            raise SceneError(where, "needs both tangent and normal")
-        frame = (_vector(f"{where}.tangent", table["tangent"]), _vector(f"{where}.normal", table["normal"]))
-        tangent, normal = frame
-        size = math.sqrt(sum(x * x for x in tangent))
-        if not size > 0 or not math.isfinite(size):
-            raise SceneError(f"{where}.tangent", f"must be a nonzero finite vector, got {list(tangent)}")
-        along = sum(a * b for a, b in zip(tangent, normal)) / size
-        rest = math.sqrt(max(0.0, sum(x * x for x in normal) - along * along))
-        if not rest > 1e-12 * max(1.0, math.sqrt(sum(x * x for x in normal))) or not math.isfinite(rest):
-            raise SceneError(f"{where}.normal", f"must not be parallel to the tangent, got {list(normal)}")
-    position = _vector(f"{label}: [solution] initial_position", solution["initial_position"]) if "initial_position" in solution else None
-
     if "want" not in output:
         raise SceneError(f"{label}: [output]", f"missing key 'want'; any of: {', '.join(WANTS)}")
     want = output["want"]
     if not isinstance(want, list) or not want:
         raise SceneError(f"{label}: [output] want", f"expected a non-empty list, got {want!r}")
-    for item in want:
-        if not isinstance(item, str) or item not in WANTS:
-            raise SceneError(f"{label}: [output] want", f"unknown quantity {item!r}{_nearest(str(item), WANTS)}; any of: {', '.join(WANTS)}")
-    samples = int(_number(f"{label}: [output] samples", output.get("samples", 1001), integer=True))
+    settings = {key: solution[key] for key in FAMILIES[family] if key in solution}
+    frame = solution.get("initial_frame")
+    if frame is not None:
+        where = f"{label}: [solution] initial_frame"
+        if not isinstance(frame, dict):
+            raise SceneError(where, "expected a table with keys tangent and normal")
+        _check_keys(where, frame, {"tangent", "normal"})
+        if set(frame) != {"tangent", "normal"}:
+            raise SceneError(where, "needs both tangent and normal")
+        frame = (frame["tangent"], frame["normal"])
+    scene = Scene(path, rod["length"], rod.get("bending", "1"), rod.get("twisting"), rod.get("torsional_moment", 0.0),
+                  family, settings, tuple(want), output.get("samples", 1001), output.get("tolerance", 1e-10),
+                  solution.get("expect", "equilibrium"), frame, solution.get("initial_position"),
+                  data.get("parameters", {}), output.get("max_nodes", MAX_NODES), allowed_folders)
+    return check(scene)
+
+
+_CHECKED = weakref.WeakSet()  # the scenes `check` made: valid, and immutable but for their settings' contents
+
+
+def check(scene):
+    """The one validation of a Scene, however it was made (loads, load, dataclasses.replace): a valid
+    scene with its values normalised (numbers as floats, a stiffness given as text parsed with the
+    scene's parameters), or SceneError with the message the command line prints."""
+    if scene in _CHECKED:
+        return scene
+    path = scene.path
+    if not isinstance(path, (str, Path)):
+        raise SceneError("scene", f"path: expected the scene file's path (a str or a Path), got {_kind(path)}")
+    path = Path(path)
+    label = f"scene {path.name}"
+    parameters = _parameters(label, scene.parameters)
+    family = _family(label, scene.family)
+    settings = _settings(label, family, scene.settings)
+    length = float(_number(f"{label}: [rod] length", scene.length, positive=True))
+    bending = _profile(f"{label}: [rod] bending", scene.bending, parameters)
+    if family in BRINGS_ITS_OWN_B and bending.text != "1":
+        raise SceneError(f"{label}: [rod] bending", f"the {family} family takes B(s) from {BRINGS_ITS_OWN_B[family]}")
+    twisting = None if scene.twisting is None else _profile(f"{label}: [rod] twisting", scene.twisting, parameters,
+                                                             orders=2, symbol="C")
+    moment = float(_number(f"{label}: [rod] torsional_moment", scene.torsional_moment))
+    expect = scene.expect
+    if not isinstance(expect, str) or expect not in EXPECTATIONS:
+        raise SceneError(f"{label}: [solution] expect", f"must be one of {', '.join(EXPECTATIONS)}, got {expect!r}")
+    frame = None if scene.initial_frame is None else _frame(f"{label}: [solution] initial_frame", scene.initial_frame)
+    position = None if scene.initial_position is None else _vector(f"{label}: [solution] initial_position",
+                                                                   scene.initial_position)
+    want = _wants(label, scene.want)
+    samples = int(_number(f"{label}: [output] samples", scene.samples, integer=True))
     if samples < 2 or samples > 10**7:
         raise SceneError(f"{label}: [output] samples", f"must be between 2 and 10^7, got {samples}")
-    tolerance = float(_number(f"{label}: [output] tolerance", output.get("tolerance", 1e-10), positive=True))
-    max_nodes = int(_number(f"{label}: [output] max_nodes", output.get("max_nodes", MAX_NODES), integer=True))
+    tolerance = float(_number(f"{label}: [output] tolerance", scene.tolerance, positive=True))
+    max_nodes = int(_number(f"{label}: [output] max_nodes", scene.max_nodes, integer=True))
     if not 64 <= max_nodes <= 2 ** 26:
         raise SceneError(f"{label}: [output] max_nodes", f"must be between 64 and 2^26, got {max_nodes}")
+    folders = scene.allowed_folders
+    if isinstance(folders, (str, Path)) or not all(isinstance(f, (str, Path)) for f in folders):
+        raise SceneError(label, f"allowed_folders: expected a tuple of folders, got {folders!r}")
+    checked = Scene(path, length, bending, twisting, moment, family, settings, want, samples, tolerance, expect, frame,
+                    position, parameters, max_nodes, tuple(Path(f) for f in folders))
+    _validate_family(checked, label)
+    _CHECKED.add(checked)
+    return checked
 
-    scene = Scene(path, length, bending, twisting, moment, family, settings, tuple(dict.fromkeys(want)), samples,
-                  tolerance, expect, frame, position, parameters, max_nodes)
-    _validate_family(scene, label)
-    return scene
+
+def _family(label, family):
+    if not isinstance(family, str):
+        raise SceneError(f"{label}: [solution] family", f"expected a name, got {_kind(family)}; one of: {', '.join(FAMILIES)}")
+    if family not in FAMILIES:
+        raise SceneError(f"{label}: [solution] family", f"unknown family {family!r}{nearest(family, FAMILIES)}; "
+                                                         f"one of: {', '.join(FAMILIES)}")
+    return family
+
+
+def _parameters(label, given):
+    """name -> exact number node; a name is ASCII (Python folds other letters: NFKC) and not s, pi or a function."""
+    if not isinstance(given, dict):
+        raise SceneError(f"{label}: [parameters]", f"must be a table, got {_kind(given)}")
+    parameters = {}
+    for key, value in given.items():
+        where = f"{label}: [parameters] {key}"
+        if not isinstance(key, str) or not key.isidentifier() or key in ("s", "pi") or key in FUNCTIONS:
+            raise SceneError(where, "a parameter name must be an identifier other than s, pi and the function names")
+        if not key.isascii():
+            folded = unicodedata.normalize("NFKC", key)
+            raise SceneError(where, f"a parameter name must be ASCII: {key!r} holds {_non_ascii(key)}, and an expression "
+                                    f"reads it as {folded!r}")
+        is_node = isinstance(value, tuple) and value and value[0] in ("number", "float")  # a Scene's own (exact) value
+        parameters[key] = value if is_node else exact_number(_number(where, value), where)
+    return parameters
+
+
+def _non_ascii(text):
+    return ", ".join(f"{c!r} (U+{ord(c):04X})" for c in dict.fromkeys(text) if not c.isascii())
+
+
+def _profile(where, given, parameters, orders=3, symbol="B"):
+    """A Profile from scene text (a string or a number) or an existing Profile, read with `parameters`."""
+    text = given.text if isinstance(given, Profile) else given
+    if isinstance(given, Profile) and not isinstance(text, (str, int, float)):
+        return given  # built in code from a tree, not from text
+    tree = parse(text, parameters, where)
+    if isinstance(given, Profile) and given.tree == tree and given.where == where:
+        return given  # the same profile: keep what it has proved and derived
+    return Profile(tree, str(text), where, orders=orders, symbol=symbol)
+
+
+def _settings(label, family, given):
+    """A fresh copy of the family's [solution] keys, numbers checked (a caller's dict is never changed)."""
+    if not isinstance(given, dict):
+        raise SceneError(f"{label}: [solution]", f"must be a table, got {_kind(given)}")
+    allowed = FAMILIES[family] | ({"target"} if family == "design" else set())  # target: derived below, again
+    _check_keys(f"{label}: [solution]", {k: v for k, v in given.items() if k != "target"}, FAMILIES[family] | COMMON_SOLUTION_KEYS)
+    settings = {}
+    for key, value in given.items():
+        if key in allowed and key != "target":
+            settings[key] = value if key in NON_NUMBERS else float(_number(f"{label}: [solution] {key}", value))
+    return settings
+
+
+def _frame(where, frame):
+    if not isinstance(frame, (tuple, list)) or len(frame) != 2:
+        raise SceneError(where, "expected a table with keys tangent and normal")
+    frame = (_vector(f"{where}.tangent", frame[0]), _vector(f"{where}.normal", frame[1]))
+    tangent, normal = frame
+    size = math.sqrt(sum(x * x for x in tangent))
+    if not size > 0 or not math.isfinite(size):
+        raise SceneError(f"{where}.tangent", f"must be a nonzero finite vector, got {list(tangent)}")
+    along = sum(a * b for a, b in zip(tangent, normal)) / size
+    rest = math.sqrt(max(0.0, sum(x * x for x in normal) - along * along))
+    if not rest > 1e-12 * max(1.0, math.sqrt(sum(x * x for x in normal))) or not math.isfinite(rest):
+        raise SceneError(f"{where}.normal", f"must not be parallel to the tangent, got {list(normal)}")
+    return frame
+
+
+def _wants(label, want):
+    if isinstance(want, str):
+        want = (want,)
+    if not isinstance(want, (tuple, list)) or not want:
+        raise SceneError(f"{label}: [output] want", f"expected a non-empty list, got {want!r}")
+    for item in want:
+        if not isinstance(item, str) or item not in WANTS:
+            raise SceneError(f"{label}: [output] want", f"unknown quantity {item!r}{nearest(str(item), WANTS)}; "
+                                                        f"any of: {', '.join(WANTS)}")
+    return tuple(dict.fromkeys(want))
 
 
 def closes(scene):
@@ -331,7 +415,7 @@ def _validate_elastica(scene, where, label):
         raise SceneError(where, "give either force = [F . t, F . n] at s = 0, or both initial_curvature_d1 and initial_curvature_d2")
     if "force" in settings:
         force = settings["force"]
-        if not isinstance(force, list) or len(force) != 2:
+        if not isinstance(force, (list, tuple)) or len(force) != 2:
             raise SceneError(f"{where} force", f"expected [F . t, F . n] (two numbers), got {force!r}")
         settings["force"] = tuple(float(_number(f"{where} force", x)) for x in force)
 
@@ -352,7 +436,7 @@ def _validate_design(scene, where, label):
         raise SceneError(f"{label}: [rod] torsional_moment", "inverse design is for the planar M3 = 0 equilibrium (elastica)")
     member = settings.setdefault("member", "uniform")
     if member not in MEMBERS:
-        raise SceneError(f"{where} member", f"expected one of {', '.join(MEMBERS)}, got {member!r}{_nearest(str(member), MEMBERS)}")
+        raise SceneError(f"{where} member", f"expected one of {', '.join(MEMBERS)}, got {member!r}{nearest(str(member), MEMBERS)}")
     initial = {"B0", "B0_d1", "B0_d2"} & set(settings)
     if member == "initial" and len(initial) != 3:
         raise SceneError(where, "member = 'initial' needs B0, B0_d1 and B0_d2 (B, B' and B'' at s = 0)")
@@ -388,7 +472,7 @@ def _validate_helix_design(scene, where, label):
     _number(f"{where} lancret_ratio", settings["lancret_ratio"], positive=True)  # k_F = beta tau_F > 0 with tau_F > 0
     branch = settings.setdefault("branch", "free")
     if branch not in HELIX_BRANCHES:
-        raise SceneError(f"{where} branch", f"expected one of {', '.join(HELIX_BRANCHES)}, got {branch!r}{_nearest(str(branch), HELIX_BRANCHES)}")
+        raise SceneError(f"{where} branch", f"expected one of {', '.join(HELIX_BRANCHES)}, got {branch!r}{nearest(str(branch), HELIX_BRANCHES)}")
     if branch == "lancret":
         if "lambda" not in settings:
             raise SceneError(where, "branch = 'lancret' needs lambda (B = lambda (M3 - w) w^2)")
@@ -404,20 +488,22 @@ def _validate_helix_design(scene, where, label):
 
 
 def _csv_target(scene, where, name):
-    """The samples s,kF of a CSV file (beside the scene file), as numbers; nothing in it is evaluated."""
+    """The samples s,kF of a CSV file (in the scene's folder or below, or an allowed folder), as numbers;
+    nothing in it is evaluated or echoed."""
     if not isinstance(name, str) or not name:
         raise SceneError(where, f"expected a file name, got {name!r}")
-    path = Path(name) if Path(name).is_absolute() else scene.path.parent / name
+    path = _readable(scene, where, name)
     text = _read(path, where)
     rows = [line.split(",") for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")]
     if rows and not _is_number(rows[0][0]):
         header, rows = rows[0], rows[1:]
         if [h.strip() for h in header][:2] != ["s", "kF"]:
-            raise SceneError(where, f"the header must be s,kF, got {','.join(header)!r}")
+            raise SceneError(where, f"{name}: the header must be s,kF (its first row is neither that header nor two numbers)")
     samples = []
     for number, row in enumerate(rows, 1):
         if len(row) != 2 or not all(_is_number(x) for x in row):
-            raise SceneError(where, f"row {number}: expected two numbers s,kF, got {','.join(row)!r}")
+            problem = f"{len(row)} fields" if len(row) != 2 else "a field that is not a finite number"
+            raise SceneError(where, f"{name}: data row {number}: expected two numbers s,kF, found {problem}")
         samples.append((float(row[0]), float(row[1])))
     if len(samples) < 8:
         raise SceneError(where, f"{len(samples)} samples: at least 8 are needed for a fit")
@@ -427,6 +513,19 @@ def _csv_target(scene, where, name):
     if s_values[0] > 0 or s_values[-1] < scene.length:
         raise SceneError(where, f"the samples cover [{s_values[0]:g}, {s_values[-1]:g}], not the rod [0, {scene.length:g}]")
     return tuple(samples)
+
+
+def _readable(scene, where, name):
+    """The file `name` names, relative to the scene's folder: refused outside that folder (and below)
+    unless it lies in one of the scene's allowed folders (rods scene --allow-files DIR)."""
+    home = scene.path.parent
+    path = (home / name).resolve()  # an absolute name stays absolute; links and .. are followed
+    roots = [home.resolve()] + [Path(folder).resolve() for folder in scene.allowed_folders]
+    if not any(path.is_relative_to(root) for root in roots):
+        allowed = ", ".join(str(root) for root in roots)
+        raise SceneError(where, f"{name!r} lies outside the scene's folder; files are read from {allowed} and below "
+                                "(allow another folder with rods scene --allow-files DIR)")
+    return path
 
 
 def _is_number(text):
