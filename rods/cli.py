@@ -1,5 +1,7 @@
 """`rods derive | check | scene | bench | reproduce`: parse the arguments and call into the packages."""
 import argparse
+import contextlib
+import signal
 import sys
 import time
 
@@ -123,22 +125,35 @@ def _output_problem(out):
 
 
 def _scene(args):
-    from simulate.scene.errors import SceneError
-
     problem = _output_problem(args.out)
     if problem:
         print(f"rods scene: {problem}", file=sys.stderr)
         return 3
+    command = getattr(args, "command", "scene")
+    current = [None]
+    try:
+        with _signals_as_interrupt() as received:
+            return _scenes(args, command, current)
+    except (KeyboardInterrupt, _Terminated) as stop:
+        received = received or isinstance(stop, _Terminated)
+        print(f"rods {command}: stopped by {'SIGTERM' if received else 'Ctrl-C'} at {current[0]}: nothing of it was "
+              f"written under {args.out} (the folders of the scenes before it are whole)", file=sys.stderr)
+        return 143 if received else 130
+
+
+def _scenes(args, command, current):
+    """Run every scene file of the call; `current` holds the one being run."""
     from simulate.compute import validate
     from simulate.plan import describe
     from simulate.run import run
+    from simulate.scene.errors import SceneError
     from simulate.scene.schema import load
 
     status, stems = 0, {}
-    command = getattr(args, "command", "scene")
     for path in args.files:
+        current[0] = path
         try:
-            scene = load(path)
+            scene = load(path, getattr(args, "allow_files", None) or ())
             if command == "design" and scene.family != "design":
                 raise SceneError(f"scene {path}: [solution] family", f"rods design runs family = \"design\" scenes; this one "
                                                                      f"is {scene.family!r} (run it with rods scene)")
@@ -249,18 +264,30 @@ def _progress(stream=None):
 
 def _sweep(args):
     from simulate.scene.errors import SceneError
-    from simulate.sweep import failed, run_sweep, study
+    from simulate.sweep import Interrupted, failed, run_sweep, study
 
+    problem = _output_problem(args.out)
+    if problem:  # before any work
+        print(f"rods sweep: {problem}", file=sys.stderr)
+        return 101
+    quiet = getattr(args, "quiet", False)  # rods reproduce: the closing line only
+    progress = None if quiet else _progress()
     try:
-        the_study = study(args.file, args.vary)
-        quiet = getattr(args, "quiet", False)  # rods reproduce: the closing line only
-        if not quiet:
-            print(f"sweep {the_study.name}: " + ", ".join(f"{a.name} ({len(a.values)})" for a in the_study.axes))
-        progress = None if quiet else _progress()
-        table, resumed = run_sweep(the_study, args.out, args.workers, args.scheduler, args.keep_points, progress)
+        with _signals_as_interrupt() as received:
+            the_study = study(args.file, args.vary, getattr(args, "allow_files", None) or ())
+            if not quiet:
+                print(f"sweep {the_study.name}: " + ", ".join(f"{a.name} ({len(a.values)})" for a in the_study.axes))
+            table, resumed = run_sweep(the_study, args.out, args.workers, args.scheduler, args.keep_points, progress)
     except SceneError as error:
         print(f"error: {error}", file=sys.stderr)
         return 101
+    except (KeyboardInterrupt, _Terminated) as stop:
+        received = received or isinstance(stop, _Terminated)
+        how = "SIGTERM" if received else "Ctrl-C"
+        kept = (f"{stop.stored} of {stop.total} points are stored under {stop.folder}; the same command resumes from them"
+                if isinstance(stop, Interrupted) else "no point was run")
+        print(f"rods sweep: stopped by {how}: {kept}", file=sys.stderr)
+        return 143 if received else 130
     bad = [row for row in table if failed(row)]
     for row in bad[:10]:
         values = ", ".join(f"{a.name} = {row[a.name]:g}" for a in the_study.axes)
@@ -270,6 +297,35 @@ def _sweep(args):
     print(f"sweep {the_study.name}: {len(table)} points ({resumed} from an earlier run), {len(bad)} failed "
           f"-> {args.out}/{the_study.name}/sweep.csv")
     return min(len(bad), 100)
+
+
+class _Terminated(Exception):
+    """SIGTERM while a folder was being written (simulate.output.files raises SystemExit(143) there)."""
+
+
+@contextlib.contextmanager
+def _signals_as_interrupt():
+    """SIGTERM ends the block as Ctrl-C does (KeyboardInterrupt, so every cleanup runs); yields a list
+    that holds the signal when SIGTERM was the cause."""
+    received = []
+
+    def stop(signum, frame):
+        received.append(signum)
+        raise KeyboardInterrupt
+
+    try:
+        previous = signal.signal(signal.SIGTERM, stop)
+    except ValueError:  # not the main thread: signals stay as they are
+        yield received
+        return
+    try:
+        yield received
+    except SystemExit as exit:
+        if exit.code != 128 + signal.SIGTERM:
+            raise
+        raise _Terminated from None
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _version():
@@ -324,6 +380,7 @@ def parser():
     sweep.add_argument("--scheduler", metavar="ADDRESS", help="run the points on a dask.distributed cluster (tcp://HOST:PORT)")
     sweep.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
     sweep.add_argument("--keep-points", action="store_true", help="also write each point's tables under DIR/<stem>/point-tables/")
+    _allow_files(sweep)
     sweep.set_defaults(run=_sweep)
 
     bench = commands.add_parser("bench", help="work-precision of the integrators against SciPy and mpmath; symbolic costs")
@@ -344,7 +401,13 @@ def _scene_command(command, files):
     command.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
     command.add_argument("--plan", action="store_true", help="print the plan of each scene; compute nothing")
     command.add_argument("--strict", action="store_true", help="exit 1 when a tolerance cannot be met")
+    _allow_files(command)
     command.set_defaults(run=_scene)
+
+
+def _allow_files(command):
+    command.add_argument("--allow-files", action="append", default=[], metavar="DIR",
+                         help="a folder (and below) whose files a scene may read (target_csv), besides the scene's own")
 
 
 def main(argv=None):

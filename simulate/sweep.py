@@ -16,7 +16,6 @@ import math
 import os
 import time
 import tomllib
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from .scene.errors import SceneError
@@ -142,8 +141,9 @@ def _scalars(summary, prefix=""):
     return found
 
 
-def run_point(document, name, keep=None):
-    """Run one point in this process; its row (never raises for a point that fails)."""
+def run_point(document, name, keep=None, allowed_folders=()):
+    """Run one point in this process; its row (never raises for a point that fails). `name` is the
+    scene file's path (absolute, so that files it names are found from any worker)."""
     from .compute import compute
     from .run import files_of, status_of
     from .scene.schema import from_document
@@ -151,7 +151,7 @@ def run_point(document, name, keep=None):
 
     started = time.perf_counter()
     try:
-        scene = from_document(copy.deepcopy(document), f"{name}.toml")
+        scene = from_document(copy.deepcopy(document), name, allowed_folders)
         if keep is None:
             scene = _without_figure(scene)
         result = compute(scene)
@@ -180,8 +180,30 @@ def _without_figure(scene):
     return dataclasses.replace(scene, want=want)
 
 
+STATUSES = ("ok", "warning", "not-an-equilibrium", "refused", "error")
+
+
 def failed(row):
-    return row["status"] not in ("ok",)
+    """Every row but an ok one counts as failed: a warning (a tolerance not met) too."""
+    return row["status"] != "ok"
+
+
+ROW_KINDS = {"status": str, "message": str, "warnings": int, "seconds": (int, float)}
+
+
+def stored_row(path):
+    """The row stored at `path`, or None when it is missing or damaged (then the point is run again)."""
+    try:
+        row = json.loads(path.read_bytes().decode("utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return None
+    return row if _whole(row) else None
+
+
+def _whole(row):
+    """A row as run_point writes it: the fixed columns, of their kinds, and a status it can have."""
+    return (isinstance(row, dict) and "verdict" in row and row.get("status") in STATUSES
+            and all(isinstance(row.get(k), kind) and not isinstance(row.get(k), bool) for k, kind in ROW_KINDS.items()))
 
 
 @dataclasses.dataclass
@@ -190,89 +212,153 @@ class Study:
     document: dict
     axes: list
     want: tuple
+    path: Path = None  # the scene file, absolute
+    allowed_folders: tuple = ()
 
 
-def study(path, varied=()):
+def study(path, varied=(), allowed_folders=()):
     """The scene file's document and its axes: --vary strings, or its [sweep] table."""
     from .scene.schema import _read, from_document
 
-    path = Path(path)
+    path = Path(path).resolve()
+    allowed_folders = tuple(Path(folder).resolve() for folder in allowed_folders)
     label = f"scene {path.name}"
     try:
         document = tomllib.loads(_read(path, label))
     except tomllib.TOMLDecodeError as error:
         raise SceneError(label, f"not valid TOML ({error})") from None
-    base = from_document(copy.deepcopy(document), path)  # the scene itself must be valid
+    base = from_document(copy.deepcopy(document), path, allowed_folders)  # the scene itself must be valid
     if varied:
         axes = [parse_vary(text) for text in varied]
     elif isinstance(document.get("sweep"), dict) and document["sweep"]:
         axes = axes_of_table(document["sweep"], label)
     else:
         raise SceneError(f"{label}", "nothing to vary: give --vary NAME=START:STOP:COUNT or a [sweep] table")
-    return Study(path.stem, document, axes, base.want)
+    return Study(path.stem, document, axes, base.want, path, allowed_folders)
 
 
-def _engine(workers, scheduler):
-    """A submit(function, *args) -> future callable and a closer."""
-    if scheduler:
-        try:
-            from distributed import Client
-        except ImportError:
-            raise SceneError("rods sweep --scheduler", "needs dask.distributed: pip install -e '.[cluster]'") from None
-        client = Client(scheduler)
-        return (lambda f, *a: client.submit(f, *a, pure=False)), client.close, _dask_completed
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=_warm)
-    return pool.submit, pool.shutdown, as_completed
+class Interrupted(KeyboardInterrupt):
+    """A sweep stopped (Ctrl-C, SIGTERM) with `stored` of its `total` points stored in `folder`."""
+
+    def __init__(self, stored, total, folder):
+        super().__init__(f"{stored} of {total} points stored in {folder}")
+        self.stored, self.total, self.folder = stored, total, folder
 
 
-def _dask_completed(futures):
-    from distributed import as_completed as dask_completed
-
-    return dask_completed(futures)
+SCHEDULER_SECONDS = 5  # how long a --scheduler gets to answer
 
 
-def _warm():
-    """Import the toolkit once per worker process, before the first point."""
+def _dask_rows(todo, scheduler, arguments):
+    """(key, row) of every point as the cluster finishes it; the client is closed however this ends."""
+    try:
+        from distributed import Client, as_completed as dask_completed
+    except ImportError:
+        raise SceneError("rods sweep --scheduler", "needs dask.distributed: pip install -e '.[cluster]'") from None
+    try:
+        client = Client(scheduler, timeout=SCHEDULER_SECONDS)
+    except (OSError, ValueError, TypeError) as error:  # dead or unreachable (OSError), or not an address
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        problem = (f"no scheduler answered within {SCHEDULER_SECONDS} s" if isinstance(error, OSError)
+                   else "is not a scheduler address")
+        raise SceneError(f"rods sweep --scheduler {scheduler}", f"{problem} ({reason})") from None
+    futures = {}
+    try:
+        futures = {client.submit(run_point, document, *arguments, pure=False): key for key, document in todo}
+        for future in dask_completed(list(futures)):
+            yield futures[future], future.result()
+    finally:
+        client.cancel(list(futures))  # nothing queued goes on running for nobody
+        client.close()
+
+
+def _local_rows(todo, workers, arguments):
+    """(key, row) of every point as the worker processes finish it; on any exit (Ctrl-C, SIGTERM) the
+    workers are ended at once and the queued points dropped."""
+    import multiprocessing
+
+    pool = multiprocessing.get_context("fork").Pool(workers, initializer=_warm, initargs=(os.getpid(),))
+    try:
+        tasks = [(key, document, arguments) for key, document in todo]
+        yield from pool.imap_unordered(_keyed_point, tasks)
+    finally:
+        pool.terminate()
+        pool.join()
+
+
+def _keyed_point(task):
+    key, document, arguments = task
+    return key, run_point(document, *arguments)
+
+
+def _warm(parent):
+    """In each worker: leave Ctrl-C to the sweep, die with it (even by SIGKILL), import the toolkit once."""
+    import signal
+    import threading
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # a terminal's Ctrl-C reaches the workers too: the parent decides
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the handler forked from the parent: terminate() ends a worker
+    _die_with(parent)
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
     import simulate.compute  # noqa: F401
 
 
+def _die_with(parent):
+    """Linux: the kernel sends SIGKILL to this process when its parent dies (prctl PR_SET_PDEATHSIG)."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, 9)  # PR_SET_PDEATHSIG, SIGKILL
+    except (OSError, AttributeError):
+        pass  # elsewhere the watcher below does it
+    if os.getppid() != parent:  # the parent died before the death signal was armed
+        os._exit(1)
+
+
+def _watch_parent(parent, seconds=0.5):
+    """End this worker once its parent is gone (a worker adopted by init holds the caller's pipes)."""
+    while os.getppid() == parent:
+        time.sleep(seconds)
+    os._exit(1)
+
+
 def run_sweep(the_study, out, workers=None, scheduler=None, keep_points=False, progress=None):
-    """Run every point not already in out/<name>/points, then write sweep.csv, sweep.json (and a figure)."""
-    folder = Path(out) / the_study.name
+    """Run every point not already in out/<name>/points, then write sweep.csv, sweep.json (and a figure).
+    Each point's row is stored as it finishes, so an interrupted sweep (KeyboardInterrupt) keeps them all."""
+    folder = Path(out).absolute() / the_study.name  # absolute here, on the client: workers may run elsewhere
     stored = folder / "points"
     points = grid(the_study.document, the_study.axes, f"scene {the_study.name}.toml")
     keys = [key_of(document) for _, document in points]
     rows = {}
     for key in keys:
-        path = stored / f"{key}.json"
-        if path.is_file():
-            try:
-                rows[key] = json.loads(path.read_text())
-            except (OSError, json.JSONDecodeError):
-                pass  # a damaged row is run again
+        row = stored_row(stored / f"{key}.json")
+        if row is not None:
+            rows[key] = row  # a damaged row is not: it is run again
     todo = [(key, document) for key, (_, document) in zip(keys, points) if key not in rows]
     resumed = len(rows)
     keep = str(folder / "point-tables") if keep_points else None
+    path = str(the_study.path or f"{the_study.name}.toml")
+    arguments = (path, keep, the_study.allowed_folders)
     done = resumed
     if progress:
         progress(done, len(points))
     if todo and (workers == 1 and not scheduler):
-        for key, document in todo:
-            rows[key] = _store(stored, key, run_point(document, the_study.name, keep))
+        finished = ((key, run_point(document, *arguments)) for key, document in todo)
+    elif todo and scheduler:
+        finished = _dask_rows(todo, scheduler, arguments)
+    else:
+        finished = _local_rows(todo, workers or os.cpu_count() or 1, arguments) if todo else ()
+    try:
+        for key, row in finished:
+            rows[key] = _store(stored, key, row)
             done += 1
             if progress:
                 progress(done, len(points))
-    elif todo:
-        submit, close, completed = _engine(workers or os.cpu_count() or 1, scheduler)
-        try:
-            futures = {submit(run_point, document, the_study.name, keep): key for key, document in todo}
-            for future in completed(list(futures)):
-                rows[futures[future]] = _store(stored, futures[future], future.result())
-                done += 1
-                if progress:
-                    progress(done, len(points))
-        finally:
-            close()
+    except KeyboardInterrupt:
+        kept = sum((stored / f"{key}.json").is_file() for key in keys)
+        raise Interrupted(kept, len(points), stored) from None
+    finally:
+        if hasattr(finished, "close"):
+            finished.close()  # ends the workers (or the client) now, not when the generator is collected
     table = []
     for (values, _), key in zip(points, keys):
         row = {axis.name: value for axis, value in zip(the_study.axes, values)}

@@ -144,3 +144,127 @@ def test_keep_points_writes_each_points_folder_under_its_hash(tmp_path):
         assert (tmp_path / "kept" / "twisted" / "point-tables" / row["point"] / "summary.json").is_file()
     plain, _ = sweep.run_sweep(the_study, tmp_path / "plain", workers=1)
     assert not (tmp_path / "plain" / "twisted" / "point-tables").exists()
+
+
+# --- resuming after every kind of change and damage (issue 26) ------------------------------------
+
+CHANGES = {  # a change of the scene file that is not one of the varied names: every stored row is stale
+    "output want": ('want = ["stability"]', 'want = ["stability", "residual"]'),
+    "output samples": ("samples = 11", "samples = 12"),
+    "output tolerance": ("samples = 11", "samples = 11\ntolerance = 1e-9"),
+    "rod length": ("length = 12", "length = 13"),
+    "rod twisting": ('twisting = "0.7"', 'twisting = "0.75"'),
+    "rod bending": ('bending = "1 + amp*sin(s)"', 'bending = "1 + amp*cos(s)"'),
+    "parameters": ("amp = 0.1", "amp = 0.1\nunused = 2"),
+    "solution": ('family = "straight"', 'family = "straight"\nexpect = "not-an-equilibrium"'),
+}
+
+
+@pytest.mark.parametrize("change", list(CHANGES))
+def test_a_sweep_resumed_after_a_change_of_its_scene_reruns_every_point(tmp_path, change):
+    old, new = CHANGES[change]
+    assert STUDY.count(old) == 1
+    sweep.run_sweep(sweep.study(_study(tmp_path), ["rod.torsional_moment=0.5,1"]), tmp_path / "out", workers=1)
+    changed = sweep.study(_study(tmp_path, STUDY.replace(old, new)), ["rod.torsional_moment=0.5,1"])
+    resumed, count = sweep.run_sweep(changed, tmp_path / "out", workers=1)
+    fresh, _ = sweep.run_sweep(changed, tmp_path / "fresh", workers=1)
+    assert count == 0 and _comparable(resumed) == _comparable(fresh)
+    if change == "output want":
+        assert all("residual_max" in row for row in resumed)
+
+
+def test_a_sweep_resumed_with_more_values_runs_only_the_new_points(tmp_path):
+    path = _study(tmp_path)
+    sweep.run_sweep(sweep.study(path, ["amp=0,0.2"]), tmp_path / "out", workers=1)
+    grown = sweep.study(path, ["amp=0,0.1,0.2"])
+    table, count = sweep.run_sweep(grown, tmp_path / "out", workers=1)
+    assert count == 2 and _comparable(table) == _comparable(sweep.run_sweep(grown, tmp_path / "fresh", workers=1)[0])
+
+
+DAMAGE = {
+    "truncated": lambda text: text[: len(text) // 2],
+    "empty": lambda text: "",
+    "not utf-8": lambda text: "\udcff",
+    "a list": lambda text: "[1, 2]",
+    "no status": lambda text: json.dumps({k: v for k, v in json.loads(text).items() if k != "status"}),
+    "an unknown status": lambda text: json.dumps({**json.loads(text), "status": "fine"}),
+    "warnings not a count": lambda text: json.dumps({**json.loads(text), "warnings": "none"}),
+    "no verdict": lambda text: json.dumps({k: v for k, v in json.loads(text).items() if k != "verdict"}),
+    "message null": lambda text: json.dumps({**json.loads(text), "message": None}),
+}
+
+
+@pytest.mark.parametrize("damage", list(DAMAGE))
+def test_a_damaged_stored_row_is_run_again(tmp_path, damage):
+    the_study = sweep.study(_study(tmp_path), ["amp=0,0.2,0.4"])
+    whole, _ = sweep.run_sweep(the_study, tmp_path / "out", workers=1)
+    stored = tmp_path / "out" / "twisted" / "points" / f"{whole[1]['point']}.json"
+    stored.write_bytes(DAMAGE[damage](stored.read_text()).encode("utf-8", "surrogateescape"))
+    again, count = sweep.run_sweep(the_study, tmp_path / "out", workers=1)
+    assert count == 2 and _comparable(again) == _comparable(whole)
+    assert sweep.stored_row(stored) is not None  # rewritten whole
+
+
+def test_a_row_with_a_warning_counts_as_failed(tmp_path, capsys):
+    text = STUDY.replace('family = "straight"', 'family = "generalized-helix"\ninitial_curvature = 0.3')
+    path = _study(tmp_path, text.replace('want = ["stability"]', 'want = ["centerline"]\ntolerance = 1e-10'), "warned")
+    status = main(["sweep", str(path), "--vary", "output.tolerance=1e-10,1e-17", "--workers", "1", "--out", str(tmp_path / "o")])
+    rows = list(csv.DictReader((tmp_path / "o" / "warned" / "sweep.csv").open()))
+    assert [r["status"] for r in rows] == ["ok", "warning"] and rows[1]["warnings"] == "1"
+    assert "tolerance 1e-17 not met" in rows[1]["message"]
+    assert status == 1 and "1 failed" in capsys.readouterr().out
+    assert json.loads((tmp_path / "o" / "warned" / "sweep.json").read_text())["failed"] == 1
+
+
+# --- stopping cleanly -------------------------------------------------------------------------------
+
+def test_out_is_checked_before_any_work(tmp_path, capsys, monkeypatch):
+    (tmp_path / "file").write_text("")
+    monkeypatch.setattr(sweep, "grid", lambda *a: pytest.fail("work began"))
+    assert main(["sweep", str(_study(tmp_path)), "--vary", "amp=0,0.1", "--out", str(tmp_path / "file")]) == 101
+    assert capsys.readouterr().err.strip() == f"rods sweep: --out {tmp_path / 'file'}: exists and is not a folder"
+
+
+@pytest.mark.parametrize("address, problem", [("tcp://127.0.0.1:9", "no scheduler answered within 5 s"),
+                                              ("bogus::address", "is not a scheduler address")])
+def test_a_dead_or_malformed_scheduler_is_one_line_and_exit_101(tmp_path, capsys, address, problem):
+    pytest.importorskip("distributed")
+    status = main(["sweep", str(_study(tmp_path)), "--vary", "amp=0,0.1", "--scheduler", address, "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err.strip()
+    assert status == 101 and len(err.splitlines()) == 1 and err.startswith(f"error: rods sweep --scheduler {address}: {problem}")
+
+
+def test_ctrl_c_ends_the_workers_keeps_every_stored_point_and_resumes(tmp_path, capsys, monkeypatch):
+    import multiprocessing
+
+    the_study = sweep.study(_study(tmp_path), ["amp=0:0.4:9"])
+    whole, _ = sweep.run_sweep(the_study, tmp_path / "whole", workers=1)
+    store, stored = sweep._store, []
+
+    def store_then_interrupt(folder, key, row):
+        stored.append(store(folder, key, row))
+        if len(stored) == 3:
+            raise KeyboardInterrupt
+        return row
+
+    monkeypatch.setattr(sweep, "_store", store_then_interrupt)
+    status = main(["sweep", str(tmp_path / "twisted.toml"), "--vary", "amp=0:0.4:9", "--workers", "2", "--out", str(tmp_path / "cut")])
+    err = capsys.readouterr().err.strip()
+    assert status == 130 and err == (f"rods sweep: stopped by Ctrl-C: 3 of 9 points are stored under {tmp_path / 'cut' / 'twisted' / 'points'}; "
+                                     "the same command resumes from them")
+    assert multiprocessing.active_children() == []  # the pool's workers are ended, not left computing the queue
+    assert len(list((tmp_path / "cut" / "twisted" / "points").glob("*.json"))) == 3
+    monkeypatch.setattr(sweep, "_store", store)
+    resumed, count = sweep.run_sweep(the_study, tmp_path / "cut", workers=2)
+    assert count == 3 and _comparable(resumed) == _comparable(whole)
+
+
+def test_keep_points_and_the_scene_folder_are_resolved_on_the_client(tmp_path, monkeypatch):
+    (tmp_path / "work").mkdir()
+    monkeypatch.chdir(tmp_path / "work")
+    the_study = sweep.study(Path("..") / _study(tmp_path).name, ["amp=0,0.2"])
+    seen = []
+    monkeypatch.setattr(sweep, "run_point", lambda document, name, keep, allowed: seen.append((name, keep)) or
+                        {"status": "ok", "message": "", "verdict": "equilibrium", "warnings": 0, "seconds": 0.0})
+    sweep.run_sweep(the_study, "relative", workers=1, keep_points=True)
+    assert seen == [(str(tmp_path / "twisted.toml"), str(tmp_path / "work" / "relative" / "twisted" / "point-tables"))] * 2
