@@ -70,3 +70,26 @@ def test_a_baseline_records_every_verdict_and_any_change_fails(tmp_path, capsys)
     capsys.readouterr()
     assert main(["check", "--equations", "--quiet", "--baseline", str(recorded)]) == 1
     assert "equations dif3r: match -> misprint" in capsys.readouterr().out
+
+
+def test_ctrl_c_of_a_scene_is_one_line_and_leaves_nothing_half_written(tmp_path, capsys, monkeypatch):
+    from simulate.output import files
+    from tests.simulate.scenes import SHIPPED
+
+    locked = files._locked
+    calls = []
+
+    def interrupted(folder):
+        calls.append(folder)
+        if len(calls) == 2:  # the second scene, staged and about to be swapped in
+            raise KeyboardInterrupt
+        return locked(folder)
+
+    monkeypatch.setattr(files, "_locked", interrupted)
+    out = tmp_path / "out"
+    status = main(["scene", str(SHIPPED / "fig2b.toml"), str(SHIPPED / "fig1.toml"), "--out", str(out)])
+    err = capsys.readouterr().err.strip()
+    assert status == 130 and err == (f"rods scene: stopped by Ctrl-C at {SHIPPED / 'fig1.toml'}: nothing of it was written "
+                                     f"under {out} (the folders of the scenes before it are whole)")
+    assert sorted(p.name for p in out.iterdir()) == ["fig2b"]  # no staging folder, no fig1
+    assert (out / "fig2b" / "summary.json").is_file()

@@ -38,6 +38,8 @@ BENCH_ROWS = "tests/bench/test_rows.py"
 INTERVALS = "tests/simulate/test_intervals.py"
 BEYOND = "tests/checks/test_beyond.py"
 FINGERPRINTS = "tests/checks/test_baseline.py"
+SWEEP = "tests/simulate/test_sweep.py"
+SWEEP_SIGNALS = "tests/simulate/test_sweep_signals.py"
 
 FAULTS = (
     # the derivation (regenerated)
@@ -272,4 +274,16 @@ FAULTS = (
           "elif old_print != new_print:", "elif False:", (FINGERPRINTS,)),
     Fault("verdict-count-unrecorded", "a solution row does not record how many residuals it judged", "checks/solutions.py",
           '"detail": "", "residuals": len(residuals)}', '"detail": "", "residuals": None}', (FINGERPRINTS,)),
+    # sweeps: resuming, failures, stopping
+    Fault("sweep-key-ignores-output", "the resume key leaves [output] out (rows of another want resumed)", "simulate/sweep.py",
+          "json.dumps(document, sort_keys=True", 'json.dumps({k: v for k, v in document.items() if k != "output"}, sort_keys=True',
+          (SWEEP,)),
+    Fault("sweep-warning-not-failed", "a row with a warning no longer counts as failed", "simulate/sweep.py",
+          'return row["status"] != "ok"', 'return row["status"] not in ("ok", "warning")', (SWEEP,)),
+    Fault("sweep-damaged-row-trusted", "any stored JSON is taken as a row", "simulate/sweep.py",
+          "return row if _whole(row) else None", "return row", (SWEEP,)),
+    Fault("sweep-keep-points-relative", "--keep-points left relative, resolved in the workers' folder", "simulate/sweep.py",
+          "folder = Path(out).absolute() / the_study.name", "folder = Path(out) / the_study.name", (SWEEP,)),
+    Fault("sweep-worker-keeps-sigterm", "the workers keep the parent's SIGTERM handler", "simulate/sweep.py",
+          "    signal.signal(signal.SIGTERM, signal.SIG_DFL)", "    pass", (SWEEP_SIGNALS,)),
 )
