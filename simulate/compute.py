@@ -35,7 +35,7 @@ class State:
 
     def __init__(self, scene, prepared):
         self.scene, self.fields, self.s, self.decided = scene, prepared.fields, prepared.samples, prepared.decided
-        self.values, self.tables, self.computed, self.warnings = {}, {}, {}, []
+        self.values, self.tables, self.computed, self.warnings = {}, {}, {}, list(prepared.fields.warnings)
         self.verdict = EQUILIBRIUM
 
     def record(self, name, method, started, error=None, evaluations=None):

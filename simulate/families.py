@@ -33,6 +33,7 @@ class Fields:
     curve: object = None  # the turning angle and canonical centerline, when the family computes them itself
     straight: bool = False  # k_F = 0 identically, by the family's own data (the stability test uses jac_straight)
     refined: Callable = None  # the same equilibrium on a finer mesh, when the family computes it numerically
+    warnings: tuple = ()  # what the family's construction could not do as asked (a noisy target fitted to its noise)
 
 
 def _zeros(points):  # float64, or extended precision kept
@@ -324,17 +325,26 @@ def design(scene):
     settings, length = scene.settings, scene.length
     where = f"scene {scene.path.name}: [solution]"
     target = settings["target"]
-    constants = {}
+    constants, notes = {}, []
     if isinstance(target, tuple):  # samples from a CSV file
-        target = fit_target(target, length, 1e-3 * scene.tolerance ** 0.5)
+        wanted = 1e-3 * scene.tolerance ** 0.5
+        target = fit_target(target, length, wanted)
         constants.update({"fit_residual": target.residual, "fit_degree": target.degree})
+        if target.noise > 0:
+            constants["fit_noise"] = target.noise
+            notes.append(f"target_csv: no fit of degree <= {target.degree} meets {wanted:.3g} at every sample; the samples "
+                         f"scatter by about {target.noise:.3g} (their noise level), so k_F was fitted to that level "
+                         f"(degree {target.degree}, largest miss {target.residual:.3g}): k_F and B are known to about "
+                         f"{target.noise:.3g} only")
     else:
         target.check_positive(length)
     dense = numpy.linspace(0.0, length, max(4001, 4 * scene.samples))
     if not numpy.all(target(dense) > 0):
         first = dense[numpy.argmax(~(target(dense) > 0))]
+        noise = f" (the samples' noise level is about {target.noise:.3g})" if getattr(target, "noise", 0) else ""
         raise SceneError(f"{where} {'target_csv' if 'target_csv' in settings else 'target_curvature'}",
-                         f"the target curvature must be positive: k_F = {float(target(numpy.array([first]))[0]):.6g} at s = {first:.6g}")
+                         f"the target curvature must be positive: k_F = {float(target(numpy.array([first]))[0]):.6g} at "
+                         f"s = {first:.6g}{noise}")
     x0 = 1.0 / float(target(numpy.array([0.0]))[0])
     shape = spectral_curve(target, math.pi / 2, x0, length, scene.tolerance, scene.max_nodes)
     angle = shape.angle
@@ -381,7 +391,7 @@ def design(scene):
     fields["curvature_d1"] = lambda x: target(x, 1)
     fields["curvature_d2"] = lambda x: target(x, 2)
     fields["turning_rate"] = fields["curvature"]
-    return Fields(**fields, initial_radius=x0, constants=constants, curve=shape)
+    return Fields(**fields, initial_radius=x0, constants=constants, curve=shape, warnings=tuple(notes))
 
 
 FAMILIES = {"generalized-helix": generalized_helix, "planar": planar, "ring": ring,

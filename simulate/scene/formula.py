@@ -12,6 +12,7 @@ of FUNCTIONS. Anything else raises the scene error; the text is never executed.
 """
 import ast
 import math
+import unicodedata
 from fractions import Fraction
 
 import numpy
@@ -186,6 +187,12 @@ def parse(text, parameters, where):
         return exact_number(text, where)
     if len(text) > MAX_LENGTH:
         raise SceneError(where, f"expression longer than {MAX_LENGTH} characters")
+    if not text.isascii():  # Python folds names (NFKC): a full-width s would read as s, the ligature fi as fi
+        at, character = next((i, c) for i, c in enumerate(text) if not c.isascii())
+        folded = unicodedata.normalize("NFKC", character)
+        reads = f", which Python reads as {folded!r}" if folded != character and folded.isascii() else ""
+        raise SceneError(where, f"{text!r}: the character {character!r} (U+{ord(character):04X}) at position {at + 1} is not "
+                                f"ASCII{reads}; write names and numbers in ASCII")
     try:
         tree = ast.parse(text, mode="eval")
     except (SyntaxError, ValueError) as error:

@@ -11,6 +11,7 @@ Backwards: for a target curvature k_F(s) > 0 the moment v = B k_F is v0 + F_x Y 
 toolkit's adaptive spectral integrals of theta' = k_F.
 """
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy
@@ -127,10 +128,12 @@ def closest_to_uniform(basis, weights, value):
 
 @dataclass
 class Fit:
-    """A Chebyshev series through the target's samples, and how far it misses them."""
+    """A Chebyshev series through the target's samples, and how far it misses them; `noise` is the
+    samples' scatter (the estimated standard deviation) when no fit met the tolerance, else 0."""
     series: object
     residual: float
     degree: int
+    noise: float = 0.0
 
     def __call__(self, points, order=0):
         points = numpy.asarray(points, dtype=float)
@@ -139,15 +142,39 @@ class Fit:
 
 
 def fit_target(samples, length, tolerance):
-    """The lowest-degree Chebyshev least-squares fit on [0, L] within `tolerance` of every sample
-    (or the best one up to degree n/2 when none is): a smooth k_F with derivatives."""
+    """The lowest-degree Chebyshev least-squares fit on [0, L] within `tolerance` of every sample. When
+    none is (noisy samples), the fit at the samples' noise level: the degree that minimises the
+    generalised cross-validation n RSS / (n - d - 1)^2, which stops before the series chases the noise,
+    with the noise estimated as sqrt(RSS / (n - d - 1)) at that degree."""
     s, k = (numpy.array(c, dtype=float) for c in zip(*samples))
-    best = None
-    for degree in range(4, min(len(s) // 2, 400) + 1, 2):
+    n, top = len(s), min(len(s) // 2, 400)
+    if top < 4:
+        return _fit(s, k, length, top)
+    # every degree from one QR of the highest degree's Vandermonde matrix (its leading columns are the lower degrees)
+    vandermonde = numpy.polynomial.chebyshev.chebvander(2.0 * s / length - 1.0, top)
+    q, r = numpy.linalg.qr(vandermonde)
+    projected = q.T @ k
+    best = None  # (score, degree, noise)
+    for degree in range(4, top + 1, 2):
+        with numpy.errstate(all="ignore"):
+            coefficients = numpy.linalg.solve(r[:degree + 1, :degree + 1], projected[:degree + 1])
+            misfit = vandermonde[:, :degree + 1] @ coefficients - k
+        if float(numpy.max(numpy.abs(misfit))) <= tolerance:
+            fit = _fit(s, k, length, degree)
+            if fit.residual <= tolerance:
+                return fit
+        freedom = n - degree - 1
+        squares = float(numpy.dot(misfit, misfit))
+        score = n * squares / freedom ** 2
+        if best is None or score < best[0]:
+            best = score, degree, math.sqrt(squares / freedom)
+    fit = _fit(s, k, length, best[1])
+    fit.noise = best[2]
+    return fit
+
+
+def _fit(s, k, length, degree):
+    with warnings.catch_warnings():  # a high degree on few samples is ill-conditioned: its residual says so
+        warnings.simplefilter("ignore", numpy.exceptions.RankWarning)
         series = numpy.polynomial.Chebyshev.fit(s, k, degree, domain=[0.0, length])
-        residual = float(numpy.max(numpy.abs(series(s) - k)))
-        if best is None or residual < best.residual * 0.5:
-            best = Fit(series, residual, degree)
-        if residual <= tolerance:
-            return Fit(series, residual, degree)
-    return best
+    return Fit(series, float(numpy.max(numpy.abs(series(s) - k))), degree)
