@@ -40,6 +40,8 @@ BEYOND = "tests/checks/test_beyond.py"
 FINGERPRINTS = "tests/checks/test_baseline.py"
 SWEEP = "tests/simulate/test_sweep.py"
 SWEEP_SIGNALS = "tests/simulate/test_sweep_signals.py"
+API = "tests/test_api.py"
+NAMES_AND_FILES = "tests/simulate/test_names_and_files.py"
 
 FAULTS = (
     # the derivation (regenerated)
@@ -286,4 +288,11 @@ FAULTS = (
           "folder = Path(out).absolute() / the_study.name", "folder = Path(out) / the_study.name", (SWEEP,)),
     Fault("sweep-worker-keeps-sigterm", "the workers keep the parent's SIGTERM handler", "simulate/sweep.py",
           "    signal.signal(signal.SIGTERM, signal.SIG_DFL)", "    pass", (SWEEP_SIGNALS,)),
+    # the API and the files a scene reads
+    Fault("api-skips-check", "compute trusts a Scene made by dataclasses.replace", "simulate/compute.py",
+          "asked = check(scene)  # however", "asked = scene  # however", (API,)),
+    Fault("names-folded", "an expression's non-ASCII letters left to Python's folding", "simulate/scene/formula.py",
+          "if not text.isascii():  # Python folds", "if False:  # Python folds", (NAMES_AND_FILES,)),
+    Fault("csv-anywhere", "target_csv read from any folder", "simulate/scene/schema.py",
+          "if not any(path.is_relative_to(root) for root in roots):", "if False:", (NAMES_AND_FILES,)),
 )
