@@ -332,7 +332,7 @@ def design(scene):
         constants.update({"fit_residual": target.residual, "fit_degree": target.degree})
         if target.noise > 0:
             constants["fit_noise"] = target.noise
-            notes.append(f"target_csv: no fit of degree <= {target.degree} meets {wanted:.3g} at every sample; the samples "
+            notes.append(f"target_csv: no Chebyshev fit meets {wanted:.3g} at every sample; the samples "
                          f"scatter by about {target.noise:.3g} (their noise level), so k_F was fitted to that level "
                          f"(degree {target.degree}, largest miss {target.residual:.3g}): k_F and B are known to about "
                          f"{target.noise:.3g} only")
