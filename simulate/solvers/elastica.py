@@ -136,9 +136,11 @@ class Fit:
     noise: float = 0.0
 
     def __call__(self, points, order=0):
-        points = numpy.asarray(points, dtype=float)
+        """Values at `points` (float64; extended precision kept when the points are numpy.longdouble)."""
+        dtype = numpy.longdouble if getattr(points, "dtype", None) == numpy.longdouble else float
+        points = numpy.asarray(points, dtype=dtype)
         series = self.series.deriv(order) if order else self.series
-        return series(points)
+        return numpy.asarray(series(points), dtype=dtype)
 
 
 def fit_target(samples, length, tolerance):
