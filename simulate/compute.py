@@ -71,13 +71,15 @@ def equilibrium(state):
     if not numpy.all(numpy.isfinite(residual)):
         at = dense[numpy.argmax(~numpy.isfinite(residual))]
         raise SceneError(f"scene {scene.name}: equilibrium", f"{fields.equilibrium_source} is not finite at s = {at:.9g}")
-    scale = max(1.0, float(numpy.max(numpy.abs(fields.bending(dense)))))
-    worst = float(residual.max())
-    if worst > 1e-12 * scale:
+    # zero to rounding exactly where the residual lies inside the bound on its rounding: no scale of its own
+    bound = fields.equilibrium_bound(dense)
+    if numpy.any(residual > bound):
         state.verdict = NOT_EQUILIBRIUM
-    state.values["equilibrium_residual_max"] = worst
-    state.values["equilibrium_residual_at"] = float(dense[residual.argmax()])
-    return f"max over {dense.size} points of {fields.equilibrium_source}", None, None
+    worst = int(residual.argmax())
+    state.values["equilibrium_residual_max"] = float(residual[worst])
+    state.values["equilibrium_residual_at"] = float(dense[worst])
+    state.values["equilibrium_rounding_bound"] = float(bound[worst])
+    return f"max over {dense.size} points of {fields.equilibrium_source}, against its rounding bound", None, None
 
 
 def curvature(state):
@@ -155,10 +157,11 @@ def twist_angle(state):
     scene, fields = state.scene, state.fields
     rate = lambda x: kernels.twist_rate(scene.twisting(x), fields.torsion(x), scene.torsional_moment)[None, :]
     spikes = breakpoints(fields.bending, scene.length) + breakpoints(scene.twisting, scene.length)
-    xi = antiderivative(rate, scene.length, scene.tolerance, max_nodes=scene.max_nodes, breakpoints=spikes)
+    # xi is an angle: tolerance / L turns a point at distance L by the tolerance, in any units
+    xi = antiderivative(rate, scene.length, scene.tolerance / scene.length, max_nodes=scene.max_nodes, breakpoints=spikes)
     state.values["xi"] = xi(state.s)[0]
     if not xi.converged:
-        state.warnings.append(f"twist-angle: tolerance {scene.tolerance:g} not met (error estimate {xi.error:.3g}): {xi.note}")
+        state.warnings.append(f"twist-angle: tolerance {scene.tolerance / scene.length:g} (tolerance / L) not met (error estimate {xi.error:.3g}): {xi.note}")
     return "spectral (adaptive piecewise Chebyshev)", xi.error, xi.evaluations
 
 
@@ -451,7 +454,7 @@ def _summary(state, quantities, seconds):
         summary["clamped_stable"] = found.critical_length is None
         if found.measure is not None:
             summary["conjugate_points"] = [float(r) for r in found.conjugate_points]
-    for key in ("equilibrium_residual_max", "equilibrium_residual_at", "force_max", "force_magnitude_spread", "residual_max"):
+    for key in ("equilibrium_residual_max", "equilibrium_residual_at", "equilibrium_rounding_bound", "force_max", "force_magnitude_spread", "residual_max"):
         if key in values:
             summary[key] = values[key]
     if state.verdict == NOT_EQUILIBRIUM:

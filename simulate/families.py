@@ -10,6 +10,7 @@ from generated import numpy_kernels as kernels
 from .solvers.centerline import Curve
 from .scene.errors import SceneError
 from .scene.features import breakpoints
+from .scene.rounding import UNIT
 from .solvers.spectral import antiderivative
 
 
@@ -29,6 +30,7 @@ class Fields:
     constants: dict
     equilibrium_residual: Callable = None  # the residual that decides a family that may fail
     equilibrium_source: str = ""
+    equilibrium_bound: Callable = None  # a bound on the residual's rounding: a residual inside it is zero
     admissible: list = None  # where the family's own B is positive, when the family brings B
     curve: object = None  # the turning angle and canonical centerline, when the family computes them itself
     straight: bool = False  # k_F = 0 identically, by the family's own data (the stability test uses jac_straight)
@@ -67,8 +69,9 @@ def planar(scene):
     B, M3 = scene.bending, scene.torsional_moment
     settings = scene.settings
     if settings.get("closed"):
-        # int 1/B ~ L / B: asked to 1e-13 relative, and refused when that cannot be vouched for
-        compliance = antiderivative(lambda x: 1.0 / B(x)[None, :], scene.length, 1e-13 * scene.length,
+        # int 1/B ~ L mean(1/B): asked to 1e-13 relative, and refused when that cannot be vouched for
+        size = scene.length * float(numpy.mean(1.0 / B(numpy.linspace(0.0, scene.length, 257))))
+        compliance = antiderivative(lambda x: 1.0 / B(x)[None, :], scene.length, 1e-13 * size,
                                     breakpoints=breakpoints(B, scene.length), max_nodes=scene.max_nodes)
         if not compliance.converged:
             raise SceneError(f"scene {scene.path.name}: [solution] closed",
@@ -90,7 +93,20 @@ def planar(scene):
     if M3 != 0:  # k_F = c/B solves (dif_1) only for M3 = 0 or constant B
         fields.equilibrium_residual = lambda x: kernels.residual_dif_1(B(x), B(x, 1), curvature(x), curvature_d1(x), _zeros(x), _zeros(x), M3)
         fields.equilibrium_source = "(dif_1) = M3 k_F'"
+        fields.equilibrium_bound = lambda x: _planar_residual_bound(B, constant, M3, x)
     return fields
+
+
+def _planar_residual_bound(B, constant, M3, x):
+    """Rounding bound of (dif_1) = M3 k_F' = -M3 c B' / B^2 (tau_F = 0 makes its other terms exact zeros),
+    from the bounds of B and B' (simulate.scene.rounding) and the four roundings of the kernel."""
+    value, slope = B(x), B(x, 1)
+    value_error, slope_error = B.rounding_bound(x), B.rounding_bound(x, 1)
+    low = numpy.maximum(value - value_error, 0.0)  # B > 0 is proved; 1 / B^2 moves by at most this
+    with numpy.errstate(divide="ignore", invalid="ignore"):
+        inverse_square_error = numpy.where(low > 0, 1.0 / low ** 2 - 1.0 / value ** 2, numpy.inf)
+        bound = abs(M3 * constant) * (slope_error / value ** 2 + numpy.abs(slope) * inverse_square_error)
+        return bound + 5 * UNIT * numpy.abs(M3 * constant * slope / value ** 2)
 
 
 def ring(scene):
@@ -132,6 +148,8 @@ def circular_helix(scene):
         constants={"helix_curvature": kappa, "helix_torsion": torsion, "lancret_ratio": ratio},
         equilibrium_residual=lambda x: kernels.circular_helix_residual(B(x, 1), kappa, torsion),
         equilibrium_source="(Blinha): -2 k_F tau_F B'",
+        # k_F and tau_F are the scene's numbers, exact; B' carries its rounding, the kernel three products
+        equilibrium_bound=lambda x: numpy.abs(2 * kappa * torsion) * (B.rounding_bound(x, 1) + 4 * UNIT * numpy.abs(B(x, 1))),
     )
 
 
@@ -230,7 +248,7 @@ def _elastica_fields(scene, bending, moment, angle, fx, fy):
 
 
 def elastica(scene):
-    from .solvers.elastica import forward, start_force
+    from .solvers.elastica import StepBudget, forward, start_force
 
     B, settings = scene.bending, scene.settings
     k0 = settings["initial_curvature"]
@@ -240,14 +258,17 @@ def elastica(scene):
         at0 = numpy.array([0.0])
         fx, fy = start_force([float(B(at0, k)[0]) for k in range(3)],
                              (k0, settings["initial_curvature_d1"], settings["initial_curvature_d2"]))
-    path = forward(B, k0, fx, fy, scene.length, scene.tolerance, scene.samples)
+    try:
+        path = forward(B, k0, fx, fy, scene.length, scene.tolerance, scene.samples)
+    except StepBudget as error:
+        raise SceneError(f"scene {scene.path.name}: [solution]", f"the elastica is refused: {error}") from None
     v0 = float(B(numpy.array([0.0]))[0]) * k0
     x, y = path.state[2], path.state[3]
     balance = float(numpy.max(numpy.abs(path.state[1] - kernels.inverse_stiffness(1.0, x, y, fx, fy, v0))))
     def position(points):
         across, along = path.position(points)
         return numpy.stack([-along, across, numpy.zeros_like(across)])  # start at the origin, t0 = y, n0 = -x
-    note = "" if path.converged else f"the step budget ({path.steps} steps) was reached"
+    note = path.note
     shape = Curve(path.angle, position, "Runge-Kutta 4 on (elastica_angle), mesh doubled to tolerance",
                           path.error, 4 * path.steps, path.converged, note)
     straight = k0 == 0 and fy == 0  # theta = 0 solves (elastica_angle) exactly: the straight rod under F_t = fx

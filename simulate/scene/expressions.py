@@ -77,6 +77,16 @@ class Profile:
             return values
         return numpy.broadcast_to(values, points.shape).copy()
 
+    def rounding_bound(self, points, order=0):
+        """A bound on the rounding error of the float64 values at `points` (simulate.scene.rounding)."""
+        from .rounding import bounded_function
+
+        if ("bound", order) not in self._functions:
+            self._functions["bound", order] = bounded_function(self._tree(order))
+        points = numpy.asarray(points, dtype=float)
+        with numpy.errstate(all="ignore"):
+            return numpy.broadcast_to(self._functions["bound", order](points)[1], points.shape).copy()
+
     def high_precision(self, point, order=0):
         """Value at one point in the current mpmath precision."""
         if order not in self._mpmath:

@@ -224,7 +224,7 @@ def _fails(enclose, point, positive):
 def _search(enclose, start, end, positive, budget):
     """Left-first bisection of [start, end]: Outcome of the first piece that is not proved."""
     pieces, stack = 0, [(start, end)]
-    resolution = 1e-9 * max(1.0, abs(end))
+    resolution = 1e-9 * abs(end)  # relative: a length unit changes nothing
     while stack:
         a, b = stack.pop()
         pieces += 1
@@ -257,7 +257,7 @@ def prove(enclose, length, positive, budget=MAX_PIECES):
     if outcome.proved or not outcome.decided:
         return outcome
     low, high, found, pieces = 0.0, outcome.point, outcome, outcome.pieces
-    resolution = 1e-12 * max(1.0, float(length))
+    resolution = 1e-12 * float(length)
     while high - low > resolution and pieces < budget:
         middle = (low + high) / 2
         failed, at = _fails(enclose, middle, positive)

@@ -18,6 +18,8 @@ import numpy
 
 from generated import numpy_kernels as kernels
 
+from ..scene.rounding import UNIT
+
 MAX_STEPS = 1 << 20
 FIRST_STEP = 0.05  # h max|theta'| of the first mesh
 
@@ -31,6 +33,7 @@ class Path:
     error: float
     steps: int
     converged: bool
+    note: str = ""
 
     def _hermite(self, row, s):
         s = numpy.asarray(s, dtype=float)
@@ -52,52 +55,92 @@ class Path:
         return self._hermite(2, s), self._hermite(3, s)
 
 
-def _rates(theta, v, bending, fx, fy):
-    return (v / bending, float(kernels.elastica_moment_rate(theta, fx, fy)), math.cos(theta), math.sin(theta))
+def _march(stiff, v0, fx, fy, length, steps, sin=math.sin, cos=math.cos, number=float):
+    """Classical RK4 from theta = 0, v = v0 at the origin; the state at every node (4, steps + 1).
 
-
-def _march(bending, v0, fx, fy, length, steps):
-    """Classical RK4 from theta = 0, v = v0 at the origin; the state at every node (4, steps + 1)."""
-    h = length / steps
-    stiff = bending(numpy.arange(2 * steps + 1) * (h / 2))  # B at the nodes and the midpoints
-    state = numpy.empty((4, steps + 1))
-    theta, v, x, y = 0.0, v0, 0.0, 0.0
+    `stiff` holds B at the nodes and the midpoints; `number`, `sin`, `cos` choose the arithmetic
+    (float64, or numpy.longdouble with numpy's functions for the extended-precision twin)."""
+    h, half, sixth = number(length) / steps, number(length) / steps / 2, number(length) / steps / 6
+    fx, fy, v = number(fx), number(fy), number(v0)
+    state = numpy.empty((4, steps + 1), dtype=type(v))
+    theta, x, y = v * 0, v * 0, v * 0
     state[:, 0] = theta, v, x, y
-    sin, cos = math.sin, math.cos
     for k in range(steps):
         b0, bm, b1 = stiff[2 * k], stiff[2 * k + 1], stiff[2 * k + 2]
         a1, m1 = v / b0, fx * sin(theta) - fy * cos(theta)
-        t2, v2 = theta + h / 2 * a1, v + h / 2 * m1
+        t2, v2 = theta + half * a1, v + half * m1
         a2, m2 = v2 / bm, fx * sin(t2) - fy * cos(t2)
-        t3, v3 = theta + h / 2 * a2, v + h / 2 * m2
+        t3, v3 = theta + half * a2, v + half * m2
         a3, m3 = v3 / bm, fx * sin(t3) - fy * cos(t3)
         t4, v4 = theta + h * a3, v + h * m3
         a4, m4 = v4 / b1, fx * sin(t4) - fy * cos(t4)
-        x += h / 6 * (cos(theta) + 2 * cos(t2) + 2 * cos(t3) + cos(t4))
-        y += h / 6 * (sin(theta) + 2 * sin(t2) + 2 * sin(t3) + sin(t4))
-        theta += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
-        v += h / 6 * (m1 + 2 * m2 + 2 * m3 + m4)
+        x += sixth * (cos(theta) + 2 * cos(t2) + 2 * cos(t3) + cos(t4))
+        y += sixth * (sin(theta) + 2 * sin(t2) + 2 * sin(t3) + sin(t4))
+        theta += sixth * (a1 + 2 * a2 + 2 * a3 + a4)
+        v += sixth * (m1 + 2 * m2 + 2 * m3 + m4)
         state[:, k + 1] = theta, v, x, y
-    return state, stiff[::2]
+    return state
+
+
+def _stiffness(bending, length, steps, dtype=float):
+    """B at the nodes and the midpoints of `steps` equal steps (extended precision kept when asked)."""
+    return numpy.asarray(bending(numpy.arange(2 * steps + 1, dtype=dtype) * (dtype(length) / (2 * steps))), dtype=dtype)
+
+
+EXTENDED = numpy.finfo(numpy.longdouble).eps < numpy.finfo(float).eps
+
+
+def _rounding(bending, v0, fx, fy, length, steps, fine):
+    """What rounding adds to the float64 march `fine` at its nodes (X, Y): its own rounding, measured
+    against the same march in extended precision, plus the conditioning, what the position moves
+    when the inputs move by twice their rounding (v0, F, B relative; the march amplifies it near a
+    separatrix), measured by a float64 twin (whose own rounding it counts once more). Without
+    extended precision the twin stands in for both, counted twice."""
+    moved = 1 + 4 * UNIT  # twice the rounding of each input
+    twin = _march(_stiffness(bending, length, steps) / moved, v0 * moved, fx * moved, fy * moved, length, steps)
+    conditioning = numpy.abs(twin[2:] - fine[2:])
+    if not EXTENDED:
+        return 2 * conditioning
+    same = _march(_stiffness(bending, length, steps, numpy.longdouble), v0, fx, fy, length, steps,
+                  sin=numpy.sin, cos=numpy.cos, number=numpy.longdouble)
+    return numpy.abs(fine[2:] - same[2:]).astype(float) + conditioning
+
+
+class StepBudget(ValueError):
+    """The first mesh the elastica needs is above MAX_STEPS."""
 
 
 def forward(bending, curvature0, fx, fy, length, tolerance, samples):
-    """The elastica from k_F(0) and F, to `tolerance` on the position (the mesh holds the samples)."""
-    v0 = float(bending(numpy.array([0.0]))[0]) * curvature0
-    largest = max(abs(curvature0), math.sqrt(abs(fx) + abs(fy)) + 1e-300, 1.0 / length)
+    """The elastica from k_F(0) and F, to `tolerance` on the position (the mesh holds the samples).
+
+    The error estimate bounds truncation (twice the Richardson estimate |x_h - x_{h/2}| / 15 of
+    RK4) and rounding (_rounding), at every node."""
+    b0 = float(bending(numpy.array([0.0]))[0])
+    v0 = b0 * curvature0
+    # theta' starts at k_F(0) and |F| / B sets the pendulum's rate: h max(...) = FIRST_STEP, in any units
+    largest = max(abs(curvature0), math.sqrt(math.hypot(fx, fy) / b0), 1.0 / length)
     per_sample = max(1, math.ceil(length * largest / FIRST_STEP / (samples - 1)))
+    if per_sample * (samples - 1) > MAX_STEPS // 2:
+        raise StepBudget(f"its first mesh needs {per_sample * (samples - 1)} Runge-Kutta steps (h max(|k_F(0)|, "
+                         f"sqrt(|F| / B(0))) = {FIRST_STEP}), above the step budget {MAX_STEPS // 2}")
     steps = per_sample * (samples - 1)
-    coarse, _ = _march(bending, v0, fx, fy, length, steps)
+    coarse = _march(_stiffness(bending, length, steps), v0, fx, fy, length, steps)
     while True:
-        fine, stiff = _march(bending, v0, fx, fy, length, 2 * steps)
-        error = float(numpy.max(numpy.abs(fine[2:, ::2] - coarse[2:]))) / 15
+        stiff = _stiffness(bending, length, 2 * steps)
+        fine = _march(stiff, v0, fx, fy, length, 2 * steps)
+        truncation = 2 * numpy.abs(fine[2:, ::2] - coarse[2:]) / 15
         steps *= 2
-        if error <= tolerance or 2 * steps > MAX_STEPS:
+        if float(truncation.max()) <= tolerance or 2 * steps > MAX_STEPS:
             break
         coarse = fine
+    rounding = _rounding(bending, v0, fx, fy, length, steps, fine)[:, ::2]
+    error = float(numpy.max(truncation + rounding))
     nodes = numpy.linspace(0.0, length, steps + 1)
+    stiff = stiff[::2]
     rates = numpy.stack([fine[1] / stiff, kernels.elastica_moment_rate(fine[0], fx, fy), numpy.cos(fine[0]), numpy.sin(fine[0])])
-    return Path(nodes, fine, rates, error, steps, error <= tolerance)
+    note = ("" if error <= tolerance else f"the step budget ({steps} steps) was reached" if 2 * steps > MAX_STEPS
+            else f"rounding: {float(rounding.max()):.3g} of the estimate is rounding and its conditioning, which more steps do not reduce")
+    return Path(nodes, fine, rates, error, steps, error <= tolerance, note)
 
 
 def start_force(bending, curvature):
