@@ -300,8 +300,13 @@ def _helix_design(scene):
             "torsion": values, "torsion_d1": torsion(dense, 1), "lancret_ratio": ratio, "lancret_lambda": lam,
             "lancret_energy": energy_, "lancret_D": d})
         base = residual(0.0, 0.0)  # affine in (E, D): the columns are the differences
-        design_matrix = numpy.stack([residual(1.0, 0.0) - base, residual(0.0, 1.0) - base], axis=1)
-        (energy_, d), *_ = numpy.linalg.lstsq(design_matrix, -base, rcond=None)
+        # E and D in units where their terms, 2 E lambda / tau_F and D lambda^(3/2) / sqrt(tau_F), are of the
+        # size 1 + beta^2 of the others, so that no column is lost in rounding, whatever the units
+        typical = float(numpy.median(values))
+        units = numpy.array([(1 + ratio ** 2) * typical / (2 * lam), (1 + ratio ** 2) * typical ** 0.5 / lam ** 1.5])
+        design_matrix = numpy.stack([residual(units[0], 0.0) - base, residual(0.0, units[1]) - base], axis=1)
+        scaled, *_ = numpy.linalg.lstsq(design_matrix, -base, rcond=None)
+        energy_, d = scaled * units
         misfit = float(numpy.max(numpy.abs(residual(energy_, d)))) / (1 + ratio ** 2)
         if not misfit <= 1e-8:
             raise SceneError(f"{where} branch", f"the target torsion is not on the Lancret family: (inverse_helix_energy) "

@@ -58,3 +58,6 @@ small_curvatures = st.tuples(st.floats(-6.0, -2.0), st.sampled_from([1.0, -1.0])
 
 # amplitude of a stiffness 1 + a sin(omega s) whose homogenised value is sqrt(1 - a^2) (harmonic mean)
 oscillation_amplitudes = _rationals(0.1, 0.5).map(float)
+# a change of units: a factor m 10^e with 1 <= m < 10, from 10^-30 to 10^30 (tests/simulate/units.py)
+def unit_factors(low=-30, high=30):
+    return st.tuples(st.integers(low, high - 1), st.floats(1, 10, exclude_max=True)).map(lambda em: em[1] * 10.0 ** em[0])

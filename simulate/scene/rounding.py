@@ -83,6 +83,9 @@ def _applied(name, inner, error):
         with numpy.errstate(divide="ignore", invalid="ignore"):
             moved = numpy.where(room > 0, error / room, numpy.inf)
         return value, moved + _rounded(value, FUNCTION_ULPS)
+    if name in ("sign", "heaviside"):  # from derivatives of abs: exact away from the jump, unbounded across it
+        value = numpy.sign(inner) if name == "sign" else numpy.heaviside(inner, 0.5)
+        return value, numpy.where(numpy.abs(inner) > error, 0.0, numpy.inf)
     raise ValueError(f"no rounding bound for {name}")
 
 
