@@ -165,8 +165,11 @@ def design_basis(curvature, positions):
 def closest_to_uniform(basis, weights, value):
     """Coefficients (v0, F_x, F_y) of the member nearest B = value in the weighted least-squares sense."""
     root = numpy.sqrt(weights)
-    coefficients, *_ = numpy.linalg.lstsq((basis * root).T, value * root, rcond=None)
-    return coefficients
+    columns = (basis * root).T
+    sizes = numpy.linalg.norm(columns, axis=0)  # v0 and F carry different units: solve in column units
+    sizes[sizes == 0] = 1.0
+    coefficients, *_ = numpy.linalg.lstsq(columns / sizes, value * root, rcond=None)
+    return coefficients / sizes
 
 
 @dataclass

@@ -64,6 +64,8 @@ def change_units(document, length, force):
     for key in ("bending", "twisting"):
         if key in rod:
             rod[key] = _scaled_expression(rod[key], factor(STIFFNESS, length, force), length)
+    if solution.get("member") == "uniform" and "uniform_value" not in solution:
+        solution["uniform_value"] = 1.0  # the default, a stiffness in the scene's units
     for key, dimension in SOLUTION.items():
         if key in solution:
             solution[key] = _scaled_number(solution[key], factor(dimension, length, force))
