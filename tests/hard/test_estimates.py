@@ -89,9 +89,10 @@ def test_the_periodic_reference_agrees_with_the_direct_quadrature():
     assert max(abs(a - b) for p, d in zip(periodic, direct) for a, b in zip(p, d)) < 1e-30
 
 
-def test_a_float64_running_angle_would_be_caught_on_a_long_rod(monkeypatch):
-    """Without the reduction modulo 2 pi the long rod's error grows a hundredfold; the estimate,
-    measured rather than modelled, follows it."""
+def test_a_float64_running_angle_would_be_caught_on_a_long_rod(monkeypatch, achieved):
+    """Without the reduction modulo 2 pi the long rod's error grows (tenfold to a hundredfold, by how the
+    machine's sine and cosine round); the estimate, measured rather than modelled, follows it: it stays an
+    honest and tight bound of the unreduced run's true error, against the 25-digit reference, on any machine."""
     from simulate.solvers import spectral
 
     scene = dataclasses.replace(rods.load(SCENES / "fig2c.toml"), length=1e5, want=("centerline",))
@@ -100,8 +101,10 @@ def test_a_float64_running_angle_would_be_caught_on_a_long_rod(monkeypatch):
     monkeypatch.setattr(spectral, "integrate", lambda *a, angle=False, **k: plain(*a, **k))
     monkeypatch.setattr("simulate.solvers.centerline.integrate", spectral.integrate)
     fresh = dataclasses.replace(scene)
-    unreduced = rods.compute(fresh).summary["computed"]["centerline"]["error_estimate"]
-    assert unreduced > 20 * reduced
+    result = rods.compute(fresh)
+    unreduced, error = _judge(achieved, "fig2c, L = 1e5, angle not reduced", result,
+                              lambda s: periodic_sampled(problem(scene), FIG2C_PERIOD, list(s)))
+    assert unreduced > reduced  # the estimate rises with the error it bounds
 
 
 @pytest.mark.parametrize("panels", [2, 4, 8])

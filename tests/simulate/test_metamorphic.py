@@ -108,14 +108,14 @@ def _signed_volumes(points):
     return numpy.array([numpy.linalg.det(chords[[i, i + 1, i + 2]]) for i in picks]), numpy.linalg.norm(chords, axis=1)
 
 
-MIRRORED = ["twisted_ring", "fig2c", "circular_helix_counterexample", "straight_twisted", "lancret-nonfree", "lancret-untwisted", "twisted_helix"]
+# the Lancret family is not here: its mirror image has lambda < 0 and M3 < w < 0, which its scenes do not
+# express (lambda must be positive, `inner` means 0 < w < M3), so M3 -> -M3 alone is not its mirror
+MIRRORED = ["twisted_ring", "fig2c", "circular_helix_counterexample", "straight_twisted", "twisted_helix"]
 
 
 @pytest.mark.parametrize("name", MIRRORED)
 def test_the_mirror_image_gives_the_mirrored_answer(name):
     document = _document(name)
-    if name == "lancret-nonfree":  # its inner branch needs M3 > 0: the mirror is the outer branch's untwisted twin
-        pytest.skip("the inner Lancret branch exists only for M3 > 0 (lancret_admissible); mirrored by lancret-untwisted")
     base, other = _run(document, name), _run(mirrored(document), name)
     assert other.summary["verdict"] == base.summary["verdict"] and _warned(other.summary) == _warned(base.summary)
     if base.summary["verdict"] != "equilibrium":
