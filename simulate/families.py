@@ -346,16 +346,16 @@ def design(scene):
     if "target_torsion" in scene.settings:
         return _helix_design(scene)
     from .solvers.centerline import spectral_curve
-    from .solvers.elastica import closest_to_uniform, design_basis, fit_target, start_force
+    from .solvers.elastica import closest_to_uniform, design_basis, fit_target, fit_tolerance, start_force
 
     settings, length = scene.settings, scene.length
     where = f"scene {scene.path.name}: [solution]"
     target = settings["target"]
     constants, notes = {}, []
     if isinstance(target, tuple):  # samples from a CSV file
-        wanted = 1e-3 * scene.tolerance ** 0.5
+        wanted = fit_tolerance(target, length, scene.tolerance)
         target = fit_target(target, length, wanted)
-        constants.update({"fit_residual": target.residual, "fit_degree": target.degree})
+        constants.update({"fit_residual": target.residual, "fit_degree": target.degree, "fit_tolerance": wanted})
         if target.noise > 0:
             constants["fit_noise"] = target.noise
             notes.append(f"target_csv: no Chebyshev fit meets {wanted:.3g} at every sample; the samples "

@@ -55,7 +55,7 @@ class Path:
         return self._hermite(2, s), self._hermite(3, s)
 
 
-def _march(stiff, v0, fx, fy, length, steps, sin=math.sin, cos=math.cos, number=float):
+def _march(stiff, v0, fx, fy, length, steps, sin=math.sin, cos=math.cos, number=float, bias=1.0):
     """Classical RK4 from theta = 0, v = v0 at the origin; the state at every node (4, steps + 1).
 
     `stiff` holds B at the nodes and the midpoints; `number`, `sin`, `cos` choose the arithmetic
@@ -78,6 +78,8 @@ def _march(stiff, v0, fx, fy, length, steps, sin=math.sin, cos=math.cos, number=
         y += sixth * (sin(theta) + 2 * sin(t2) + 2 * sin(t3) + sin(t4))
         theta += sixth * (a1 + 2 * a2 + 2 * a3 + a4)
         v += sixth * (m1 + 2 * m2 + 2 * m3 + m4)
+        if bias != 1.0:  # a rounding of every step, all one way (the model used without extended precision)
+            theta, v, x, y = theta * bias, v * bias, x * bias, y * bias
         state[:, k + 1] = theta, v, x, y
     return state
 
@@ -95,12 +97,15 @@ def _rounding(bending, v0, fx, fy, length, steps, fine):
     against the same march in extended precision, plus the conditioning, what the position moves
     when the inputs move by twice their rounding (v0, F, B relative; the march amplifies it near a
     separatrix), measured by a float64 twin (whose own rounding it counts once more). Without
-    extended precision the twin stands in for both, counted twice."""
+    extended precision a bound stands in for the march's rounding: a twin rounded 2 UNIT one way at every
+    step, as if no rounding cancelled another (honest, but loose: tens to hundreds of times near a separatrix)."""
     moved = 1 + 4 * UNIT  # twice the rounding of each input
-    twin = _march(_stiffness(bending, length, steps) / moved, v0 * moved, fx * moved, fy * moved, length, steps)
+    stiff = _stiffness(bending, length, steps)
+    twin = _march(stiff / moved, v0 * moved, fx * moved, fy * moved, length, steps)
     conditioning = numpy.abs(twin[2:] - fine[2:])
     if not EXTENDED:
-        return 2 * conditioning
+        biased = _march(stiff, v0, fx, fy, length, steps, bias=moved)
+        return numpy.abs(biased[2:] - fine[2:]) + conditioning
     same = _march(_stiffness(bending, length, steps, numpy.longdouble), v0, fx, fy, length, steps,
                   sin=numpy.sin, cos=numpy.cos, number=numpy.longdouble)
     return numpy.abs(fine[2:] - same[2:]).astype(float) + conditioning
@@ -187,6 +192,13 @@ class Fit:
         points = numpy.asarray(points, dtype=dtype)
         series = self.series.deriv(order) if order else self.series
         return numpy.asarray(series(points), dtype=dtype)
+
+
+def fit_tolerance(samples, length, tolerance):
+    """How close the fit must come to every sample: tolerance / L^2 (a curvature error d moves the end of
+    the curve by about d L^2), but not below the samples' own rounding (64 eps max |k_F|)."""
+    largest = max(abs(k) for _, k in samples)
+    return max(tolerance / length ** 2, 64 * numpy.finfo(float).eps * largest)
 
 
 def fit_target(samples, length, tolerance):

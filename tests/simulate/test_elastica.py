@@ -234,3 +234,115 @@ def test_helix_designs_name_what_is_missing_or_misplaced(change, message):
     text = HELIX.replace(*change).format(torsion="0.05", branch="")
     with pytest.raises(SceneError, match=message):
         rods.loads(text, "bad.toml")
+
+
+def _euler_position(points, push, k0):
+    """Euler's elastica B = 1, theta'' = -P sin(theta), theta(0) = 0, theta'(0) = k0 < 2 sqrt(P), in closed form:
+    along = 2 E(am(lambda s) | m) / lambda - s, across = 2 k (1 - cn(lambda s | m)) / lambda (lambda = sqrt(P), m = k^2)."""
+    lam = mpmath.sqrt(mpmath.mpf(push))
+    k = mpmath.mpf(k0) / (2 * lam)
+    m, quarter = k * k, mpmath.ellipk(k * k)
+    out = []
+    for point in points:
+        u = lam * mpmath.mpf(point)
+        turns = mpmath.nint(u / (2 * quarter))
+        rest = u - 2 * quarter * turns
+        amplitude = mpmath.atan2(mpmath.ellipfun("sn", rest, m=m), mpmath.ellipfun("cn", rest, m=m)) + turns * mpmath.pi
+        out.append((2 * mpmath.ellipe(amplitude, m) / lam - mpmath.mpf(point),
+                    2 * k * (1 - mpmath.ellipfun("cn", u, m=m)) / lam))
+    return out
+
+
+def _true_error(result, push, k0):
+    with mpmath.workdps(30):
+        exact = numpy.array([[float(a), float(b)] for a, b in _euler_position(result.s, push, k0)])
+    points = result["centerline"]  # the start's tangent is +y, its normal -x
+    return float(numpy.max(numpy.abs(numpy.column_stack([points[:, 1], -points[:, 0]]) - exact)))
+
+
+SEPARATRIX = [0.5, 0.99, 0.9999, 0.99992]  # m = k^2, the elliptic parameter; m -> 1 is the separatrix
+
+
+@pytest.mark.parametrize("tolerance", [1e-10, 1e-6])
+@pytest.mark.parametrize("m", SEPARATRIX)
+def test_the_elastica_estimate_bounds_the_error_up_to_the_separatrix(m, tolerance):
+    """Truncation and rounding (with its conditioning, which grows towards the separatrix) both counted:
+    at least the true error over every sample, at most 4 times it; a missed tolerance is warned."""
+    push = 0.5
+    k0 = 2 * math.sqrt(m * push)
+    scene = rods.loads(ELASTICA.format(length=20, bending="1", k0=repr(k0), force=f"force = [{-push}, 0.0]")
+                       .replace("tolerance = 1e-10", f"tolerance = {tolerance!r}"), "euler.toml")
+    result = rods.compute(scene, want=["centerline"])
+    estimate = result.summary["computed"]["centerline"]["error_estimate"]
+    error = _true_error(result, push, k0)
+    assert error <= estimate <= 4 * error, (error, estimate)
+    assert bool(result.summary["warnings"]) == (estimate > tolerance)
+
+
+def test_the_elastica_from_curvature_derivatives_bounds_its_error_near_the_separatrix():
+    """k_F'(0) = 0, k_F''(0) = -P k_F(0) imply F = (-P, 0) up to the rounding of P k_F(0) / k_F(0)."""
+    k0 = 2 * math.sqrt(0.99992 * 0.5)
+    k2 = -0.5 * k0
+    scene = rods.loads(ELASTICA.format(length=20, bending="1", k0=repr(k0),
+                                       force=f"initial_curvature_d1 = 0.0\ninitial_curvature_d2 = {k2!r}"), "euler.toml")
+    result = rods.compute(scene, want=["centerline"])
+    estimate = result.summary["computed"]["centerline"]["error_estimate"]
+    with mpmath.workdps(30):
+        push = -mpmath.mpf(k2) / mpmath.mpf(k0)  # the force the scene states, exactly
+    error = _true_error(result, push, k0)
+    assert error <= estimate <= 4 * error, (error, estimate)
+
+
+def test_without_extended_precision_the_elastica_estimate_still_bounds_the_error(monkeypatch):
+    """The one-way rounding model is a bound (loose near the separatrix), never below the error."""
+    from simulate.solvers import elastica
+
+    monkeypatch.setattr(elastica, "EXTENDED", False)
+    for m in (0.5, 0.99992):
+        k0 = 2 * math.sqrt(m * 0.5)
+        result = rods.compute(_elastica(k0=repr(k0)), want=["centerline"])
+        error = _true_error(result, 0.5, k0)
+        assert error <= result.summary["computed"]["centerline"]["error_estimate"] <= 1e4 * error, m
+
+
+@pytest.mark.parametrize("m", [0.5, 0.99])
+def test_the_elastica_between_its_nodes_follows_the_closed_form(m):
+    """The Hermite interpolant between nodes (angle, moment, position at the midpoints and at quarter points)
+    against Euler's solution: within the node error estimate, as on the nodes."""
+    push, length = 0.5, 20.0
+    k0 = 2 * math.sqrt(m * push)
+    path = forward(lambda x, order=0: numpy.ones_like(numpy.asarray(x, dtype=float)), k0, -push, 0.0, length, 1e-10, 41)
+    h = path.nodes[1] - path.nodes[0]
+    between = numpy.concatenate([path.nodes[:-1] + h / 4, path.nodes[:-1] + h / 2, path.nodes[:-1] + 0.7 * h])[::37]
+    lam, k = math.sqrt(push), k0 / (2 * math.sqrt(push))
+    with mpmath.workdps(30):
+        sn = [mpmath.ellipfun("sn", lam * x, m=k * k) for x in between]
+        cn = [mpmath.ellipfun("cn", lam * x, m=k * k) for x in between]
+        angle = numpy.array([float(2 * mpmath.asin(k * v)) for v in sn])
+        moment = numpy.array([float(2 * k * lam * c) for c in cn])  # B theta' = 2 k lambda cn
+        exact = numpy.array([[float(a), float(b)] for a, b in _euler_position(between, push, k0)])
+    along, across = path.position(between)
+    assert numpy.max(numpy.abs(numpy.column_stack([along, across]) - exact)) <= path.error
+    # the angle and moment are one and two derivatives from the position: h^-1 and h^-2 of its error
+    assert numpy.max(numpy.abs(path.angle(between) - angle)) <= 10 * path.error / h
+    assert numpy.max(numpy.abs(path.moment(between) - moment)) <= 10 * path.error / h ** 2
+
+
+def _noisy_target(tmp_path, noise, seed=0):
+    s = numpy.linspace(0, 40, 401)
+    kF = 0.3 + 0.1 * numpy.cos(2 * numpy.pi * s / 10.5) + noise * numpy.random.default_rng(seed).standard_normal(s.size)
+    (tmp_path / "target.csv").write_text("s,kF\n" + "".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(s, kF)))
+    return rods.loads(_scene_text(40), tmp_path / "noisy.toml")
+
+
+@pytest.mark.parametrize("noise", [0.0, 1e-15, 1e-9, 1e-3])
+def test_a_fit_is_used_only_within_its_tolerance_and_noise_is_refused_with_its_level(tmp_path, noise):
+    """The fit's residual against its tolerance (tolerance / L^2): met, or the run refused, naming the noise level."""
+    scene = _noisy_target(tmp_path, noise)
+    tolerance = 1e-10 / 40 ** 2
+    if noise * 4 < tolerance:  # the noise (four standard deviations) is inside the tolerance
+        constants = rods.compute(scene).summary["constants"]
+        assert constants["fit_residual"] <= constants["fit_tolerance"] == pytest.approx(tolerance)
+    else:
+        with pytest.raises(SceneError, match=r"target_csv: no Chebyshev series .* the best misses by (\S+) at degree"):
+            rods.compute(scene)
