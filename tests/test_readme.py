@@ -41,3 +41,15 @@ def test_every_figure_the_readme_shows_exists():
 
     for path in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", (ROOT / "README.md").read_text()):
         assert (ROOT / path).is_file(), path
+
+
+def test_the_readme_figures_are_what_the_runs_give():
+    """Every figure tests/readme_figures.py computes is in the README as it prints it; a rounding-level
+    figure is printed as a bound, which the run must stay under."""
+    from tests.readme_figures import BOUNDS, FIGURES
+
+    text = (ROOT / "README.md").read_text()
+    for name, figure in FIGURES:
+        assert figure() in text, (name, figure())
+    for name, value, bound, figure in BOUNDS:
+        assert value() < bound and figure in text, (name, value(), figure)

@@ -42,6 +42,7 @@ SWEEP = "tests/simulate/test_sweep.py"
 SWEEP_SIGNALS = "tests/simulate/test_sweep_signals.py"
 API = "tests/test_api.py"
 NAMES_AND_FILES = "tests/simulate/test_names_and_files.py"
+VERDICTS = "tests/simulate/test_verdicts.py"
 
 FAULTS = (
     # the derivation (regenerated)
@@ -154,8 +155,14 @@ FAULTS = (
           "return mpf_lt(fzero, x._mpi_[0])", "return mpf_lt(fzero, x._mpi_[1])", (BAD_INPUT,)),
     Fault("kink-sign", "sign(u) taken as 1 across a kink", "simulate/scene/intervals.py",
           "return UNBOUNDED  # a jump", "return iv.mpf(1)  # a jump", (BAD_INPUT,)),
-    Fault("equilibrium-threshold", "a residual of 1e-4 passes as an equilibrium", "simulate/compute.py",
-          "if worst > 1e-12 * scale:", "if worst > 1e-3 * scale:", (SCENES,)),
+    Fault("equilibrium-threshold", "a residual passes as an equilibrium up to 1e-12 times B, in whatever units",
+          "simulate/compute.py", "if numpy.any(residual > bound):",
+          "if numpy.any(residual > bound + 1e-12 * numpy.abs(fields.bending(dense))):", (VERDICTS,)),
+    Fault("equilibrium-bound-first-order", "the rounding bound of B' left out of the circular helix's residual bound",
+          "simulate/families.py", "(B.rounding_bound(x, 1) + 4 * UNIT", "(0 * B.rounding_bound(x, 1) + 4 * UNIT", (VERDICTS,)),
+    Fault("rounding-exp-first-order", "exp's propagated rounding taken to first order at the input's own size",
+          "simulate/scene/rounding.py", "return value, value * numpy.expm1(error) + _rounded(value, FUNCTION_ULPS)",
+          "return value, value * error * UNIT + _rounded(value, FUNCTION_ULPS)", (VERDICTS,)),
     Fault("tolerance-warning", "an unmet tolerance warns only when the integral did not converge", "simulate/compute.py",
           "if not shape.converged or not error <= scene.tolerance:", "if not shape.converged:", (BAD_INPUT,)),
     Fault("profile-derivative", "B' computed with a wrong factor", "simulate/scene/expressions.py",
@@ -184,11 +191,21 @@ FAULTS = (
     Fault("stability-no-rounding", "the critical length's estimate without its rounding term", "simulate/solvers/stability.py",
           "+ ROUNDING * marched ** 0.5 * first[0]", "+ 0.0", (STABILITY,)),
     Fault("elastica-simpson-weights", "the position step with Simpson's weights on the two middle stages merged wrongly",
-          "simulate/solvers/elastica.py", "x += h / 6 * (cos(theta) + 2 * cos(t2) + 2 * cos(t3) + cos(t4))",
-          "x += h / 6 * (cos(theta) + 4 * cos(t3) + cos(t4))", (ELASTICA,)),
+          "simulate/solvers/elastica.py", "x += sixth * (cos(theta) + 2 * cos(t2) + 2 * cos(t3) + cos(t4))",
+          "x += sixth * (cos(theta) + 4 * cos(t3) + cos(t4))", (ELASTICA,)),
     Fault("elastica-richardson", "the forward estimate divided by 150 instead of 15", "simulate/solvers/elastica.py",
-          "error = float(numpy.max(numpy.abs(fine[2:, ::2] - coarse[2:]))) / 15",
-          "error = float(numpy.max(numpy.abs(fine[2:, ::2] - coarse[2:]))) / 150", (ELASTICA,)),
+          "truncation = 2 * numpy.abs(fine[2:, ::2] - coarse[2:]) / 15",
+          "truncation = 2 * numpy.abs(fine[2:, ::2] - coarse[2:]) / 150", (ELASTICA,)),
+    Fault("elastica-no-rounding", "the elastica's estimate leaves out its rounding and conditioning", "simulate/solvers/elastica.py",
+          "error = float(numpy.max(truncation + rounding))", "error = float(numpy.max(truncation))", (ELASTICA,)),
+    Fault("elastica-hermite-slope", "the Hermite interpolant between nodes takes the left slope at both ends",
+          "simulate/solvers/elastica.py", "+ (-2 * t ** 3 + 3 * t ** 2) * y1 + (t ** 3 - t ** 2) * d1)",
+          "+ (-2 * t ** 3 + 3 * t ** 2) * y1 + (t ** 3 - t ** 2) * d0)", (ELASTICA,)),
+    Fault("fit-best-claims-met", "the best fit, when none is within tolerance, is returned as if it were",
+          "simulate/solvers/elastica.py", "best = Fit(series, residual, degree, tolerance, highest)",
+          "best = Fit(series, residual, degree, math.inf, highest)", (ELASTICA,)),
+    Fault("fit-tolerance-no-length", "the fit tolerance is the centerline tolerance itself, a length for a curvature",
+          "simulate/solvers/elastica.py", "return max(tolerance / length ** 2,", "return max(tolerance,", (ELASTICA,)),
     Fault("design-normal-flipped", "the target's coordinate along the start's normal taken with the wrong sign",
           "simulate/families.py", "return canonical[1], x0 - canonical[0]", "return canonical[1], canonical[0] - x0", (ELASTICA,)),
     Fault("stability-straight-full", "the straight rod tested on the full, degenerate system", "simulate/solvers/stability.py",
