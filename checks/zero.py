@@ -105,9 +105,10 @@ def numeric_layer(expr, seed=0, points=POINTS, digits=DIGITS):
     values, scales = numeric_values(expr, seed, points, digits)
     method = f"numeric ({digits} digits, {points} points)"
     worst = max(values)
-    if all(v <= mpmath.mpf(10) ** (10 - digits) * max(sc, 1) for v, sc in zip(values, scales)):
+    # relative to the sum of the terms' magnitudes only: an absolute floor would call small terms zero
+    if all(v <= mpmath.mpf(10) ** (10 - digits) * sc for v, sc in zip(values, scales)):
         return ZeroTest(True, method, float(worst))
-    if any(v > mpmath.mpf(10) ** (-digits // 3) * max(sc, 1e-30) for v, sc in zip(values, scales)):
+    if any(v > mpmath.mpf(10) ** (-digits // 3) * sc for v, sc in zip(values, scales)):
         return ZeroTest(False, method, float(worst))
     return ZeroTest(None, method, float(worst))
 

@@ -42,3 +42,11 @@ def test_a_small_term_that_survives_the_rewrites_is_nonzero():
 
 def test_one_nonzero_component_makes_the_vector_nonzero():
     assert all_zero([B(s) - B(s), B(s) * kF(s)]).zero is False
+
+
+def test_the_numeric_layer_has_no_absolute_floor():
+    """Small terms that do not cancel are not zero, whatever their size: the test is relative to their magnitudes."""
+    from checks.zero import numeric_layer
+
+    assert numeric_layer(Rational(1, 10 ** 45) * (1 + s ** 2)).zero is False
+    assert numeric_layer(Rational(1, 10 ** 45) * B(s) * (1 + s ** 2)).zero is False
