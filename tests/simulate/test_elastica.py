@@ -336,13 +336,18 @@ def _noisy_target(tmp_path, noise, seed=0):
 
 
 @pytest.mark.parametrize("noise", [0.0, 1e-15, 1e-9, 1e-3])
-def test_a_fit_is_used_only_within_its_tolerance_and_noise_is_refused_with_its_level(tmp_path, noise):
-    """The fit's residual against its tolerance (tolerance / L^2): met, or the run refused, naming the noise level."""
+def test_a_fit_meets_its_tolerance_or_says_the_noise_level_it_was_fitted_to(tmp_path, noise):
+    """The fit's residual against its tolerance (tolerance / L^2, a curvature): met, or the samples' noise
+    level estimated, reported and warned about; never a fit passed off as within a tolerance it misses."""
     scene = _noisy_target(tmp_path, noise)
     tolerance = 1e-10 / 40 ** 2
+    summary = rods.compute(scene).summary
+    constants = summary["constants"]
+    assert constants["fit_tolerance"] == pytest.approx(tolerance)
     if noise * 4 < tolerance:  # the noise (four standard deviations) is inside the tolerance
-        constants = rods.compute(scene).summary["constants"]
-        assert constants["fit_residual"] <= constants["fit_tolerance"] == pytest.approx(tolerance)
+        assert constants["fit_residual"] <= constants["fit_tolerance"] and "fit_noise" not in constants
+        assert not any(w.startswith("target_csv") for w in summary["warnings"])
     else:
-        with pytest.raises(SceneError, match=r"target_csv: no Chebyshev series .* the best misses by (\S+) at degree"):
-            rods.compute(scene)
+        assert constants["fit_residual"] > constants["fit_tolerance"]
+        assert 0.5 * noise < constants["fit_noise"] < 2 * noise  # the standard deviation drawn, estimated
+        assert any(w.startswith("target_csv") and f"{constants['fit_noise']:.3g}" in w for w in summary["warnings"])

@@ -131,7 +131,7 @@ def test_a_noisy_target_is_fitted_to_its_noise_level_and_says_so(tmp_path):
     constants, spread = result.summary["constants"], noise / math.sqrt(3)
     assert 0.5 * spread < constants["fit_noise"] < 2 * spread  # the noise level, estimated
     [warning] = result.summary["warnings"]
-    assert warning.startswith("target_csv: no Chebyshev fit meets 1e-08 at every sample") and f"scatter by about {constants['fit_noise']:.3g}" in warning
+    assert warning.startswith(f"target_csv: no Chebyshev fit meets {constants['fit_tolerance']:.3g} at every sample") and f"scatter by about {constants['fit_noise']:.3g}" in warning
     truth = 0.3 + 0.1 * numpy.cos(2 * numpy.pi * result.s / 10.5)
     assert numpy.max(numpy.abs(result["stiffness"][:, 1] - truth)) < 3 * spread  # k_F follows the curve, not the noise
     assert result["stiffness"][:, 0].min() > 0
