@@ -151,8 +151,65 @@ def t6_lancret_branches(result=derived):
                 "pieces join where u' vanishes at isolated points is not covered.", checks, "symbolic")
 
 
+def t7_closed_ring_stability(result=derived):
+    """T7: the second variation of a closed rod has the zero modes of its symmetries, and the twisted
+    homogeneous ring is stable iff M3 R / B < sqrt(3) (Michell), whatever C."""
+    from sympy import Matrix, Rational, sqrt, zeros
+
+    from derive import closed
+    from derive.jacobi import Fb, Fn
+
+    density = result("closed_density_matrix")
+    lagrangian = result("closed_lagrangian")
+    try:
+        closed.closed_stationarity(lagrangian, result("kir1_c"), result("kir1_b"))
+        stationary = True
+    except ValueError:
+        stationary = False
+    operator = closed.closed_jacobi_operator(density)
+    try:
+        rigid = closed.closed_rigid_modes(operator, result("closed_constraint"), result("frenet_rotation"))
+        force = Matrix([Fn(s), Fb(s), f3(s)])
+        rigid_ok = expand(rigid - Matrix([0, 0, 1]).cross(closed.u.cross(force))) == zeros(3, 1)
+    except ValueError:
+        rigid_ok = False
+    try:
+        spin_ok = closed.closed_spin_mode(operator, result("closed_constraint"), density, result("frenet_rotation")) == zeros(3, 1)
+    except ValueError:
+        spin_ok = False
+    modes = result("closed_ring_modes").subs({K: 1, closed.Bh: 1})
+    threshold = result("closed_ring_thresholds").rhs
+    singular, sides = [], []
+    for k in (2, 3, 4):
+        m = threshold.subs(closed.mode, k)
+        for c in (Rational(1, 3), Rational(3, 2), 5):
+            at = modes.subs({closed.mode: k, closed.Ch: c})
+            singular.append(_identity(at.subs(M3, m).det()))
+            sides.append(at.subs(M3, m * Rational(99, 100)).is_positive_definite is True
+                         and at.subs(M3, m * Rational(101, 100)).is_positive_definite is False)
+    constraint = result("closed_ring_constraint")
+    checks = [
+        ("the first variation of W - F . d3 is minus (kir1_b): F is the multiplier of closure", stationary),
+        ("the w' w' block of H is the Legendre matrix diag(B, B, C)", density[3:, 3:] == result("jac_legendre")),
+        ("a rotation fixed in space gives J u = t x (u x F), the closure gradient (zero mode)", rigid_ok),
+        ("the spin u = c t gives q = 0 and J u = 0 (zero mode)", spin_ok),
+        ("ring modes |k| >= 2 meet no constraint, k = 0, 1 do",
+         all(constraint.subs(closed.mode, k) == zeros(3, 3) for k in (2, 3, 5))
+         and all(constraint.subs(closed.mode, k) != zeros(3, 3) for k in (0, 1))),
+        ("det H_k = 0 at M3 R / B = m_k for k = 2, 3, 4 and C = 1/3, 3/2, 5", all(x is True for x in singular)),
+        ("H_k positive definite 1% below m_k and not 1% above", all(sides)),
+        ("m_k is free of C and its smallest value over k >= 2 is sqrt(3)",
+         not threshold.has(closed.Ch) and result("closed_michell").rhs == sqrt(3)
+         and all(threshold.subs(closed.mode, k) > sqrt(3) for k in (3, 4, 10))),
+    ]
+    return _row("T7 closed ring: Michell sqrt(3)",
+                "The second variation of a closed rod under frame rotations, with F the multiplier of closure, "
+                "has the rigid rotations and the spin as zero modes; the homogeneous twisted ring is stable iff "
+                "M3 R / B < sqrt(3), whatever C.", checks, "symbolic")
+
+
 THEOREMS = (t1_ring_exists_iff, t2_ring_only_planar, t3_circular_helix, t4_free_standing, t5_homogeneous_lancret,
-            t6_lancret_branches)
+            t6_lancret_branches, t7_closed_ring_stability)
 
 
 def check_theorems():

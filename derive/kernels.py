@@ -10,6 +10,7 @@ from sympy import Abs, Add, Derivative, Rational, Symbol, UnevaluatedExpr, expan
 from sympy.codegen.cfunctions import hypot
 from sympy.core.function import AppliedUndef
 
+from .closed import mode
 from .elastica import START_RATES, X, Y, Fx, Fy, v0
 from .jacobi import Fb, Fn
 from .model import A0, B, B0, C, C0, D, K, M3, beta, c, energy, f3, kF, kappa0, lam, s, s0, tau, tau0, theta, w
@@ -23,6 +24,7 @@ SYMBOL_NAMES = {
     B0: "ring_b0", C0: "ring_c0", c: "moment_constant", kappa0: "helix_curvature", tau0: "helix_torsion",
     lam: "lancret_lambda", energy: "lancret_energy", D: "lancret_D", s0: "lancret_s0",
     Fx: "force_x", Fy: "force_y", v0: "moment_at_0", START_RATES[0]: "moment_d1_at_0", START_RATES[1]: "moment_d2_at_0",
+    mode: "mode",
 }
 
 
@@ -76,6 +78,7 @@ ORDER = (
     "ring_c0", "helix_curvature", "helix_torsion", "lancret_w", "lancret_w_d1", "lancret_w_d2", "lancret_w_d3",
     "lancret_w_at_0", "lancret_lambda", "lancret_energy", "lancret_D", "lancret_s0", "branch_sign",
     "turning_angle", "position_x", "position_y", "force_x", "force_y", "moment_at_0", "moment_d1_at_0", "moment_d2_at_0",
+    "mode",
 )
 
 
@@ -165,6 +168,7 @@ def kernels():
         *elastica_kernels(),
         *helix_design_kernels(),
         *jacobi_kernels(),
+        *closed_kernels(),
     )
 
 
@@ -215,6 +219,18 @@ def jacobi_kernels():
         kernel("jacobi_matrix_straight", "jac_straight",
                "A(s) on a straight rod, without delta x . t and delta F . t: (10, 10).", result("jac_straight"),
                "B and C must be positive."),
+    )
+
+
+def closed_kernels():
+    """The second variation of a closed rod on the Frenet frame (closed_density_matrix) and the ring's mode thresholds."""
+    return (
+        kernel("closed_density_matrix", "closed_density_matrix",
+               "H(s) of q = z^T H z, z = (u, u'), u = w on (n, b, t): the second variation of a closed rod, (6, 6).",
+               result("closed_density_matrix"), "B and C must be positive for the form to be bounded below."),
+        kernel("ring_mode_threshold", "closed_ring_thresholds",
+               "M3 R / B at which mode k of the homogeneous twisted ring loses stability: sqrt(k^2 - 1), any C.",
+               result("closed_ring_thresholds").rhs, "Defined for |k| >= 1; modes 0 and +-1 meet the closure constraint."),
     )
 
 

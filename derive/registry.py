@@ -6,7 +6,7 @@ the paper's `\\label`s; the few steps the paper does in prose carry descriptive 
 from dataclasses import dataclass
 from functools import cache
 
-from . import appendix, elastica, frenet, helical, inverse, jacobi, lancret, planar, statics
+from . import appendix, closed, elastica, frenet, helical, inverse, jacobi, lancret, planar, statics
 
 CHAIN = (
     # Vector statics and the component equations (Sec. II)
@@ -132,6 +132,33 @@ CHAIN = (
      "turn each block by (def_xi), substitute, sin^2 + cos^2 = 1", jacobi.jac_frenet),
     ("jac_straight", ("jac_frenet",), "k_F = 0, drop the two axial unknowns", jacobi.jac_straight),
     ("jac_clamped", ("jac_system",), "definition: w(0) = 0, delta x(0) = 0, unit (delta F(0), delta M(0))", jacobi.jac_clamped),
+    # The stability of closed rods: the constrained second variation (not in the paper)
+    ("closed_directors", (), "definition: d_i turned by exp(eps w x), second order in eps", closed.closed_directors),
+    ("closed_strain", ("closed_directors", "dis", "jac_strain"), "k_i = d_(i+1)' . d_(i+2), second order in eps",
+     closed.closed_strain),
+    ("closed_lagrangian", ("kir1_c", "closed_strain", "closed_directors", "F"),
+     "W = k . M / 2 minus F . d3 (F the multiplier of closure)", closed.closed_lagrangian),
+    ("closed_stationarity", ("closed_lagrangian", "kir1_c", "kir1_b"),
+     "first order in eps, integrate by parts: minus (kir1_b)", closed.closed_stationarity),
+    ("closed_second_variation", ("closed_lagrangian",), "second eps-derivative at eps = 0", closed.closed_second_variation),
+    ("closed_frenet", ("closed_second_variation", "def_xi", "hel_k1", "hel_k2", "k3", "F_frenet", "twist_rate"),
+     "w = R^T u with R from (def_xi), substitute, sin^2 + cos^2 = 1", closed.closed_frenet),
+    ("closed_density_matrix", ("closed_frenet",), "half the Hessian in (u, u')", closed.closed_density_matrix),
+    ("closed_constraint", ("closed_directors",), "first order of int d3 ds = 0, on (n, b, t)", closed.closed_constraint),
+    ("closed_jacobi_operator", ("closed_density_matrix",), "half the Euler-Lagrange expression of q",
+     closed.closed_jacobi_operator),
+    ("closed_rigid_modes", ("closed_jacobi_operator", "closed_constraint", "frenet_rotation"),
+     "u' = -omega x u; F' = 0 in space and M' = F x t", closed.closed_rigid_modes),
+    ("closed_spin_mode", ("closed_jacobi_operator", "closed_constraint", "closed_density_matrix", "frenet_rotation"),
+     "u = c t, c constant; F' = 0 in space and M' = F x t", closed.closed_spin_mode),
+    ("closed_ring_density", ("closed_density_matrix", "ring_curvature", "ring", "f3per", "F2"),
+     "A0 = B0 = 0, tau_F = 0, C constant", closed.closed_ring_density),
+    ("closed_ring_modes", ("closed_ring_density",), "u = u_k exp(i k K s): Z^H H Z", closed.closed_ring_modes),
+    ("closed_ring_constraint", ("closed_constraint", "ring_curvature"), "integrate mode k on the ring, in space",
+     closed.closed_ring_constraint),
+    ("closed_ring_thresholds", ("closed_ring_modes",), "det H_k = 0, solve for M3 R / B, smallest positive root",
+     closed.closed_ring_thresholds),
+    ("closed_michell", ("closed_ring_thresholds",), "increasing in k: the value at k = 2", closed.closed_michell),
 )
 
 
@@ -145,6 +172,7 @@ PARTS = (
     ("lancret_separation", "Beyond the paper: the Lancret branch with (B tau_F)' != 0", False),
     ("elastica_nleq", "Beyond the paper: the inhomogeneous elastica and inverse design", False),
     ("jac_directors", "Beyond the paper: the second variation (Jacobi equations)", False),
+    ("closed_directors", "Beyond the paper: the stability of closed rods", False),
 )
 
 

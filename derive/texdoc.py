@@ -33,14 +33,24 @@ VECTORS = {  # label: (left side, basis, the components are a residual set to ze
     "jac_force": (r"\delta\mathbf{F}'", DIRECTORS, True),
     "jac_moment_balance": (r"(\delta\mathbf{M}' - \delta(\mathbf{F}\times\mathbf{d}_3))", DIRECTORS, True),
     "jac_position": (r"(\delta\mathbf{x}' - \delta\mathbf{d}_3)", DIRECTORS, True),
+    "closed_strain": (r"\mathbf{k}(\epsilon)", DIRECTORS, False),
+    "closed_stationarity": (r"\mathcal{E}", DIRECTORS, False),
+    "closed_constraint": (r"\mathbf{u}\times\mathbf{t}", FRENET, False),
+    "closed_jacobi_operator": (r"\mathcal{J}\mathbf{u}", FRENET, False),
+    "closed_rigid_modes": (r"\mathcal{J}\mathbf{u}_{\mathrm{rigid}} = \mathbf{t}\times(\mathbf{u}\times\mathbf{F})", FRENET, False),
+    "closed_spin_mode": (r"\mathcal{J}(c\,\mathbf{t})", FRENET, False),
 }
 MATRICES = {  # label: what the matrix is
     "def_xi": r"(\mathbf{d}_1\;\mathbf{d}_2\;\mathbf{d}_3) = (\mathbf{n}\;\mathbf{b}\;\mathbf{t})",
     "jac_directors": r"(\mathbf{d}_i + \epsilon\,\mathbf{w}\times\mathbf{d}_i)_{i=1,2,3} = (\mathbf{d}_1\;\mathbf{d}_2\;\mathbf{d}_3)",
     "jac_legendre": r"\frac{\partial^2 W}{\partial k_i\,\partial k_j} = \frac{\partial\,\delta M_i}{\partial w_j'} =",
     "jac_clamped": r"Y(0) =",
+    "closed_directors": r"(\mathbf{d}_i(\epsilon))_{i=1,2,3} =",
+    "closed_ring_modes": r"H_k =",
+    "closed_ring_constraint": r"\left(\int_0^{2\pi R} e^{i k s / R}\,\mathbf{e}_j\times\mathbf{t}\,ds\right)_{j=1,2,3} =",
 }
-SPARSE = {"jac_system": "A", "jac_frenet": r"\bar{A}", "jac_straight": r"\bar{A}^{\mathrm{straight}}"}  # by nonzero entry
+SPARSE = {"jac_system": "A", "jac_frenet": r"\bar{A}", "jac_straight": r"\bar{A}^{\mathrm{straight}}",
+          "closed_density_matrix": "H", "closed_ring_density": r"H^{\mathrm{ring}}"}  # by nonzero entry
 
 
 def tex_text(text):

@@ -837,6 +837,41 @@ def jacobi_matrix_straight(bending, twisting, torsion, force_normal, force_binor
     return mpmath.matrix([[0, common_1, 0, 0, 0, 0, 0, common_0, 0, 0], [-common_1, 0, 0, 0, 0, 0, 0, 0, common_0, 0], [0, 0, 0, 0, 0, 0, 0, 0, 0, 1/twisting], [0, 1, 0, 0, torsion, 0, 0, 0, 0, 0], [-1, 0, 0, common_2, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, torsion, 0, 0, 0], [0, 0, 0, 0, 0, common_2, 0, 0, 0, 0], [tension, 0, 0, 0, 0, 0, 1, 0, torsion, 0], [0, tension, 0, 0, 0, -1, 0, common_2, 0, 0], [-force_normal, -force_binormal, 0, 0, 0, 0, 0, 0, 0, 0]])
 
 
+def closed_density_matrix(bending, twisting, curvature, torsion, force_normal, force_binormal, tension, torsional_moment):
+    """H(s) of q = z^T H z, z = (u, u'), u = w on (n, b, t): the second variation of a closed rod, (6, 6).
+
+    From (closed_density_matrix). B and C must be positive for the form to be bounded below.
+    """
+    bending = mpmath.mpmathify(bending)
+    twisting = mpmath.mpmathify(twisting)
+    curvature = mpmath.mpmathify(curvature)
+    torsion = mpmath.mpmathify(torsion)
+    force_normal = mpmath.mpmathify(force_normal)
+    force_binormal = mpmath.mpmathify(force_binormal)
+    tension = mpmath.mpmathify(tension)
+    torsional_moment = mpmath.mpmathify(torsional_moment)
+    common_0 = curvature**2
+    common_1 = bending*torsion**2 + tension - torsion*torsional_moment
+    common_2 = -mpmath.mpf(1)/mpmath.mpf(2)*force_normal
+    common_3 = bending*torsion
+    common_4 = common_3 - mpmath.mpf(1)/mpmath.mpf(2)*torsional_moment
+    common_5 = (mpmath.mpf(1)/mpmath.mpf(2))*curvature
+    common_6 = bending*common_5
+    common_7 = common_6 - curvature*twisting
+    common_8 = -common_3*common_5 + (mpmath.mpf(1)/mpmath.mpf(2))*curvature*torsional_moment - mpmath.mpf(1)/mpmath.mpf(2)*force_binormal
+    common_9 = -common_4
+    return mpmath.matrix([[-bending*common_0 + common_0*twisting + common_1, 0, common_2, 0, common_4, common_7], [0, common_1, common_8, common_9, 0, 0], [common_2, common_8, 0, common_6, 0, 0], [0, common_9, common_6, bending, 0, 0], [common_4, 0, 0, 0, bending, 0], [common_7, 0, 0, 0, 0, twisting]])
+
+
+def ring_mode_threshold(mode):
+    """M3 R / B at which mode k of the homogeneous twisted ring loses stability: sqrt(k^2 - 1), any C.
+
+    From (closed_ring_thresholds). Defined for |k| >= 1; modes 0 and +-1 meet the closure constraint.
+    """
+    mode = mpmath.mpmathify(mode)
+    return mpmath.sqrt(mode**2 - 1)
+
+
 ARGUMENTS = {
     'generalized_helix_curvature': ('bending', 'torsional_moment', 'lancret_ratio'),
     'generalized_helix_curvature_d1': ('bending', 'bending_d1', 'torsional_moment', 'lancret_ratio'),
@@ -903,6 +938,8 @@ ARGUMENTS = {
     'inverse_helix_energy_residual': ('torsion', 'torsion_d1', 'lancret_ratio', 'lancret_lambda', 'lancret_energy', 'lancret_D'),
     'jacobi_matrix': ('bending', 'twisting', 'curvature', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
     'jacobi_matrix_straight': ('bending', 'twisting', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
+    'closed_density_matrix': ('bending', 'twisting', 'curvature', 'torsion', 'force_normal', 'force_binormal', 'tension', 'torsional_moment'),
+    'ring_mode_threshold': ('mode',),
 }
 
 SOURCES = {
@@ -971,4 +1008,6 @@ SOURCES = {
     'inverse_helix_energy_residual': 'inverse_helix_energy',
     'jacobi_matrix': 'jac_frenet',
     'jacobi_matrix_straight': 'jac_straight',
+    'closed_density_matrix': 'closed_density_matrix',
+    'ring_mode_threshold': 'closed_ring_thresholds',
 }

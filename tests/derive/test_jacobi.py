@@ -65,4 +65,7 @@ def test_the_branch_starts_from_the_papers_statics():
     labels = [step.label for step in lineage("jac_frenet")]
     for needed in ("F", "kir1_c", "dis", "def_xi", "hel_k1", "hel_k2", "k3", "twist_rate", "F_frenet"):
         assert needed in labels
-    assert list(derivation())[-1] == "jac_clamped"
+    from derive.registry import parts
+    owner = parts()
+    jacobi_part = [label for label in derivation() if owner[label] == owner["jac_frenet"]]
+    assert jacobi_part[-1] == "jac_clamped"

@@ -43,6 +43,9 @@ SWEEP_SIGNALS = "tests/simulate/test_sweep_signals.py"
 API = "tests/test_api.py"
 NAMES_AND_FILES = "tests/simulate/test_names_and_files.py"
 VERDICTS = "tests/simulate/test_verdicts.py"
+CLOSED_DERIVE = "tests/derive/test_closed.py"
+CLOSED_CHECK = "tests/checks/test_closed_check.py"
+CLOSED_KERNELS = "tests/generated/test_closed_kernels.py"
 
 FAULTS = (
     # the derivation (regenerated)
@@ -311,4 +314,11 @@ FAULTS = (
           "if not text.isascii():  # Python folds", "if False:  # Python folds", (NAMES_AND_FILES,)),
     Fault("csv-anywhere", "target_csv read from any folder", "simulate/scene/schema.py",
           "if not any(path.is_relative_to(root) for root in roots):", "if False:", (NAMES_AND_FILES,)),
+    # the stability of closed rods
+    Fault("closed-no-multiplier", "the closed rod's Lagrangian without the closure constraint's multiplier",
+          "derive/closed.py", "return along - force.dot(directors[:, 2])", "return along",
+          (CLOSED_DERIVE, CLOSED_CHECK), True),
+    Fault("closed-swapped-force", "the multiplier's normal and binormal components swapped on the Frenet frame",
+          "derive/closed.py", "[frenet_force[0] - Fn(s), frenet_force[1] - Fb(s)]",
+          "[frenet_force[0] - Fb(s), frenet_force[1] - Fn(s)]", (CLOSED_DERIVE, CLOSED_KERNELS), True),
 )
