@@ -169,11 +169,12 @@ RING_DERIVATIVES = {"ring_stiffness_d2": lambda v, f: f + v["ring_curvature"] **
 
 
 # checked in tests/generated/test_jacobi_kernels.py against a finite-difference linearisation of the statics
-LINEARISED = {"jacobi_matrix", "jacobi_matrix_straight"}
+LINEARISED = {"jacobi_matrix", "jacobi_matrix_straight"}  # tests/generated/test_jacobi_kernels.py
+SECOND_VARIATION = {"closed_density_matrix", "ring_mode_threshold"}  # tests/generated/test_closed_kernels.py
 
 
 def test_every_kernel_has_an_independent_oracle():
-    assert set(NAMES) == set(ORACLES) | set(DERIVATIVES) | LINEARISED
+    assert set(NAMES) == set(ORACLES) | set(DERIVATIVES) | LINEARISED | SECOND_VARIATION
 
 
 @pytest.mark.parametrize("name", sorted(ORACLES) + sorted(RING_DERIVATIVES))

@@ -39,6 +39,8 @@ def _inputs(kernel, rng, scale=1.0):
     values = {str(a): _draw(str(a), rng, 1.0 if str(a) == "s" else scale) for a in kernel.arguments}
     if kernel.name.startswith(("inverse_helix_lancret", "inverse_helix_energy")) and "torsion" in values:
         values["torsion"] = abs(values["torsion"])  # q = tau_F^(-1/2)
+    if kernel.name == "ring_mode_threshold":  # defined for |k| >= 1
+        values["mode"] = 1 + abs(values["mode"])
     if kernel.name == "lancret_half_width":  # an inner branch exists: 2 E lambda^2 M3^2 > 1 + beta^2
         values["lancret_energy"] = (1 + values["lancret_ratio"] ** 2) / (values["lancret_lambda"] * values["torsional_moment"]) ** 2
     return values

@@ -1,0 +1,345 @@
+"""The stability of a closed planar rod: the constrained second variation (closed_density_matrix).
+
+A perturbation turns the frame by w; u is w on the Frenet frame (n, b, t), which closes on a closed
+planar curve even when the material frame does not (a total twist that is not a whole number of
+turns), so u is periodic. The second variation is int z^T H z ds, z = (u, u'), on the u with
+int u x t ds = 0 (the linearised closure; the internal force is its multiplier). Its zero modes are
+the three rigid rotations u = E(s)^T Omega (E = (n b t) in space) and the spin u = t.
+
+Two methods:
+- spectral Rayleigh-Ritz on periodic Fourier modes: H sampled on a uniform grid (the trapezoid rule
+  is exact for the modes and spectrally accurate for H), restricted to the admissible perturbations
+  L2-orthogonal to the zero modes; the number of modes is doubled until the lowest eigenvalues agree;
+- monodromy: the constrained Jacobi equations J u - lambda u = t x mu (mu constant in space) as a
+  first-order system for (u, p = H_u'u u + H_u'u' u'), shot over one period; lambda is an eigenvalue
+  exactly where the 9 x 9 matrix of periodicity and closure is singular. Its determinant D(lambda)
+  is entire, so the eigenvalues in [lower bound, -delta] are counted with multiplicity by the
+  argument principle on a circle through both ends.
+
+Eigenvalues are reported for the L2 normalisation int |w|^2 ds = 1, divided by the scale
+(2 pi / L)^2 <B> (<B> the mean of B): for the homogeneous ring of one turn, lambda R^2 / B.
+"""
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy
+
+from generated import numpy_kernels as kernels
+
+RELATIVE_TARGET = 1e-10  # on the lowest eigenvalues, relative to the scale
+START_MODES, MAX_MODES = 16, 256
+EIGENVALUES_REPORTED = 6
+RANK_TOLERANCE = 1e-9  # constraint rows: singular values below this fraction of the largest are dependent
+ZERO_MODES = ("rotation about e_x", "rotation about e_y", "rotation about e_z", "spin about the tangent")
+
+
+@dataclass
+class ClosedRod:
+    """A closed planar equilibrium: k_F(s) > 0 periodic with whole turns, tau_F = 0, F from (F2)."""
+    length: float
+    bending: Callable  # bending(x, order) = B^(order)(x)
+    twisting: Callable
+    curvature: Callable
+    curvature_d1: Callable
+    tension: Callable
+    torsional_moment: float
+
+
+@dataclass
+class Sampled:
+    s: numpy.ndarray
+    weight: float
+    density: numpy.ndarray  # (Q, 6, 6)
+    frame: numpy.ndarray  # (Q, 3, 3), columns n, b, t in space
+    scale: float
+    force: numpy.ndarray  # (Q, 3) F in space
+
+
+@dataclass
+class ClosedStability:
+    stable: bool  # None when undecided
+    index: int
+    eigenvalues: list  # lowest, normalised
+    error: float  # estimate on the normalised eigenvalues (difference of the last two mode counts)
+    modes: int
+    zero_mode_residual: float
+    scale: float
+    note: str = ""
+    spectra: dict = field(default_factory=dict)  # modes -> lowest normalised eigenvalues
+
+
+def turning_angle(curvature, length, points):
+    """theta(s) = int_0^s k_F on a uniform periodic grid: mean rate times s plus the FFT antiderivative of the rest."""
+    values = curvature(points)
+    mean = float(numpy.mean(values))
+    spectrum = numpy.fft.rfft(values - mean)
+    frequencies = 2j * numpy.pi * numpy.fft.rfftfreq(points.size, d=length / points.size)
+    integral = numpy.zeros_like(spectrum)
+    integral[1:] = spectrum[1:] / frequencies[1:]
+    periodic = numpy.fft.irfft(integral, n=points.size)
+    return mean * points + periodic - periodic[0], mean
+
+
+def sample(rod, points_count):
+    """H, the space frame and F on a uniform grid of points_count points of [0, L)."""
+    L = rod.length
+    s = numpy.arange(points_count) * (L / points_count)
+    B, dB, C = rod.bending(s), rod.bending(s, 1), rod.twisting(s)
+    kF, dkF, M3 = rod.curvature(s), rod.curvature_d1(s), rod.torsional_moment
+    zero = numpy.zeros_like(s)
+    normal = kernels.force_normal(B, dB, kF, dkF)
+    binormal = kernels.force_binormal(B, kF, zero, M3)
+    tension = rod.tension(s)
+    density = kernels.closed_density_matrix(B, C, kF, zero, normal, binormal, tension, M3)  # (Q, 6, 6)
+    theta, _ = turning_angle(rod.curvature, L, s)
+    t = numpy.stack([numpy.cos(theta), numpy.sin(theta), zero], axis=-1)
+    n = numpy.stack([-numpy.sin(theta), numpy.cos(theta), zero], axis=-1)
+    b = numpy.broadcast_to([0.0, 0.0, 1.0], t.shape)
+    frame = numpy.stack([n, b, t], axis=-1)
+    force = normal[:, None] * n + binormal[:, None] * b + tension[:, None] * t
+    scale = (2 * numpy.pi / L) ** 2 * float(numpy.mean(B))
+    return Sampled(s, L / points_count, density, frame, scale, force)
+
+
+def fourier(s, length, modes):
+    """L2-orthonormal real Fourier basis (Q, 2 modes + 1) and its derivative."""
+    j = numpy.arange(1, modes + 1)
+    angle = 2 * numpy.pi * numpy.outer(s, j) / length
+    rate = 2 * numpy.pi * j / length
+    c, d = numpy.sqrt(2 / length), numpy.sqrt(1 / length)
+    basis = numpy.hstack([numpy.full((s.size, 1), d), c * numpy.cos(angle), c * numpy.sin(angle)])
+    derivative = numpy.hstack([numpy.zeros((s.size, 1)), -c * rate * numpy.sin(angle), c * rate * numpy.cos(angle)])
+    return basis, derivative
+
+
+def stiffness_matrix(sampled, basis, derivative):
+    """int z^T H z ds on the basis of (u1, u2, u3) modes: (3m, 3m)."""
+    q, m = basis.shape
+    lifted = numpy.zeros((q, 6, 3 * m))  # z = (u, u') of each basis function at each point
+    for c in range(3):
+        lifted[:, c, c * m:(c + 1) * m] = basis
+        lifted[:, 3 + c, c * m:(c + 1) * m] = derivative
+    applied = numpy.matmul(sampled.density, lifted)
+    matrix = sampled.weight * (lifted.reshape(6 * q, 3 * m).T @ applied.reshape(6 * q, 3 * m))
+    return (matrix + matrix.T) / 2
+
+
+def closure_rows(sampled, basis):
+    """int u x t ds = int (u2 n - u1 b) ds in space: three rows on the basis."""
+    m = basis.shape[1]
+    rows = numpy.zeros((3, 3 * m))
+    n, b = sampled.frame[:, :, 0], sampled.frame[:, :, 1]
+    rows[:, m:2 * m] = sampled.weight * n.T @ basis
+    rows[:, 0:m] = -sampled.weight * b.T @ basis
+    return rows
+
+
+def zero_mode_fields(sampled):
+    """u of the rigid rotations about e_x, e_y, e_z (E^T e_j) and of the spin (0, 0, 1): (4, Q, 3)."""
+    rigid = [sampled.frame[:, j, :] for j in range(3)]  # row j of E: the Frenet components of e_j
+    spin = numpy.zeros_like(rigid[0])
+    spin[:, 2] = 1.0
+    return numpy.stack(rigid + [spin])
+
+
+def zero_mode_rows(sampled, basis):
+    fields = zero_mode_fields(sampled)
+    return numpy.stack([numpy.concatenate([sampled.weight * basis.T @ f[:, c] for c in range(3)]) for f in fields])
+
+
+def _null_space(rows):
+    _, singular, vt = numpy.linalg.svd(rows)
+    rank = int(numpy.sum(singular > RANK_TOLERANCE * singular[0]))
+    return vt[rank:].T, rank
+
+
+def constrained_spectrum(sampled, modes, remove_zero_modes=True, closure=True):
+    """Eigenvalues (ascending, normalised) of the second variation on the admissible Fourier space."""
+    basis, derivative = fourier(sampled.s, sampled.s.size * sampled.weight, modes)
+    matrix = stiffness_matrix(sampled, basis, derivative)
+    rows = [closure_rows(sampled, basis)] if closure else []
+    if remove_zero_modes:
+        rows.append(zero_mode_rows(sampled, basis))
+    if rows:
+        null, _ = _null_space(numpy.vstack(rows))
+        matrix = null.T @ matrix @ null
+    return numpy.linalg.eigvalsh(matrix) / sampled.scale, matrix
+
+
+def zero_mode_residual(sampled, modes):
+    """Largest |projected J z0| / (|A| |z0|) of the four zero modes on the admissible space: 0 for true zero modes."""
+    basis, derivative = fourier(sampled.s, sampled.s.size * sampled.weight, modes)
+    matrix = stiffness_matrix(sampled, basis, derivative)
+    null, _ = _null_space(closure_rows(sampled, basis))
+    projected = null.T @ matrix @ null
+    worst = 0.0
+    for row in zero_mode_rows(sampled, basis):
+        coefficients = null.T @ row  # the mode's coordinates on the admissible basis (orthonormal)
+        worst = max(worst, float(numpy.linalg.norm(projected @ coefficients)
+                                 / (numpy.max(numpy.abs(numpy.linalg.eigvalsh(projected))) * numpy.linalg.norm(coefficients))))
+    return worst
+
+
+def points_for(modes):
+    return max(256, 8 * (2 * modes + 1))
+
+
+def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
+    """Modes doubled until the lowest eigenvalues move by at most target (relative to the scale)."""
+    spectra, modes, previous = {}, start, None
+    while True:
+        sampled = sample(rod, points_for(modes))
+        values, _ = constrained_spectrum(sampled, modes)
+        spectra[modes] = values[:EIGENVALUES_REPORTED]
+        if previous is not None:
+            error = float(numpy.max(numpy.abs(values[:EIGENVALUES_REPORTED] - previous[:EIGENVALUES_REPORTED])))
+            if error <= target * max(1.0, abs(values[0])) or 2 * modes > limit:
+                break
+        previous, modes = values, 2 * modes
+    residual = zero_mode_residual(sampled, modes)
+    lowest = values[:EIGENVALUES_REPORTED]
+    index = int(numpy.sum(values < -error))
+    undecided = bool(numpy.any(numpy.abs(values) <= error))
+    note = ""
+    if error > target * max(1.0, abs(values[0])):
+        note = f"the lowest eigenvalues moved by {error:.3g} from {modes // 2} to {modes} modes (limit {limit})"
+    if undecided:
+        note = (note + "; " if note else "") + f"an eigenvalue lies within its error {error:.3g} of 0: undecided"
+    return ClosedStability(None if undecided else index == 0, index, [float(v) for v in lowest], error, modes,
+                           residual, sampled.scale, note, {k: [float(x) for x in v] for k, v in spectra.items()})
+
+
+def critical_torsional_moment(rod_at, bound, modes=START_MODES):
+    """Smallest M3 in (0, bound] where the ring loses stability: H is affine in M3, so the reduced matrix
+    is A0 + M3 A1 and the answer is the smallest positive root of the pencil (None if above bound).
+
+    rod_at(M3) -> ClosedRod. Modes are doubled until the root moves by at most RELATIVE_TARGET.
+    """
+    previous = None
+    while True:
+        sampled0, sampled1 = sample(rod_at(0.0), points_for(modes)), sample(rod_at(1.0), points_for(modes))
+        _, a0 = constrained_spectrum(sampled0, modes)
+        _, a_one = constrained_spectrum(sampled1, modes)
+        slope = a_one - a0
+        lowest = numpy.linalg.eigvalsh(a0)[0]
+        if lowest <= 0:
+            return 0.0, 0.0, modes  # unstable (or neutral) already without torsion
+        factor = numpy.linalg.cholesky(a0)
+        inverse = numpy.linalg.inv(factor)
+        pencil = numpy.linalg.eigvalsh(inverse @ slope @ inverse.T)
+        roots = [-1 / mu for mu in pencil if mu < 0]
+        value = min(roots) if roots else numpy.inf
+        if previous is not None and (abs(value - previous) <= RELATIVE_TARGET * abs(value) or 2 * modes > MAX_MODES
+                                     or (numpy.isinf(value) and numpy.isinf(previous))):
+            error = abs(value - previous) if numpy.isfinite(value) else 0.0
+            return (None if value > bound else float(value)), float(error), modes
+        previous, modes = value, 2 * modes
+
+
+# ---- the second method: monodromy of the constrained Jacobi equations ----
+
+ROTATE = numpy.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # u -> u x t on (n, b, t)
+CONTOUR_START, CONTOUR_MAX = 128, 8192
+STEP_NORM = 0.05  # h ||A|| at most this on the shooting mesh
+
+
+def jacobi_system(sampled):
+    """The lambda-free part of X' = (A0 - lambda E) X, X = (u, p, c, mu), at the sample points: (Q, 12, 12).
+
+    u' = P^-1 (p - Q u), p' = (R - lambda) u + Q^T u' - t x mu, c' = E (u x t), mu' = 0; with the
+    scalings p -> p l / <B>, c -> c / l, mu -> mu l^2 / <B> (l = L / 2 pi) every block is of order one.
+    """
+    h = sampled.density
+    r, q, p = h[:, :3, :3], h[:, 3:, :3], h[:, 3:, 3:]
+    pinv = numpy.linalg.inv(p)
+    system = numpy.zeros((h.shape[0], 12, 12))
+    system[:, 0:3, 0:3] = -pinv @ q
+    system[:, 0:3, 3:6] = pinv
+    system[:, 3:6, 0:3] = r - numpy.swapaxes(q, 1, 2) @ pinv @ q
+    system[:, 3:6, 3:6] = numpy.swapaxes(q, 1, 2) @ pinv
+    system[:, 3:6, 9:12] = ROTATE.T @ numpy.swapaxes(sampled.frame, 1, 2)  # t x mu = -(mu x t)
+    system[:, 6:9, 0:3] = sampled.frame @ ROTATE
+    length = sampled.s.size * sampled.weight
+    ell, b = length / (2 * numpy.pi), sampled.scale * (length / (2 * numpy.pi)) ** 2
+    scales = numpy.array([1.0] * 3 + [ell / b] * 3 + [1 / ell] * 3 + [ell ** 2 / b] * 3)
+    return system * scales[None, :, None] / scales[None, None, :], ell / b  # lambda enters the scaled p' as lambda l / <B>
+
+
+def lower_bound(sampled):
+    """min over s of the least eigenvalue of R - Q^T P^-1 Q: no eigenvalue lies below it (normalised)."""
+    h = sampled.density
+    r, q, p = h[:, :3, :3], h[:, 3:, :3], h[:, 3:, 3:]
+    schur = r - numpy.swapaxes(q, 1, 2) @ numpy.linalg.solve(p, q)
+    return float(numpy.min(numpy.linalg.eigvalsh((schur + numpy.swapaxes(schur, 1, 2)) / 2))) / sampled.scale
+
+
+def shooting_matrix(rod, eigenvalues, steps):
+    """The 9 x 9 periodicity-and-closure matrix at each normalised eigenvalue candidate (complex array), by RK4."""
+    sampled = sample(rod, 2 * steps)
+    system, factor = jacobi_system(sampled)
+    system = numpy.concatenate([system, system[:1]])  # s = L is s = 0 (the Frenet frame closes)
+    lam = numpy.asarray(eigenvalues, dtype=complex) * sampled.scale * factor
+    h = rod.length / steps
+    state = numpy.zeros((lam.size, 12, 9), dtype=complex)
+    state[:, list(range(6)) + [9, 10, 11], range(9)] = 1.0
+
+    def rate(index, x):
+        y = system[index] @ x
+        y[:, 3:6] -= lam[:, None, None] * x[:, 0:3]
+        return y
+
+    for step in range(steps):
+        a, m, e = 2 * step, 2 * step + 1, 2 * step + 2
+        k1 = rate(a, state)
+        k2 = rate(m, state + h / 2 * k1)
+        k3 = rate(m, state + h / 2 * k2)
+        k4 = rate(e, state + h * k3)
+        state = state + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    matrix = state[:, :9, :].copy()
+    matrix[:, range(6), range(6)] -= 1.0
+    return matrix
+
+
+def shooting_steps(rod, lowest):
+    sampled = sample(rod, 512)
+    system, factor = jacobi_system(sampled)
+    size = float(numpy.max(numpy.linalg.norm(system, 2, axis=(1, 2)))) + abs(lowest) * sampled.scale * factor
+    return max(256, int(numpy.ceil(rod.length * size / STEP_NORM)))
+
+
+def count_below(rod, gap=1e-6, steps=None):
+    """Eigenvalues (normalised, with multiplicity) in [lower bound, -gap], by the argument principle.
+
+    D(lambda) vanishes to order 4 at lambda = 0 (the zero modes), so D / lambda^4 is entire and its
+    phase is smooth near 0; its winding along a circle through the lower bound and -gap counts the
+    rest. The contour is refined until no phase step exceeds pi / 4 and a doubling agrees.
+    Returns (count, lower bound, distance of the winding from a whole number, contour points).
+    """
+    low = lower_bound(sample(rod, 512)) * 1.05 - gap
+    if low >= -gap:
+        return 0, low, 0.0, 0
+    steps = steps or shooting_steps(rod, low)
+    centre, radius = (low - gap) / 2, (-gap - low) / 2
+
+    def winding(points):
+        circle = centre + radius * numpy.exp(2j * numpy.pi * numpy.arange(points + 1) / points)
+        values = numpy.linalg.det(shooting_matrix(rod, circle, steps)) / circle ** len(ZERO_MODES)
+        increments = numpy.angle(values[1:] / values[:-1])
+        return float(numpy.sum(increments)) / (2 * numpy.pi), float(numpy.max(numpy.abs(increments)))
+
+    points = CONTOUR_START
+    turns, largest = winding(points)
+    while points < CONTOUR_MAX:
+        finer, finer_largest = winding(2 * points)
+        points *= 2
+        if largest < numpy.pi / 4 and round(finer) == round(turns):
+            turns = finer
+            break
+        turns, largest = finer, finer_largest
+    return int(round(turns)), low, abs(turns - round(turns)), points
+
+
+def smallest_singular(rod, eigenvalue, steps):
+    """sigma_min / sigma_max of the shooting matrix at a real normalised eigenvalue: 0 exactly at eigenvalues."""
+    singular = numpy.linalg.svd(shooting_matrix(rod, numpy.array([eigenvalue]), steps)[0], compute_uv=False)
+    return float(singular[-1] / singular[0])
