@@ -23,6 +23,8 @@ from .plan import GRAPH, plan
 from .scene.schema import WANTS, Scene, check, check_wants, nearest
 from .solvers.spectral import DEGREE, antiderivative
 from .solvers.stability import RELATIVE_TARGET, Refused, critical_length, inherit, jacobi_matrix
+from .solvers import closed_stability
+from .scene.schema import closes
 
 EQUILIBRIUM, NOT_EQUILIBRIUM = "equilibrium", "not-an-equilibrium"
 PANEL_LENGTH = 8.0  # the adaptive integrals' first mesh: one panel per 8 units of length
@@ -213,6 +215,8 @@ def stiffness(state):
 
 def stability(state):
     scene, fields = state.scene, state.fields
+    if closes(scene):
+        return closed_rod_stability(state)
     try:
         found = critical_length(jacobi_matrix(scene, fields), scene.length, whole_rod="figure" in scene.want)
         if fields.refined is not None:  # a computed equilibrium: the critical length inherits its error
@@ -242,6 +246,52 @@ def _refusal(scene, refused):
         key = max(rates, key=rates.get)
         where = f"scene {scene.path.name}: [rod] {key} = {getattr(scene, key).text!r}"
     return SceneError(where, f"stability: {refused.reason}")
+
+
+CLOSED_EQUILIBRIUM = 1e-9  # closure gap / L and F's spread / (<B> (2 pi / L)^2) at most this
+CRITICAL_BOUND = 100.0  # critical_torsional_moment is looked for in (0, 100 <B> K]
+
+
+def closed_rod(scene, fields, moment=None):
+    return closed_stability.ClosedRod(scene.length, fields.bending, scene.twisting, fields.curvature, fields.curvature_d1,
+                                      fields.tension, scene.torsional_moment if moment is None else moment)
+
+
+def closed_equilibrium(scene, rod):
+    """Refuse a closed scene that is not a closed equilibrium: its tangents must close and F be constant in space."""
+    sampled = closed_stability.sample(rod, 4096)
+    gap = float(numpy.linalg.norm(numpy.sum(sampled.frame[:, :, 2], axis=0) * sampled.weight)) / scene.length
+    spread = float(numpy.max(numpy.linalg.norm(sampled.force - sampled.force.mean(axis=0), axis=1)))
+    spread /= sampled.scale
+    if gap > CLOSED_EQUILIBRIUM or spread > CLOSED_EQUILIBRIUM:
+        raise SceneError(f"scene {scene.name}: [output] want",
+                         f"'stability' of a closed rod needs a closed equilibrium: the closure gap |int t ds| / L is {gap:.3g} "
+                         f"and the spread of F in space / (<B> (2 pi / L)^2) is {spread:.3g} (both must be <= {CLOSED_EQUILIBRIUM:g})")
+    return gap, spread
+
+
+def closed_rod_stability(state):
+    scene, fields = state.scene, state.fields
+    rod = closed_rod(scene, fields)
+    gap, spread = closed_equilibrium(scene, rod)
+    found = closed_stability.spectral(rod)
+    count, low, distance, _ = closed_stability.count_below(rod)
+    values = {"closed": found, "closure_gap_relative": gap, "force_spread_relative": spread,
+              "monodromy_count": count, "lower_bound": low}
+    if count != found.index or distance > 1e-3:
+        found.stable = None
+        found.note = (found.note + "; " if found.note else "") + (
+            f"the two methods disagree: {found.index} negative eigenvalues by Rayleigh-Ritz, {count} by the monodromy count")
+    if scene.family == "ring":
+        mean_b = float(numpy.mean(fields.bending(numpy.linspace(0, scene.length, 1024, endpoint=False))))
+        bound = CRITICAL_BOUND * mean_b * scene.settings["curvature"]
+        critical, error, _ = closed_stability.critical_torsional_moment(lambda m: closed_rod(scene, fields, m), bound)
+        values.update(critical=critical, critical_error=error, critical_bound=bound)
+    state.values["closed_stability"] = values
+    if found.note:
+        state.warnings.append(f"stability: {found.note}")
+    return ("closed rod: Rayleigh-Ritz on Frenet-frame Fourier modes (closed_density_matrix), closure and zero modes "
+            "removed; checked by the monodromy count (argument principle)"), found.error, found.modes
 
 
 def figure(state):
@@ -421,6 +471,30 @@ def compute(scene, want=None):
                   state.values.get("stability"))
 
 
+def _closed_summary(values):
+    found = values["closed"]
+    out = {
+        "closed_stable": found.stable,
+        "constrained_index": found.index,
+        "constrained_index_by_monodromy": values["monodromy_count"],
+        "lowest_eigenvalues": found.eigenvalues,
+        "lowest_eigenvalues_error": found.error,
+        "eigenvalue_normalisation": "lambda of int z^T H z ds = lambda int |w|^2 ds, divided by (2 pi / L)^2 <B> "
+                                    "(for a homogeneous ring of one turn: lambda R^2 / B)",
+        "eigenvalue_lower_bound": values["lower_bound"],
+        "zero_modes": list(closed_stability.ZERO_MODES),
+        "zero_mode_residual": found.zero_mode_residual,
+        "fourier_modes": found.modes,
+        "closure_gap_relative": values["closure_gap_relative"],
+        "force_spread_relative": values["force_spread_relative"],
+    }
+    if "critical" in values:
+        out["critical_torsional_moment"] = values["critical"]
+        out["critical_torsional_moment_error"] = values["critical_error"]
+        out["critical_torsional_moment_bound"] = values["critical_bound"]
+    return out
+
+
 def _summary(state, quantities, seconds):
     scene, fields, values = state.scene, state.fields, state.values
     if "summary" not in state.decided:  # the scene's name and constants: the same on every call
@@ -447,6 +521,8 @@ def _summary(state, quantities, seconds):
         summary["total_turning"] = float(theta[-1] - theta[0])
     if fields.admissible is not None:
         summary["admissible_interval"] = fields.admissible
+    if "closed_stability" in values:
+        summary.update(_closed_summary(values["closed_stability"]))
     if "stability" in values:
         found = values["stability"]
         summary["critical_length"] = None if found.critical_length is None else float(found.critical_length)

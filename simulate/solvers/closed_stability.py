@@ -102,32 +102,37 @@ def sample(rod, points_count):
 
 
 def fourier(s, length, modes):
-    """L2-orthonormal real Fourier basis (Q, 2 modes + 1) and its derivative."""
-    j = numpy.arange(1, modes + 1)
-    angle = 2 * numpy.pi * numpy.outer(s, j) / length
-    rate = 2 * numpy.pi * j / length
-    c, d = numpy.sqrt(2 / length), numpy.sqrt(1 / length)
-    basis = numpy.hstack([numpy.full((s.size, 1), d), c * numpy.cos(angle), c * numpy.sin(angle)])
-    derivative = numpy.hstack([numpy.zeros((s.size, 1)), -c * rate * numpy.sin(angle), c * rate * numpy.cos(angle)])
-    return basis, derivative
+    """L2-orthonormal complex Fourier basis exp(2 pi i j s / L) / sqrt(L), j = -modes..modes: (Q, 2 modes + 1)."""
+    j = numpy.arange(-modes, modes + 1)
+    return numpy.exp(2j * numpy.pi * numpy.outer(s, j) / length) / numpy.sqrt(length)
 
 
-def stiffness_matrix(sampled, basis, derivative):
-    """int z^T H z ds on the basis of (u1, u2, u3) modes: (3m, 3m)."""
-    q, m = basis.shape
-    lifted = numpy.zeros((q, 6, 3 * m))  # z = (u, u') of each basis function at each point
-    for c in range(3):
-        lifted[:, c, c * m:(c + 1) * m] = basis
-        lifted[:, 3 + c, c * m:(c + 1) * m] = derivative
-    applied = numpy.matmul(sampled.density, lifted)
-    matrix = sampled.weight * (lifted.reshape(6 * q, 3 * m).T @ applied.reshape(6 * q, 3 * m))
-    return (matrix + matrix.T) / 2
+def stiffness_matrix(sampled, modes):
+    """int z^* H z ds on the modes of (u1, u2, u3): Hermitian (3m, 3m), from the FFT of each entry of H.
+
+    Entry (a, b) of block (i, j) is c_ij(a - b) conj(D_i(a)) D_j(b), c_ij the trapezoid Fourier
+    coefficient of H_ij and D = 1 on u, 2 pi i a / L on u' (exact for the modes when Q > 4 modes).
+    """
+    q = sampled.s.size
+    length = q * sampled.weight
+    j = numpy.arange(-modes, modes + 1)
+    m = j.size
+    coefficients = numpy.fft.fft(sampled.density, axis=0) / q  # (Q, 6, 6): c(k) at index k mod Q
+    difference = (j[:, None] - j[None, :]) % q
+    rate = 2j * numpy.pi * j / length
+    factors = (numpy.ones(m), numpy.ones(m), numpy.ones(m), rate, rate, rate)
+    matrix = numpy.zeros((3 * m, 3 * m), dtype=complex)
+    for a in range(6):
+        for b in range(6):
+            block = coefficients[difference, a, b] * numpy.conj(factors[a])[:, None] * factors[b][None, :]
+            matrix[(a % 3) * m:(a % 3 + 1) * m, (b % 3) * m:(b % 3 + 1) * m] += block
+    return (matrix + matrix.conj().T) / 2
 
 
 def closure_rows(sampled, basis):
     """int u x t ds = int (u2 n - u1 b) ds in space: three rows on the basis."""
     m = basis.shape[1]
-    rows = numpy.zeros((3, 3 * m))
+    rows = numpy.zeros((3, 3 * m), dtype=complex)
     n, b = sampled.frame[:, :, 0], sampled.frame[:, :, 1]
     rows[:, m:2 * m] = sampled.weight * n.T @ basis
     rows[:, 0:m] = -sampled.weight * b.T @ basis
@@ -143,40 +148,62 @@ def zero_mode_fields(sampled):
 
 
 def zero_mode_rows(sampled, basis):
+    """int z0 . u ds (z0 real): L2-orthogonality to each zero mode."""
     fields = zero_mode_fields(sampled)
     return numpy.stack([numpy.concatenate([sampled.weight * basis.T @ f[:, c] for c in range(3)]) for f in fields])
+
+
+def _real_columns(matrix):
+    """X U: each component's modes exp(+-i a s) recombined into sqrt(2) cos, sqrt(2) sin (U unitary)."""
+    shaped = matrix.reshape(matrix.shape[:-1] + (3, -1))
+    modes = shaped.shape[-1] // 2
+    plus, minus = shaped[..., modes + 1:], shaped[..., modes - 1::-1]
+    real = numpy.concatenate([shaped[..., modes:modes + 1], (plus + minus) / numpy.sqrt(2),
+                              (plus - minus) * (-1j / numpy.sqrt(2))], axis=-1)
+    return real.reshape(matrix.shape)
+
+
+def real_form(matrix, rows):
+    """U^H A U and rows U: the same form on the real cos / sin basis (real up to rounding)."""
+    right = _real_columns(matrix)
+    both = _real_columns(right.conj().T).conj().T
+    rows = _real_columns(rows).real.copy() if rows.shape[0] else numpy.zeros(rows.shape)
+    return ((both + both.T) / 2).real.copy(), rows
 
 
 def _null_space(rows):
     _, singular, vt = numpy.linalg.svd(rows)
     rank = int(numpy.sum(singular > RANK_TOLERANCE * singular[0]))
-    return vt[rank:].T, rank
+    return vt[rank:].conj().T, rank
 
 
 def constrained_spectrum(sampled, modes, remove_zero_modes=True, closure=True):
-    """Eigenvalues (ascending, normalised) of the second variation on the admissible Fourier space."""
-    basis, derivative = fourier(sampled.s, sampled.s.size * sampled.weight, modes)
-    matrix = stiffness_matrix(sampled, basis, derivative)
+    """Eigenvalues (ascending, normalised) of the second variation on the admissible Fourier space, and its matrix."""
+    basis = fourier(sampled.s, sampled.s.size * sampled.weight, modes)
     rows = [closure_rows(sampled, basis)] if closure else []
     if remove_zero_modes:
         rows.append(zero_mode_rows(sampled, basis))
-    if rows:
-        null, _ = _null_space(numpy.vstack(rows))
+    matrix, rows = real_form(stiffness_matrix(sampled, modes), numpy.vstack(rows) if rows else numpy.zeros((0, 3 * basis.shape[1])))
+    if rows.shape[0]:
+        null, _ = _null_space(rows)
         matrix = null.T @ matrix @ null
     return numpy.linalg.eigvalsh(matrix) / sampled.scale, matrix
 
 
 def zero_mode_residual(sampled, modes):
-    """Largest |projected J z0| / (|A| |z0|) of the four zero modes on the admissible space: 0 for true zero modes."""
-    basis, derivative = fourier(sampled.s, sampled.s.size * sampled.weight, modes)
-    matrix = stiffness_matrix(sampled, basis, derivative)
-    null, _ = _null_space(closure_rows(sampled, basis))
+    """Largest |projected J z0| / (|A| |z0|) of the four zero modes on the admissible space: 0 for true zero modes.
+
+    |A| is the largest diagonal entry of the projected matrix (the order of its largest eigenvalue)."""
+    basis = fourier(sampled.s, sampled.s.size * sampled.weight, modes)
+    matrix, rows = real_form(stiffness_matrix(sampled, modes), numpy.vstack([closure_rows(sampled, basis),
+                                                                             zero_mode_rows(sampled, basis)]))
+    null, _ = _null_space(rows[:3])
     projected = null.T @ matrix @ null
+    size = float(numpy.max(numpy.abs(numpy.diag(projected))))
     worst = 0.0
-    for row in zero_mode_rows(sampled, basis):
-        coefficients = null.T @ row  # the mode's coordinates on the admissible basis (orthonormal)
-        worst = max(worst, float(numpy.linalg.norm(projected @ coefficients)
-                                 / (numpy.max(numpy.abs(numpy.linalg.eigvalsh(projected))) * numpy.linalg.norm(coefficients))))
+    for row in rows[3:]:
+        coefficients = null.T @ row  # the mode's coordinates on the admissible basis (orthonormal, real)
+        worst = max(worst, float(numpy.linalg.norm(projected @ coefficients) / (size * numpy.linalg.norm(coefficients))))
     return worst
 
 
@@ -240,7 +267,8 @@ def critical_torsional_moment(rod_at, bound, modes=START_MODES):
 
 ROTATE = numpy.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # u -> u x t on (n, b, t)
 CONTOUR_START, CONTOUR_MAX = 128, 8192
-STEP_NORM = 0.05  # h ||A|| at most this on the shooting mesh
+STEP_NORM = 0.05  # h ||A|| at most this on the shooting mesh that locates eigenvalues
+COUNT_STEP_NORM = 0.2  # and on the one that counts them (the phase of D needs far less)
 
 
 def jacobi_system(sampled):
@@ -300,11 +328,11 @@ def shooting_matrix(rod, eigenvalues, steps):
     return matrix
 
 
-def shooting_steps(rod, lowest):
+def shooting_steps(rod, lowest, norm=STEP_NORM):
     sampled = sample(rod, 512)
     system, factor = jacobi_system(sampled)
     size = float(numpy.max(numpy.linalg.norm(system, 2, axis=(1, 2)))) + abs(lowest) * sampled.scale * factor
-    return max(256, int(numpy.ceil(rod.length * size / STEP_NORM)))
+    return max(256, int(numpy.ceil(rod.length * size / norm)))
 
 
 def count_below(rod, gap=1e-6, steps=None):
@@ -318,7 +346,7 @@ def count_below(rod, gap=1e-6, steps=None):
     low = lower_bound(sample(rod, 512)) * 1.05 - gap
     if low >= -gap:
         return 0, low, 0.0, 0
-    steps = steps or shooting_steps(rod, low)
+    steps = steps or shooting_steps(rod, low, COUNT_STEP_NORM)
     centre, radius = (low - gap) / 2, (-gap - low) / 2
 
     def winding(points):

@@ -34,7 +34,7 @@ def test_deliberately_wrong_solutions_are_reported_failed(solution):
 
 def test_every_theorem_is_verified_and_states_what_was_checked():
     rows = {row["name"].split()[0]: row for row in check_theorems()}
-    assert set(rows) == {"T1", "T2", "T3", "T4", "T5", "T6"}
+    assert set(rows) == {"T1", "T2", "T3", "T4", "T5", "T6", "T7"}
     for row in rows.values():
         assert row["status"] == VERIFIED and "Checked:" in row["detail"] and "[NO]" not in row["detail"]
     assert "-2 k_F tau_F B'" in rows["T3"]["detail"]

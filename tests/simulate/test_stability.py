@@ -98,8 +98,8 @@ def test_every_shipped_open_scene_reports_its_critical_length(path):
             rods.compute(scene, want=["stability"])
         return
     if scene.family == "ring" and scene.settings["curvature"] * scene.length > 6.28 or scene.settings.get("closed"):
-        with pytest.raises(SceneError, match="closes into a ring"):
-            rods.compute(scene, want=["stability"])
+        summary = rods.compute(scene, want=["stability"]).summary  # the closed test (tests/simulate/test_closed_scenes.py)
+        assert "critical_length" not in summary and summary["closed_stable"] is (summary["constrained_index"] == 0)
         return
     summary = rods.compute(scene, want=["stability"]).summary
     if summary["verdict"] != "equilibrium":
@@ -127,9 +127,9 @@ def test_stability_refuses_a_missing_twisting_stiffness_by_name():
         rods.loads(text, "greenhill")
 
 
-def test_stability_refuses_a_closed_ring():
-    with pytest.raises(SceneError, match="closes into a ring.*isoperimetric"):
-        rods.compute(rods.load(SCENES / "twisted_ring.toml"), want=["stability"])
+def test_a_closed_ring_gets_the_closed_test_not_the_clamped_one():
+    summary = rods.compute(rods.load(SCENES / "twisted_ring.toml"), want=["stability"]).summary
+    assert "clamped_stable" not in summary and summary["closed_stable"] is True
 
 
 def test_a_non_positive_twisting_stiffness_is_refused_before_the_test_runs():
