@@ -46,6 +46,7 @@ VERDICTS = "tests/simulate/test_verdicts.py"
 CLOSED_DERIVE = "tests/derive/test_closed.py"
 CLOSED_CHECK = "tests/checks/test_closed_check.py"
 CLOSED_KERNELS = "tests/generated/test_closed_kernels.py"
+CLOSED_SOLVER = "tests/simulate/test_closed_stability.py"
 
 FAULTS = (
     # the derivation (regenerated)
@@ -321,4 +322,10 @@ FAULTS = (
     Fault("closed-swapped-force", "the multiplier's normal and binormal components swapped on the Frenet frame",
           "derive/closed.py", "[frenet_force[0] - Fn(s), frenet_force[1] - Fb(s)]",
           "[frenet_force[0] - Fb(s), frenet_force[1] - Fn(s)]", (CLOSED_DERIVE, CLOSED_KERNELS), True),
+    Fault("closed-solver-no-closure", "the Rayleigh-Ritz space without the linearised closure constraint",
+          "simulate/solvers/closed_stability.py", "rows = [closure_rows(sampled, basis)] if closure else []", "rows = []",
+          (CLOSED_SOLVER,)),
+    Fault("closed-solver-multiplier-sign", "the multiplier's binormal component F . b taken with -M3",
+          "simulate/solvers/closed_stability.py", "binormal = kernels.force_binormal(B, kF, zero, M3)",
+          "binormal = kernels.force_binormal(B, kF, zero, -M3)", (CLOSED_SOLVER,)),
 )
