@@ -9,8 +9,8 @@ linearised closure). Written on the Frenet frame (which closes on a closed plana
 the material frame does not) xi drops out, as in (jac_frenet). For the homogeneous twisted ring the
 Fourier modes decouple and each mode's threshold M3 R / B comes out of a 3 x 3 determinant.
 """
-from sympy import (Eq, Function, I, Matrix, Rational, Symbol, cos, diff, exp, expand, factor, hessian, integrate,
-                   pi, simplify, sin, solve, sqrt, symbols, zeros)
+from sympy import (Eq, Function, I, Matrix, Symbol, cos, exp, expand, factor, hessian, integrate,
+                   pi, simplify, sin, solve, symbols, zeros)
 
 from .jacobi import ROTATION, Fb, Fn, eps
 from .model import B, C, C0, K, M3, TANGENT, cross, f1, f2, f3, k1, k2, k3, kF, moving_derivative, s, tau, vector, xi

@@ -4,7 +4,7 @@ from sympy import Matrix, Rational, Symbol, expand, simplify, sqrt, zeros
 
 from derive import closed
 from derive.jacobi import ROTATION, Fb, Fn
-from derive.model import B, C, K, M3, cross, f3, kF, s, tau, xi
+from derive.model import B, K, M3, cross, f3, kF, s, xi
 from derive.registry import lineage, result
 
 
