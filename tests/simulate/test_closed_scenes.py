@@ -42,12 +42,14 @@ def test_a_mirror_image_and_a_change_of_units_leave_the_verdict():
 
 
 def test_the_inhomogeneous_ring_loses_stability_below_michell():
-    summary = rods.compute(rods.load(SCENES / "inhomogeneous_twisted_ring.toml")).summary
+    summary = rods.compute(rods.load(SCENES / "twisted_ring.toml"), want=["stability"]).summary
     assert summary["closed_stable"] is True and summary["constrained_index"] == 0
     critical = summary["critical_torsional_moment"]
     assert 0.1 < critical < math.sqrt(3) * 0.25  # <B> = 1, K = 0.25
-    above = rods.compute(_scene("inhomogeneous_twisted_ring", **{"torsional_moment = 0.1": f"torsional_moment = {critical * 1.01!r}"}))
-    below = rods.compute(_scene("inhomogeneous_twisted_ring", **{"torsional_moment = 0.1": f"torsional_moment = {critical * 0.99!r}"}))
+    above = rods.compute(_scene("twisted_ring", **{"torsional_moment = 0.1": f"torsional_moment = {critical * 1.01!r}"}),
+                         want=["stability"])
+    below = rods.compute(_scene("twisted_ring", **{"torsional_moment = 0.1": f"torsional_moment = {critical * 0.99!r}"}),
+                         want=["stability"])
     assert above.summary["closed_stable"] is False and below.summary["closed_stable"] is True
 
 
