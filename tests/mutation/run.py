@@ -75,7 +75,7 @@ def _name(guard):
 
 
 def judge(fault, scratch):
-    """The guards that caught the fault (the regeneration counts when the derivation itself refuses)."""
+    """The first guard that caught the fault (the regeneration counts when the derivation itself refuses)."""
     folder = Path(tempfile.mkdtemp(dir=scratch, prefix=f"{fault.id}-"))
     project = copy_project(folder)
     apply(fault, project)
@@ -85,8 +85,10 @@ def judge(fault, scratch):
                               capture_output=True, text=True, timeout=GUARD_SECONDS)
         if done.returncode != 0:
             caught.append("rods derive (the derivation's own guards refuse)")
-    if not caught:
-        caught = [_name(guard) for guard in fault.guards if not run_guard(guard, project)]
+    for guard in fault.guards if not caught else ():
+        if not run_guard(guard, project):  # the first guard that fails is enough: the rest would only cost time
+            caught.append(_name(guard))
+            break
     shutil.rmtree(folder, ignore_errors=True)
     return {"id": fault.id, "description": fault.description, "caught_by": caught}
 
@@ -103,7 +105,9 @@ def main(argv=None):
         scratch = Path(scratch)
         clean = copy_project(Path(tempfile.mkdtemp(dir=scratch, prefix="unmutated-")))
         guards = list(dict.fromkeys(guard for fault in faults for guard in fault.guards))
-        failing = [_name(g) for g in guards if not run_guard(g, clean)]
+        with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+            passing = list(pool.map(lambda guard: run_guard(guard, clean), guards))
+        failing = [_name(g) for g, ok in zip(guards, passing) if not ok]
         if failing:
             print(f"mutation: the unmutated project fails {', '.join(failing)}; nothing judged", file=sys.stderr)
             return 2
