@@ -16,13 +16,13 @@ import pytest
 import rods
 from bench.problems import SCENES, problem
 from bench.reference import periodic_sampled, sampled
-from simulate.scene.expressions import Profile, parse
+from simulate.scene.schema import check
 
 TIGHT = 10.0
 # every shipped scene whose centerline is a turning-angle integral with a high-precision reference
 WITH_REFERENCE = ["fig1", "fig2a", "fig2b", "fig2c", "twisted_helix", "critical_length_sweep", "dna_ring",
                   "twisted_ring", "lancret-nonfree", "lancret-untwisted", "inverse-nucleosome", "inverse-ring-defects",
-                  "inverse-helix"]
+                  "inverse-helix", "michell"]
 FIG2C_PERIOD = lambda: 50 * mpmath.pi  # B = 1 + 0.1 sin(s / 25 + 2)
 
 
@@ -146,8 +146,7 @@ def test_a_narrow_stiff_bump_is_resolved_and_estimated_honestly(width, achieved)
     """B = 1 + 0.5 exp(-((s - 65)/w)^2): theta' drops by a third over a width w; the features
     seed the mesh there as at a dip. The reference sees the bump through the samples around it."""
     scene = rods.load(SCENES / "fig2c.toml")
-    bending = Profile(parse(f"1 + 0.5*exp(-((s - 65)/{width!r})**2)", {}, "test"), "bump", "test")
-    scene = dataclasses.replace(scene, want=("centerline",), bending=bending)
+    scene = check(dataclasses.replace(scene, want=("centerline",), bending=f"1 + 0.5*exp(-((s - 65)/{width!r})**2)"))
     result = rods.compute(scene)
     assert result.summary["warnings"] == []
     estimate = result.summary["computed"]["centerline"]["error_estimate"]
