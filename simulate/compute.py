@@ -275,10 +275,15 @@ def closed_rod_stability(state):
     rod = closed_rod(scene, fields)
     gap, spread = closed_equilibrium(scene, rod)
     found = closed_stability.spectral(rod)
-    count, low, distance, _ = closed_stability.count_below(rod)
+    try:
+        count, low, distance, _ = closed_stability.count_below(rod)
+    except closed_stability.CountBudget as budget:
+        count, low, distance = None, None, None
+        found.note = (found.note + "; " if found.note else "") + (
+            f"{budget}: the Rayleigh-Ritz verdict is not checked by a second method")
     values = {"closed": found, "closure_gap_relative": gap, "force_spread_relative": spread,
               "monodromy_count": count, "lower_bound": low}
-    if count != found.index or distance > 1e-3:
+    if count is not None and (count != found.index or distance > 1e-3):
         found.stable = None
         found.note = (found.note + "; " if found.note else "") + (
             f"the two methods disagree: {found.index} negative eigenvalues by Rayleigh-Ritz, {count} by the monodromy count")

@@ -269,6 +269,11 @@ ROTATE = numpy.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # u 
 CONTOUR_START, CONTOUR_MAX = 128, 8192
 STEP_NORM = 0.05  # h ||A|| at most this on the shooting mesh that locates eigenvalues
 COUNT_STEP_NORM = 0.2  # and on the one that counts them (the phase of D needs far less)
+COUNT_WORK = 1 << 22  # budget of the monodromy count: RK4 steps times contour points (about 10 s)
+
+
+class CountBudget(Exception):
+    """The monodromy count would need more than COUNT_WORK steps times points."""
 
 
 def jacobi_system(sampled):
@@ -350,6 +355,9 @@ def count_below(rod, gap=1e-6, steps=None):
     centre, radius = (low - gap) / 2, (-gap - low) / 2
 
     def winding(points):
+        if steps * points > COUNT_WORK:  # a soft C or a large M3 makes the Jacobi system stiff
+            raise CountBudget(f"the monodromy count needs {steps} steps on {points} contour points, over its budget "
+                              f"of {COUNT_WORK} steps times points")
         circle = centre + radius * numpy.exp(2j * numpy.pi * numpy.arange(points + 1) / points)
         values = numpy.linalg.det(shooting_matrix(rod, circle, steps)) / circle ** len(ZERO_MODES)
         increments = numpy.angle(values[1:] / values[:-1])

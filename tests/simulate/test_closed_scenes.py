@@ -69,3 +69,13 @@ def test_a_closed_scene_that_is_not_a_closed_equilibrium_is_refused_with_its_res
 def test_an_open_rod_keeps_the_clamped_test():
     summary = rods.compute(rods.load(SCENES / "fig2b.toml"), want=["stability"]).summary
     assert "closed_stable" not in summary and "clamped_stable" in summary
+
+
+def test_a_soft_twisting_stiffness_ends_the_monodromy_count_at_its_budget_with_a_warning():
+    """C = 1e-6 makes the Jacobi system stiff: the second method stops at its budget (named), the
+    Rayleigh-Ritz verdict stands (Michell's threshold does not depend on C), no MemoryError."""
+    text = (SCENES / "michell.toml").read_text().replace('twisting = "1.4"', 'twisting = "1e-6"')
+    summary = rods.compute(rods.loads(text, "soft.toml")).summary
+    assert summary["closed_stable"] is True and summary["constrained_index"] == 0
+    assert summary["constrained_index_by_monodromy"] is None
+    assert any("over its budget of 4194304 steps times points" in warning for warning in summary["warnings"])
