@@ -262,11 +262,13 @@ def closed_equilibrium(scene, rod):
     sampled = closed_stability.sample(rod, 4096)
     gap = float(numpy.linalg.norm(numpy.sum(sampled.frame[:, :, 2], axis=0) * sampled.weight)) / scene.length
     spread = float(numpy.max(numpy.linalg.norm(sampled.force - sampled.force.mean(axis=0), axis=1)))
-    spread /= sampled.scale
+    # relative to the larger of the force itself and the bending scale: a large M3 makes F large, and
+    # its rounding with it
+    spread /= max(sampled.scale, float(numpy.max(numpy.linalg.norm(sampled.force, axis=1))))
     if gap > CLOSED_EQUILIBRIUM or spread > CLOSED_EQUILIBRIUM:
         raise SceneError(f"scene {scene.name}: [output] want",
                          f"'stability' of a closed rod needs a closed equilibrium: the closure gap |int t ds| / L is {gap:.3g} "
-                         f"and the spread of F in space / (<B> (2 pi / L)^2) is {spread:.3g} (both must be <= {CLOSED_EQUILIBRIUM:g})")
+                         f"and the spread of F in space / max(|F|, <B> (2 pi / L)^2) is {spread:.3g} (both must be <= {CLOSED_EQUILIBRIUM:g})")
     return gap, spread
 
 
