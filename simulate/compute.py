@@ -380,11 +380,12 @@ class Result:
     summary: dict
     figure: bytes = None
     stability_figure: bytes = None  # the singularity measure against s, with "stability" and "figure"
-    stability: object = None  # simulate.solvers.stability.Stability: critical_length, error, conjugate_points
+    stability: object = None  # open rods: solvers.stability.Stability; closed rods: solvers.closed_stability.ClosedStability
 
     def __getitem__(self, name):
         """The table `name` without its s column: (n,) for one column, else (n, columns); "figure" the PNG
-        bytes, "stability" the clamped test's result (`.critical_length`, `.error`, `.conjugate_points`)."""
+        bytes, "stability" the clamped test's result (`.critical_length`, `.error`, `.conjugate_points`) or, for a
+        closed rod, the constrained second variation's (`.stable`, `.index`, `.eigenvalues`)."""
         if name in self._others():
             return self._others()[name]
         if name not in self.tables:
@@ -475,7 +476,7 @@ def compute(scene, want=None):
     wanted = {name: table for name, table in state.tables.items() if name in scene.want}
     summary = _summary(state, quantities, time.perf_counter() - started)
     return Result(state.s, wanted, summary, state.values.get("figure"), state.values.get("stability_figure"),
-                  state.values.get("stability"))
+                  state.values.get("stability", state.values.get("closed_stability", {}).get("closed")))
 
 
 def _closed_summary(values):

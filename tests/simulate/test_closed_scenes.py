@@ -79,3 +79,10 @@ def test_a_soft_twisting_stiffness_ends_the_monodromy_count_at_its_budget_with_a
     assert summary["closed_stable"] is True and summary["constrained_index"] == 0
     assert summary["constrained_index_by_monodromy"] is None
     assert any("over its budget of 4194304 steps times points" in warning for warning in summary["warnings"])
+
+
+def test_a_closed_rods_stability_is_reachable_from_the_result():
+    result = rods.compute(rods.load(SCENES / "michell.toml"))
+    found = result["stability"]
+    assert found is result.stability and "stability" in result
+    assert found.stable is result.summary["closed_stable"] and found.index == result.summary["constrained_index"]
