@@ -34,9 +34,12 @@ class Axis:
 
 def _numbers(where, text):
     try:
-        return float(text)
+        value = float(text)
     except ValueError:
         raise SceneError(where, f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise SceneError(where, f"expected a finite number, got {text!r}")
+    return value
 
 
 def _range(where, start, stop, count):

@@ -45,7 +45,8 @@ def test_vary_reads_ranges_and_lists_and_names_what_is_wrong():
     assert sweep.parse_vary("rod.length = 1,2.5").values == (1.0, 2.5)
     assert sweep.parse_vary("x=2:9:1").values == (2.0,)
     for bad, message in (("eps", "NAME=START"), ("eps=0:1", "START:STOP:COUNT"), ("eps=0:1:2.5", "whole number"),
-                         ("eps=0:1:0", "whole number"), ("eps=a,b", "expected a number")):
+                         ("eps=0:1:0", "whole number"), ("eps=a,b", "expected a number"),
+                         ("eps=inf:1:2", "finite number"), ("eps=0,nan", "finite number")):
         with pytest.raises(SceneError, match=message):
             sweep.parse_vary(bad)
 
