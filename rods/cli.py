@@ -208,9 +208,8 @@ def _reproduce(args):
 
     import simulate
 
-    print("== rods derive --check")
+    print("== rods derive --check; rods check")
     status = _derive(argparse.Namespace(explain=None, check=True, update=False, out=None))
-    print("== rods check")
     status = max(status, _check(argparse.Namespace(json=str(Path(args.out) / "check.json"), quiet=True)))
     scenes = sorted((Path(simulate.__file__).resolve().parents[1] / "scenes").glob("*.toml"))
     print(f"== rods scene ({len(scenes)} scenes)")
