@@ -1,7 +1,6 @@
 """A local sweep stopped by a signal: one line, the exit status of the signal, every stored point kept,
 and no worker outliving the sweep (the caller's pipes close). Each test waits for the first stored
 point, then signals: what it asserts does not depend on how far the sweep got."""
-import os
 import signal
 import subprocess
 import sys
