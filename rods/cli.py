@@ -63,7 +63,7 @@ def _check(args):
     chosen = [name for name in ("equations", "solutions", "theorems", "beyond") if getattr(args, name, False)]
     chosen = chosen or ["equations", "solutions", "theorems", "beyond"]
     quiet = getattr(args, "quiet", False)
-    sections, status = {}, 0
+    sections, status, counted = {}, 0, []
     for name in chosen:
         started = time.perf_counter()
         if name == "equations":
@@ -86,11 +86,15 @@ def _check(args):
                 for row in rows:
                     print(f"  {row['name']}: {row['detail']}")
             bad = [row for row in rows if row["status"] != "verified"]
-        print(f"{name}: {report.counts(row['status'] for row in rows)}  ({time.perf_counter() - started:.1f} s)")
-        if not quiet:
-            print()
+        line = f"{name}: {report.counts(row['status'] for row in rows)}  ({time.perf_counter() - started:.1f} s)"
+        if quiet:  # rods reproduce: the sections on one line
+            counted.append(line)
+        else:
+            print(line + "\n")
         sections[name] = rows
         status = status or (1 if bad else 0)
+    if counted:
+        print("; ".join(counted))
     if args.json:
         report.write_json(args.json, sections)
         print(f"wrote {args.json}")
@@ -194,6 +198,12 @@ def _scene_line(summary, code, out):
     if "clamped_stable" in summary:
         extra += (", clamped stable" if summary["clamped_stable"] else
                   f", critical length {summary['critical_length']:.12g} (+- {_number(summary['critical_length_error'])})")
+    if summary.get("closed_stable") is not None:
+        extra += f", closed {'stable' if summary['closed_stable'] else 'unstable'} (index {summary['constrained_index']})"
+    elif "closed_stable" in summary:
+        extra += ", closed stability undecided"
+    if summary.get("critical_torsional_moment") is not None:
+        extra += f", critical M3 {summary['critical_torsional_moment']:.10g}"
     mark = "FAILED" if code else "WARN" if summary["warnings"] else "ok"
     return f"  {mark:6s} {summary['scene']:32s} {verdict}{expected}{extra}  -> {out}/{summary['scene']}/"
 

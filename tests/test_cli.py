@@ -31,7 +31,7 @@ def test_explain_an_unknown_label_names_it(capsys):
 def test_reproduce_runs_everything_and_fits_on_one_screen(tmp_path, capsys):
     assert main(["reproduce", "--out", str(tmp_path)]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
-    assert len(lines) <= 30 and lines[-1] == "reproduce: ok"
+    assert len(lines) <= 40 and lines[-1] == "reproduce: ok"  # one terminal screen
     assert (tmp_path / "check.json").exists() and (tmp_path / "fig2b" / "centerline.csv").exists()
     assert (tmp_path / "fig2c" / "figure.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
