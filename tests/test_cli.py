@@ -28,9 +28,9 @@ def test_explain_an_unknown_label_names_it(capsys):
     assert "no step labelled 'dif_9'" in capsys.readouterr().err
 
 
-def test_reproduce_runs_everything_and_fits_on_one_screen(tmp_path, capsys):
-    assert main(["reproduce", "--out", str(tmp_path)]) == 0
-    lines = capsys.readouterr().out.strip().splitlines()
+def test_reproduce_runs_everything_and_fits_on_one_screen(reproduced):
+    status, lines, tmp_path = reproduced
+    assert status == 0, "\n".join(lines)
     assert len(lines) <= 40 and lines[-1] == "reproduce: ok"  # one terminal screen
     assert (tmp_path / "check.json").exists() and (tmp_path / "fig2b" / "centerline.csv").exists()
     assert (tmp_path / "fig2c" / "figure.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

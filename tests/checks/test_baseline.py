@@ -67,16 +67,19 @@ def test_a_baseline_without_fingerprints_is_reported_not_accepted(tmp_path):
     assert len(changes) == 1 and "fingerprint not recorded ->" in changes[0]
 
 
-def _baseline_under(seed, path):
-    environment = dict(os.environ, PYTHONHASHSEED=str(seed))
-    done = subprocess.run([sys.executable, "-m", "rods", "check", "--equations", "--theorems", "--quiet",
-                           "--write-baseline", str(path)], cwd=ROOT, env=environment, capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
-    return path.read_bytes()
+def _baselines_under(runs):
+    """`rods check --equations --theorems --write-baseline path` under each {path: PYTHONHASHSEED}, side by side."""
+    started = {path: subprocess.Popen([sys.executable, "-m", "rods", "check", "--equations", "--theorems", "--quiet",
+                                       "--write-baseline", str(path)], cwd=ROOT, env=dict(os.environ, PYTHONHASHSEED=str(seed)),
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True) for path, seed in runs.items()}
+    for process in started.values():
+        assert process.wait() == 0, process.stderr.read()
+        process.stderr.close()
+    return [path.read_bytes() for path in runs]
 
 
 def test_the_baseline_is_byte_stable_across_hash_seeds_and_matches_the_shipped_one(tmp_path):
-    first, second = _baseline_under(0, tmp_path / "a.json"), _baseline_under(4242, tmp_path / "b.json")
+    first, second = _baselines_under({tmp_path / "a.json": 0, tmp_path / "b.json": 4242})
     assert first == second
     shipped = json.loads((ROOT / "checks" / "baseline.json").read_text())
     written = json.loads(first)

@@ -40,12 +40,16 @@ def test_every_theorem_is_verified_and_states_what_was_checked():
     assert "-2 k_F tau_F B'" in rows["T3"]["detail"]
 
 
-def test_check_writes_solutions_and_theorems_to_the_json(tmp_path):
+def test_check_writes_the_sections_asked_for_to_the_json(tmp_path):
     target = tmp_path / "check.json"
-    assert main(["check", "--solutions", "--theorems", "--json", str(target)]) == 0
-    report = json.loads(target.read_text())
-    assert set(report) == {"solutions", "theorems"}
-    for row in report["solutions"] + report["theorems"]:
+    assert main(["check", "--theorems", "--beyond", "--json", str(target)]) == 0
+    assert set(json.loads(target.read_text())) == {"theorems", "beyond"}
+
+
+def test_every_check_row_in_the_json_is_verified_with_its_fields(reproduced):
+    report = json.loads((reproduced[2] / "check.json").read_text())  # rods reproduce ran every section
+    assert set(report) == {"equations", "solutions", "theorems", "beyond"}
+    for row in report["solutions"] + report["theorems"] + report["beyond"]:
         assert {"name", "status", "method", "max_residual", "detail"} <= set(row)
         assert set(row) <= {"name", "status", "method", "max_residual", "detail", "residuals", "threshold"}
         assert isinstance(row["residuals"], int) and row["residuals"] > 0  # what the fingerprint counts

@@ -16,11 +16,15 @@ from rods.cli import main
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _run_derive(out, seed):
-    environment = {**os.environ, "PYTHONHASHSEED": str(seed)}
-    subprocess.run([sys.executable, "-m", "rods", "derive", "--out", str(out)], check=True, cwd=ROOT,
-                   env=environment, capture_output=True)
-    return {p.name: p.read_bytes() for p in sorted(out.iterdir())}
+def _run_derive(runs):
+    """`rods derive --out folder` under each {folder: PYTHONHASHSEED}, side by side; the files each wrote."""
+    started = {out: subprocess.Popen([sys.executable, "-m", "rods", "derive", "--out", str(out)], cwd=ROOT,
+                                     env={**os.environ, "PYTHONHASHSEED": str(seed)},
+                                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE) for out, seed in runs.items()}
+    for out, process in started.items():
+        assert process.wait() == 0, process.stderr.read().decode(errors="replace")[-2000:]
+        process.stderr.close()
+    return [{p.name: p.read_bytes() for p in sorted(out.iterdir())} for out in runs]
 
 
 def test_generated_folder_is_up_to_date(capsys):
@@ -28,8 +32,7 @@ def test_generated_folder_is_up_to_date(capsys):
 
 
 def test_output_is_byte_identical_across_hash_seeds(tmp_path):
-    first = _run_derive(tmp_path / "seed0", 0)
-    second = _run_derive(tmp_path / "seed1", 4242)
+    first, second = _run_derive({tmp_path / "seed0": 0, tmp_path / "seed1": 4242})
     assert first == second
     committed = {name: (emit.GENERATED / name).read_bytes() for name in first}
     assert first == committed

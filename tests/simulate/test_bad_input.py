@@ -98,15 +98,12 @@ def test_a_kink_is_fine_where_only_the_centerline_is_asked(tmp_path):
     strict_json((tmp_path / "out" / "kink" / "summary.json").read_text())
 
 
-def test_every_shipped_summary_is_strict_json(tmp_path):
-    for path in sorted(SHIPPED.glob("*.toml")):
-        scene = load(path)
-        if "figure" in scene.want:
-            scene = type(scene)(**{**scene.__dict__, "want": tuple(w for w in scene.want if w != "figure")})
-        from simulate.run import run
-
-        run(scene, tmp_path)
-        strict_json((tmp_path / scene.name / "summary.json").read_text())
+def test_every_shipped_summary_is_strict_json(reproduced):
+    out = reproduced[2]
+    names = sorted(path.stem for path in SHIPPED.glob("*.toml"))
+    assert names and all((out / name / "summary.json").exists() for name in names), names
+    for name in names:
+        strict_json((out / name / "summary.json").read_text())
 
 
 # 4. every user mistake is exit 3 naming file, table and key
