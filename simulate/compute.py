@@ -272,23 +272,44 @@ def closed_equilibrium(scene, rod):
     return gap, spread
 
 
+def _add_note(found, text):
+    found.note = (found.note + "; " if found.note else "") + text
+
+
+def monodromy_check(rod, found):
+    """The monodromy count of the eigenvalues below -gap, against Rayleigh-Ritz's count there.
+
+    The count cannot resolve eigenvalues closer to 0 than its contour's gap (D is a determinant with
+    four zero modes at 0): those keep Rayleigh-Ritz's sign, decided by its error estimate, and a note
+    names their margin. Returns (count, lower bound, distance from a whole winding, gap)."""
+    gap = closed_stability.contour_gap(found.spectrum)
+    try:
+        count, low, distance, _ = closed_stability.count_below(rod, gap)
+    except closed_stability.CountBudget as budget:
+        _add_note(found, f"{budget}: the Rayleigh-Ritz verdict is not checked by a second method")
+        return None, None, None, gap
+    below = sum(value < -gap for value in found.spectrum)
+    if count != below or distance > 1e-3:
+        found.stable = None
+        _add_note(found, f"the two methods disagree: {below} eigenvalues below {-gap:.3g} by Rayleigh-Ritz, "
+                         f"{count} by the monodromy count")
+    near = [value for value in found.spectrum if -gap <= value < -found.error]
+    if near:
+        _add_note(found, f"{len(near)} negative eigenvalue(s) from {min(near):.3g} to {max(near):.3g} lie closer to 0 than the "
+                         f"monodromy count resolves ({gap:.3g}): their sign is Rayleigh-Ritz's alone, "
+                         f"{abs(max(near)) / found.error:.3g} times its error estimate {found.error:.3g} from 0" if found.error > 0
+                         else f"its error estimate is 0")
+    return count, low, distance, gap
+
+
 def closed_rod_stability(state):
     scene, fields = state.scene, state.fields
     rod = closed_rod(scene, fields)
-    gap, spread = closed_equilibrium(scene, rod)
+    gap_closure, spread = closed_equilibrium(scene, rod)
     found = closed_stability.spectral(rod)
-    try:
-        count, low, distance, _ = closed_stability.count_below(rod)
-    except closed_stability.CountBudget as budget:
-        count, low, distance = None, None, None
-        found.note = (found.note + "; " if found.note else "") + (
-            f"{budget}: the Rayleigh-Ritz verdict is not checked by a second method")
-    values = {"closed": found, "closure_gap_relative": gap, "force_spread_relative": spread,
-              "monodromy_count": count, "lower_bound": low}
-    if count is not None and (count != found.index or distance > 1e-3):
-        found.stable = None
-        found.note = (found.note + "; " if found.note else "") + (
-            f"the two methods disagree: {found.index} negative eigenvalues by Rayleigh-Ritz, {count} by the monodromy count")
+    count, low, distance, gap = monodromy_check(rod, found)
+    values = {"closed": found, "closure_gap_relative": gap_closure, "force_spread_relative": spread,
+              "monodromy_count": count, "lower_bound": low, "monodromy_gap": gap}
     if scene.family == "ring":
         mean_b = float(numpy.mean(fields.bending(numpy.linspace(0, scene.length, 1024, endpoint=False))))
         bound = CRITICAL_BOUND * mean_b * scene.settings["curvature"]
@@ -485,6 +506,7 @@ def _closed_summary(values):
         "closed_stable": found.stable,
         "constrained_index": found.index,
         "constrained_index_by_monodromy": values["monodromy_count"],
+        "monodromy_counts_below": -values["monodromy_gap"],
         "lowest_eigenvalues": found.eigenvalues,
         "lowest_eigenvalues_error": found.error,
         "eigenvalue_normalisation": "lambda of int z^T H z ds = lambda int |w|^2 ds, divided by (2 pi / L)^2 <B> "

@@ -66,6 +66,7 @@ class ClosedStability:
     scale: float
     note: str = ""
     spectra: dict = field(default_factory=dict)  # modes -> lowest normalised eigenvalues
+    spectrum: list = field(default_factory=list, repr=False)  # every eigenvalue at the last mode count
 
 
 def turning_angle(curvature, length, points):
@@ -231,9 +232,12 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
     if error > target * max(1.0, abs(values[0])):
         note = f"the lowest eigenvalues moved by {error:.3g} from {modes // 2} to {modes} modes (limit {limit})"
     if undecided:
-        note = (note + "; " if note else "") + f"an eigenvalue lies within its error {error:.3g} of 0: undecided"
+        nearest = float(values[numpy.argmin(numpy.abs(values))])
+        note = (note + "; " if note else "") + (f"the eigenvalue {nearest:.3g} lies within its error estimate {error:.3g} "
+                                                f"of 0 (a threshold to this accuracy): stability undecided")
     return ClosedStability(None if undecided else index == 0, index, [float(v) for v in lowest], error, modes,
-                           residual, sampled.scale, note, {k: [float(x) for x in v] for k, v in spectra.items()})
+                           residual, sampled.scale, note, {k: [float(x) for x in v] for k, v in spectra.items()},
+                           [float(v) for v in values])
 
 
 def critical_torsional_moment(rod_at, bound, modes=START_MODES):
@@ -266,7 +270,7 @@ def critical_torsional_moment(rod_at, bound, modes=START_MODES):
 # ---- the second method: monodromy of the constrained Jacobi equations ----
 
 ROTATE = numpy.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # u -> u x t on (n, b, t)
-CONTOUR_START, CONTOUR_MAX = 128, 8192
+CONTOUR_START = 128
 STEP_NORM = 0.05  # h ||A|| at most this on the shooting mesh that locates eigenvalues
 COUNT_STEP_NORM = 0.2  # and on the one that counts them (the phase of D needs far less)
 COUNT_WORK = 1 << 22  # budget of the monodromy count: RK4 steps times contour points (about 10 s)
@@ -340,39 +344,67 @@ def shooting_steps(rod, lowest, norm=STEP_NORM):
     return max(256, int(numpy.ceil(rod.length * size / norm)))
 
 
-def count_below(rod, gap=1e-6, steps=None):
+COUNT_RESOLUTION = 1e-6  # the count's contour crosses the real axis no closer to 0 than this (normalised)
+PHASE_STEP = numpy.pi / 4  # the contour is refined until no step of the phase of D exceeds this
+
+
+def contour_gap(eigenvalues, resolution=COUNT_RESOLUTION):
+    """Where the count's contour crosses the real axis near 0: -gap, with gap >= resolution and no
+    (approximate) eigenvalue within gap / 2 of -gap, so that the phase of D is smooth there."""
+    gap, values = resolution, numpy.asarray(eigenvalues, dtype=float)
+    while values.size and numpy.min(numpy.abs(values + gap)) < gap / 2:
+        gap *= 2
+    return gap
+
+
+def count_below(rod, gap=COUNT_RESOLUTION, steps=None):
     """Eigenvalues (normalised, with multiplicity) in [lower bound, -gap], by the argument principle.
 
     D(lambda) vanishes to order 4 at lambda = 0 (the zero modes), so D / lambda^4 is entire and its
     phase is smooth near 0; its winding along a circle through the lower bound and -gap counts the
-    rest. The contour is refined until no phase step exceeds pi / 4 and a doubling agrees.
-    Returns (count, lower bound, distance of the winding from a whole number, contour points).
+    rest. The contour is bisected where a step of the phase exceeds pi / 4 (near the real axis an
+    eigenvalue close to -gap needs short steps there, not everywhere), then once more everywhere to
+    confirm the count. Returns (count, lower bound, distance of the winding from a whole number,
+    contour points).
     """
     low = lower_bound(sample(rod, 512)) * 1.05 - gap
     if low >= -gap:
         return 0, low, 0.0, 0
     steps = steps or shooting_steps(rod, low, COUNT_STEP_NORM)
     centre, radius = (low - gap) / 2, (-gap - low) / 2
+    evaluated = {"points": 0}
 
-    def winding(points):
-        if steps * points > COUNT_WORK:  # a soft C or a large M3 makes the Jacobi system stiff
-            raise CountBudget(f"the monodromy count needs {steps} steps on {points} contour points, over its budget "
-                              f"of {COUNT_WORK} steps times points")
-        circle = centre + radius * numpy.exp(2j * numpy.pi * numpy.arange(points + 1) / points)
-        values = numpy.linalg.det(shooting_matrix(rod, circle, steps)) / circle ** len(ZERO_MODES)
+    def values_at(angles):
+        evaluated["points"] += angles.size
+        if steps * evaluated["points"] > COUNT_WORK:  # a soft C or a large M3 makes the Jacobi system stiff
+            raise CountBudget(f"the monodromy count needs {steps} steps on more than {evaluated['points'] - angles.size} "
+                              f"contour points, over its budget of {COUNT_WORK} steps times points")
+        circle = centre + radius * numpy.exp(1j * angles)
+        return numpy.linalg.det(shooting_matrix(rod, circle, steps)) / circle ** len(ZERO_MODES)
+
+    def refined(angles, values, everywhere):
+        increments = numpy.abs(numpy.angle(values[1:] / values[:-1]))
+        split = numpy.ones(increments.size, bool) if everywhere else increments > PHASE_STEP
+        middles = (angles[:-1] + angles[1:])[split] / 2
+        merged = numpy.concatenate([angles, middles])
+        order = numpy.argsort(merged, kind="stable")
+        return merged[order], numpy.concatenate([values, values_at(middles)])[order]
+
+    angles = 2 * numpy.pi * numpy.arange(CONTOUR_START + 1) / CONTOUR_START
+    values = values_at(angles[:-1])
+    values = numpy.append(values, values[0])  # the circle closes
+    confirmed = None
+    while True:
         increments = numpy.angle(values[1:] / values[:-1])
-        return float(numpy.sum(increments)) / (2 * numpy.pi), float(numpy.max(numpy.abs(increments)))
-
-    points = CONTOUR_START
-    turns, largest = winding(points)
-    while points < CONTOUR_MAX:
-        finer, finer_largest = winding(2 * points)
-        points *= 2
-        if largest < numpy.pi / 4 and round(finer) == round(turns):
-            turns = finer
+        turns = float(numpy.sum(increments)) / (2 * numpy.pi)
+        if numpy.max(numpy.abs(increments)) > PHASE_STEP:
+            angles, values = refined(angles, values, everywhere=False)
+            continue
+        if confirmed is not None and round(confirmed) == round(turns):
             break
-        turns, largest = finer, finer_largest
-    return int(round(turns)), low, abs(turns - round(turns)), points
+        confirmed = turns
+        angles, values = refined(angles, values, everywhere=True)
+    return int(round(turns)), low, abs(turns - round(turns)), angles.size - 1
 
 
 def smallest_singular(rod, eigenvalue, steps):
