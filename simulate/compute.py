@@ -313,13 +313,36 @@ def closed_rod_stability(state):
     if scene.family == "ring":
         mean_b = float(numpy.mean(fields.bending(numpy.linspace(0, scene.length, 1024, endpoint=False))))
         bound = CRITICAL_BOUND * mean_b * scene.settings["curvature"]
-        critical, error, _ = closed_stability.critical_torsional_moment(lambda m: closed_rod(scene, fields, m), bound)
-        values.update(critical=critical, critical_error=error, critical_bound=bound)
+        pencil = {}
+        critical, error, _ = closed_stability.critical_torsional_moment(lambda m: closed_rod(scene, fields, m), bound,
+                                                                        pencil=pencil)
+        values.update(critical=critical, critical_error=error, critical_bound=bound, pencil=pencil)
     state.values["closed_stability"] = values
     if found.note:
         state.warnings.append(f"stability: {found.note}")
     return ("closed rod: Rayleigh-Ritz on Frenet-frame Fourier modes (closed_density_matrix), closure and zero modes "
             "removed; checked by the monodromy count (argument principle)"), found.error, found.modes
+
+
+RING_FIGURE_POINTS = 61  # M3 values on the eigenvalue curves
+RING_FIGURE_REACH = 1.3  # the curves run over [0, 1.3 x the critical M3] (Michell's value when none is found)
+RING_FIGURE_PAST = 1.15  # the unstable mode is drawn at 1.15 x the critical M3 (at the scene's M3 if past it)
+
+
+def closed_ring_figure(state):
+    """The ring's stability figure (figures.closed_ring_png): eigenvalues against M3 and the lowest mode."""
+    from .output.figures import closed_ring_png
+
+    scene, fields, values = state.scene, state.fields, state.values["closed_stability"]
+    mean_b = float(numpy.mean(fields.bending(numpy.linspace(0, scene.length, 1024, endpoint=False))))
+    michell = math.sqrt(3) * mean_b * scene.settings["curvature"]
+    critical = values["critical"]
+    reference = critical if critical else michell
+    moments = numpy.linspace(0.0, RING_FIGURE_REACH * reference, RING_FIGURE_POINTS)
+    curves = closed_stability.eigenvalue_curves(values["pencil"], moments)
+    shown = scene.torsional_moment if scene.torsional_moment > reference else RING_FIGURE_PAST * reference
+    _, points, displacement = closed_stability.lowest_mode(closed_rod(scene, fields, shown), values["pencil"]["modes"])
+    return closed_ring_png(scene, moments, curves, michell, critical, shown, points, displacement)
 
 
 def figure(state):
@@ -330,6 +353,8 @@ def figure(state):
                          f"'figure' needs matplotlib ({error.name} is missing): pip install -e '.[figures]'") from None
     if "stability" in state.values:
         state.values["stability_figure"] = stability_png(state.scene, state.values["stability"])
+    if "critical" in state.values.get("closed_stability", {}):
+        state.values["stability_figure"] = closed_ring_figure(state)
     points = state.values["centerline"]
     if state.scene.family == "design":
         from .output.figures import design_png

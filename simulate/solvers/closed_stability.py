@@ -178,17 +178,64 @@ def _null_space(rows):
     return vt[rank:].conj().T, rank
 
 
-def constrained_spectrum(sampled, modes, remove_zero_modes=True, closure=True):
-    """Eigenvalues (ascending, normalised) of the second variation on the admissible Fourier space, and its matrix."""
+def admissible_form(sampled, modes, remove_zero_modes=True, closure=True):
+    """(the second variation on the admissible space, its orthonormal basis on the real Fourier modes)."""
     basis = fourier(sampled.s, sampled.s.size * sampled.weight, modes)
     rows = [closure_rows(sampled, basis)] if closure else []
     if remove_zero_modes:
         rows.append(zero_mode_rows(sampled, basis))
     matrix, rows = real_form(stiffness_matrix(sampled, modes), numpy.vstack(rows) if rows else numpy.zeros((0, 3 * basis.shape[1])))
-    if rows.shape[0]:
-        null, _ = _null_space(rows)
-        matrix = null.T @ matrix @ null
+    if not rows.shape[0]:
+        return matrix, numpy.eye(matrix.shape[0])
+    null, _ = _null_space(rows)
+    return null.T @ matrix @ null, null
+
+
+def constrained_spectrum(sampled, modes, remove_zero_modes=True, closure=True):
+    """Eigenvalues (ascending, normalised) of the second variation on the admissible Fourier space, and its matrix."""
+    matrix, _ = admissible_form(sampled, modes, remove_zero_modes, closure)
     return numpy.linalg.eigvalsh(matrix) / sampled.scale, matrix
+
+
+def eigenvalue_curves(pencil, moments, count=EIGENVALUES_REPORTED):
+    """The lowest normalised eigenvalues at each M3 of `moments`: (len(moments), count).
+
+    H is affine in M3 and the admissible space does not depend on it, so the reduced matrix is
+    A(0) + M3 (A(1) - A(0)); `pencil` is the one critical_torsional_moment kept."""
+    a0, slope = pencil["a0"], pencil["slope"]
+    return numpy.array([numpy.linalg.eigvalsh(a0 + m * slope)[:count] for m in moments]) / pencil["scale"]
+
+
+def periodic_antiderivative(values, length):
+    """int_0^s of samples on a uniform periodic grid (axis 0), by FFT: exact for the trigonometric interpolant
+    of a field of mean zero (the mean, which the closure makes 0 up to truncation, is dropped)."""
+    spectrum = numpy.fft.rfft(values, axis=0)
+    frequencies = 2j * numpy.pi * numpy.fft.rfftfreq(values.shape[0], d=length / values.shape[0])
+    spectrum[0] = 0
+    spectrum[1:] /= frequencies[1:].reshape((-1,) + (1,) * (values.ndim - 1))
+    integral = numpy.fft.irfft(spectrum, n=values.shape[0], axis=0)
+    return integral - integral[0]
+
+
+def lowest_mode(rod, modes):
+    """The lowest eigenvector drawn in space: (s, the ring's points, the displacement of each point), (Q,) and (Q, 3).
+
+    The rotation w = u1 n + u2 b + u3 t moves the centerline by dx' = w x t = u2 n - u1 b; the
+    displacement is scaled so that its largest component is +1 (which fixes its sign)."""
+    sampled = sample(rod, points_for(modes))
+    matrix, null = admissible_form(sampled, modes)
+    _, vectors = numpy.linalg.eigh(matrix)
+    coefficients = null @ vectors[:, 0]
+    length = sampled.s.size * sampled.weight
+    real_basis = _real_columns(numpy.tile(fourier(sampled.s, length, modes), 3))[:, :2 * modes + 1].real
+    u = real_basis @ coefficients.reshape(3, -1).T  # (Q, 3): u1, u2, u3
+    n, b, t = (sampled.frame[:, :, j] for j in range(3))
+    displacement = periodic_antiderivative(u[:, 1:2] * n - u[:, 0:1] * b, length)
+    displacement -= displacement.mean(axis=0)
+    largest = numpy.unravel_index(numpy.argmax(numpy.abs(displacement)), displacement.shape)
+    displacement /= displacement[largest]
+    points = periodic_antiderivative(t - t.mean(axis=0), length)
+    return sampled.s, points - points.mean(axis=0), displacement
 
 
 def zero_mode_residual(sampled, modes):
@@ -240,11 +287,12 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
                            [float(v) for v in values])
 
 
-def critical_torsional_moment(rod_at, bound, modes=START_MODES):
+def critical_torsional_moment(rod_at, bound, modes=START_MODES, pencil=None):
     """Smallest M3 in (0, bound] where the ring loses stability: H is affine in M3, so the reduced matrix
     is A0 + M3 A1 and the answer is the smallest positive root of the pencil (None if above bound).
 
-    rod_at(M3) -> ClosedRod. Modes are doubled until the root moves by at most RELATIVE_TARGET.
+    rod_at(M3) -> ClosedRod. Modes are doubled until the root moves by at most RELATIVE_TARGET. A dict
+    `pencil` receives the last A0, A1 (as slope), the scale and the modes (for eigenvalue_curves).
     """
     previous = None
     while True:
@@ -252,13 +300,15 @@ def critical_torsional_moment(rod_at, bound, modes=START_MODES):
         _, a0 = constrained_spectrum(sampled0, modes)
         _, a_one = constrained_spectrum(sampled1, modes)
         slope = a_one - a0
+        if pencil is not None:
+            pencil.update(a0=a0, slope=slope, scale=sampled0.scale, modes=modes)
         lowest = numpy.linalg.eigvalsh(a0)[0]
         if lowest <= 0:
             return 0.0, 0.0, modes  # unstable (or neutral) already without torsion
         factor = numpy.linalg.cholesky(a0)
         inverse = numpy.linalg.inv(factor)
-        pencil = numpy.linalg.eigvalsh(inverse @ slope @ inverse.T)
-        roots = [-1 / mu for mu in pencil if mu < 0]
+        generalised = numpy.linalg.eigvalsh(inverse @ slope @ inverse.T)
+        roots = [-1 / mu for mu in generalised if mu < 0]
         value = min(roots) if roots else numpy.inf
         if previous is not None and (abs(value - previous) <= RELATIVE_TARGET * abs(value) or 2 * modes > MAX_MODES
                                      or (numpy.isinf(value) and numpy.isinf(previous))):
