@@ -132,8 +132,13 @@ def key_of(document):
     return hashlib.sha256(json.dumps(document, sort_keys=True, separators=(",", ":")).encode()).hexdigest()[:16]
 
 
+def _number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 def _scalars(summary, prefix=""):
-    """Every scalar of a summary, nested tables flattened with dotted names (lists are left out)."""
+    """Every scalar of a summary, nested tables flattened with dotted names; a list of numbers gives its
+    first entry as NAME[0] (the lowest of closed rods' lowest_eigenvalues), other lists are left out."""
     found = {}
     for name, value in summary.items():
         dotted = f"{prefix}{name}"
@@ -141,6 +146,8 @@ def _scalars(summary, prefix=""):
             found.update(_scalars(value, dotted + "."))
         elif value is None or isinstance(value, (bool, int, float, str)):
             found[dotted] = value
+        elif isinstance(value, list) and value and all(_number(v) for v in value):
+            found[f"{dotted}[0]"] = value[0]
     return found
 
 

@@ -83,8 +83,11 @@ def _plotted(axes, table):
         if name in skip or name.endswith("_error") or name.startswith("constants.") or len(values) < 2:
             continue
         names.append(name)
-    names.sort(key=lambda n: (n != "critical_length", n))
+    names.sort(key=lambda n: (PLOTTED_FIRST.index(n) if n in PLOTTED_FIRST else len(PLOTTED_FIRST), n))
     return names[:4]
+
+
+PLOTTED_FIRST = ("critical_length", "critical_torsional_moment", "lowest_eigenvalues[0]", "constrained_index")
 
 
 def sweep_png(name, axes, table):

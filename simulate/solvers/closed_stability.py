@@ -178,22 +178,26 @@ def _null_space(rows):
     return vt[rank:].conj().T, rank
 
 
-def admissible_form(sampled, modes, remove_zero_modes=True, closure=True):
-    """(the second variation on the admissible space, its orthonormal basis on the real Fourier modes)."""
+def real_forms(sampled, modes):
+    """The second variation and the 3 closure then 4 zero-mode rows, on the real Fourier modes."""
     basis = fourier(sampled.s, sampled.s.size * sampled.weight, modes)
-    rows = [closure_rows(sampled, basis)] if closure else []
-    if remove_zero_modes:
-        rows.append(zero_mode_rows(sampled, basis))
-    matrix, rows = real_form(stiffness_matrix(sampled, modes), numpy.vstack(rows) if rows else numpy.zeros((0, 3 * basis.shape[1])))
+    return real_form(stiffness_matrix(sampled, modes), numpy.vstack([closure_rows(sampled, basis), zero_mode_rows(sampled, basis)]))
+
+
+def admissible_form(sampled, modes, remove_zero_modes=True, closure=True, forms=None):
+    """(the second variation on the admissible space, its orthonormal basis on the real Fourier modes);
+    `forms` is real_forms(sampled, modes) when already computed."""
+    matrix, rows = forms if forms is not None else real_forms(sampled, modes)
+    rows = rows[(0 if closure else 3):(7 if remove_zero_modes else 3)]
     if not rows.shape[0]:
         return matrix, numpy.eye(matrix.shape[0])
     null, _ = _null_space(rows)
     return null.T @ matrix @ null, null
 
 
-def constrained_spectrum(sampled, modes, remove_zero_modes=True, closure=True):
+def constrained_spectrum(sampled, modes, remove_zero_modes=True, closure=True, forms=None):
     """Eigenvalues (ascending, normalised) of the second variation on the admissible Fourier space, and its matrix."""
-    matrix, _ = admissible_form(sampled, modes, remove_zero_modes, closure)
+    matrix, _ = admissible_form(sampled, modes, remove_zero_modes, closure, forms)
     return numpy.linalg.eigvalsh(matrix) / sampled.scale, matrix
 
 
@@ -238,20 +242,17 @@ def lowest_mode(rod, modes):
     return sampled.s, points - points.mean(axis=0), displacement
 
 
-def zero_mode_residual(sampled, modes):
-    """Largest |projected J z0| / (|A| |z0|) of the four zero modes on the admissible space: 0 for true zero modes.
-
-    |A| is the largest diagonal entry of the projected matrix (the order of its largest eigenvalue)."""
-    basis = fourier(sampled.s, sampled.s.size * sampled.weight, modes)
-    matrix, rows = real_form(stiffness_matrix(sampled, modes), numpy.vstack([closure_rows(sampled, basis),
-                                                                             zero_mode_rows(sampled, basis)]))
-    null, _ = _null_space(rows[:3])
-    projected = null.T @ matrix @ null
-    size = float(numpy.max(numpy.abs(numpy.diag(projected))))
+def zero_mode_residual(sampled, modes, forms=None):
+    """Largest |P A P z0| / (|A| |P z0|) of the four zero modes, P the projection on the closed perturbations:
+    0 for true zero modes. |A| is the largest diagonal entry of A (the order of its largest eigenvalue)."""
+    matrix, rows = forms if forms is not None else real_forms(sampled, modes)
+    _, _, closure = numpy.linalg.svd(rows[:3], full_matrices=False)  # orthonormal rows spanning the closure rows
+    project = lambda v: v - closure.T @ (closure @ v)
+    size = float(numpy.max(numpy.abs(numpy.diag(matrix))))
     worst = 0.0
     for row in rows[3:]:
-        coefficients = null.T @ row  # the mode's coordinates on the admissible basis (orthonormal, real)
-        worst = max(worst, float(numpy.linalg.norm(projected @ coefficients) / (size * numpy.linalg.norm(coefficients))))
+        mode = project(row)  # the mode's coordinates on the real basis, within the closed perturbations
+        worst = max(worst, float(numpy.linalg.norm(project(matrix @ mode)) / (size * numpy.linalg.norm(mode))))
     return worst
 
 
@@ -264,14 +265,15 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
     spectra, modes, previous = {}, start, None
     while True:
         sampled = sample(rod, points_for(modes))
-        values, _ = constrained_spectrum(sampled, modes)
+        forms = real_forms(sampled, modes)
+        values, _ = constrained_spectrum(sampled, modes, forms=forms)
         spectra[modes] = values[:EIGENVALUES_REPORTED]
         if previous is not None:
             error = float(numpy.max(numpy.abs(values[:EIGENVALUES_REPORTED] - previous[:EIGENVALUES_REPORTED])))
             if error <= target * max(1.0, abs(values[0])) or 2 * modes > limit:
                 break
         previous, modes = values, 2 * modes
-    residual = zero_mode_residual(sampled, modes)
+    residual = zero_mode_residual(sampled, modes, forms)
     lowest = values[:EIGENVALUES_REPORTED]
     index = int(numpy.sum(values < -error))
     undecided = bool(numpy.any(numpy.abs(values) <= error))
