@@ -260,17 +260,27 @@ def points_for(modes):
     return max(256, 8 * (2 * modes + 1))
 
 
+def rounding_floor(values):
+    """eps |A|_2 on the normalised eigenvalues (|A|_2 the largest |eigenvalue|): the first-order bound on
+    what rounding the matrix moves them by (Weyl). A stiff C / B makes it large; it grows like modes^2."""
+    return float(numpy.finfo(float).eps * numpy.max(numpy.abs(values)))
+
+
 def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
-    """Modes doubled until the lowest eigenvalues move by at most target (relative to the scale)."""
+    """Modes doubled until the lowest eigenvalues move by at most target (relative to the scale), or
+    until rounding (rounding_floor) would stop the next doubling from getting closer."""
     spectra, modes, previous = {}, start, None
     while True:
         sampled = sample(rod, points_for(modes))
         forms = real_forms(sampled, modes)
         values, _ = constrained_spectrum(sampled, modes, forms=forms)
         spectra[modes] = values[:EIGENVALUES_REPORTED]
+        floor = rounding_floor(values)
+        wanted = target * max(1.0, abs(values[0]))
         if previous is not None:
-            error = float(numpy.max(numpy.abs(values[:EIGENVALUES_REPORTED] - previous[:EIGENVALUES_REPORTED])))
-            if error <= target * max(1.0, abs(values[0])) or 2 * modes > limit:
+            change = float(numpy.max(numpy.abs(values[:EIGENVALUES_REPORTED] - previous[:EIGENVALUES_REPORTED])))
+            error = max(change, floor)
+            if error <= wanted or 2 * modes > limit or 4 * floor > wanted:
                 break
         previous, modes = values, 2 * modes
     residual = zero_mode_residual(sampled, modes, forms)
@@ -278,7 +288,10 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
     index = int(numpy.sum(values < -error))
     undecided = bool(numpy.any(numpy.abs(values) <= error))
     note = ""
-    if error > target * max(1.0, abs(values[0])):
+    if error > wanted and floor >= change:
+        note = (f"the rounding floor eps |A| = {floor:.3g} of the second variation on {modes} modes (its largest eigenvalue "
+                f"is {floor / numpy.finfo(float).eps:.3g} times the scale: a stiff C / B?) is above the relative target {target:g}")
+    elif error > wanted:
         note = f"the lowest eigenvalues moved by {error:.3g} from {modes // 2} to {modes} modes (limit {limit})"
     if undecided:
         nearest = float(values[numpy.argmin(numpy.abs(values))])

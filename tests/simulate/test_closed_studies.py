@@ -1,0 +1,140 @@
+"""The closed-rod studies and figure of issue #24: the michell figure, the two [sweep] studies, the
+verdict near a threshold, and a stiff twisting stiffness."""
+import math
+from pathlib import Path
+
+import numpy
+import pytest
+
+import rods
+from simulate import compute, sweep
+from simulate.output.figures import _plotted
+from simulate.solvers import closed_stability as closed
+from tests.simulate.test_closed_stability import ring
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+CRITICAL = math.sqrt(3) * 0.5  # ring(): B = 1, K = 0.5
+
+
+def _michell(moment, **replace):
+    text = (SCENES / "michell.toml").read_text().replace("torsional_moment = 1.5", f"torsional_moment = {moment!r}")
+    for old, new in replace.items():
+        assert old in text
+        text = text.replace(old, new)
+    return rods.loads(text, "michell.toml")
+
+
+def _checked(moment):
+    """Rayleigh-Ritz and the monodromy check on ring(moment), as compute runs them."""
+    found = closed.spectral(ring(moment))
+    count, _, _, gap = compute.monodromy_check(ring(moment), found)
+    return found, count, gap
+
+
+def test_the_michell_scene_asks_for_its_figure_and_gets_it_only_then():
+    result = rods.compute(rods.load(SCENES / "michell.toml"))
+    assert result.stability_figure.startswith(b"\x89PNG\r\n\x1a\n")
+    assert rods.compute(rods.load(SCENES / "michell.toml")).stability_figure == result.stability_figure
+    assert rods.compute(rods.load(SCENES / "michell.toml"), want=["stability"]).stability_figure is None
+
+
+def test_the_eigenvalue_curves_are_the_spectrum_and_cross_zero_at_the_critical_moment():
+    pencil = {}
+    critical, _, _ = closed.critical_torsional_moment(ring, bound=100.0, pencil=pencil)
+    at_critical, at_one = closed.eigenvalue_curves(pencil, [critical, 0.5])
+    assert abs(at_critical[0]) <= 1e-9 and at_critical[2] > 0.1  # the mode k = 2 pair reaches 0, nothing else
+    assert numpy.allclose(at_one, closed.spectral(ring(0.5)).eigenvalues, rtol=0, atol=1e-9)
+
+
+def test_the_unstable_mode_drawn_on_the_ring_is_michells_k_2_mode():
+    """Past sqrt(3) the lowest mode of the homogeneous ring is u ~ exp(2 i s / R): the centerline's
+    out-of-plane displacement (dx_z = -int u1) has wave number 2 only."""
+    s, points, displacement = closed.lowest_mode(ring(1.0), 16)
+    radius = 2.0
+    assert numpy.allclose(numpy.linalg.norm(points[:, :2], axis=1), radius, rtol=0, atol=1e-12)
+    assert numpy.max(displacement) == 1.0  # scaled, sign fixed
+    power = numpy.abs(numpy.fft.rfft(displacement[:, 2])) ** 2
+    assert power[2] >= (1 - 1e-12) * power.sum()
+
+
+def test_just_past_the_threshold_the_verdict_is_unstable_and_names_the_margin():
+    """M3 = sqrt(3)(1 + 1e-8): both lowest eigenvalues are -3e-8, far beyond their error but inside the
+    resolution of the monodromy count: Rayleigh-Ritz decides, the methods do not disagree, a warning says so."""
+    found, count, gap = _checked(CRITICAL * (1 + 1e-8))
+    assert found.stable is False and found.index == 2 and count == 0
+    assert all(-gap < value < -1e3 * found.error for value in found.eigenvalues[:2])
+    assert "disagree" not in found.note and "closer to 0 than the monodromy count resolves" in found.note
+    below, count, _ = _checked(CRITICAL * (1 - 1e-8))
+    assert below.stable is True and below.index == 0 and count == 0 and below.note == ""
+
+
+def test_clearly_past_the_threshold_both_methods_count_the_same_modes():
+    for excess in (1e-6, 1e-3):  # eigenvalues near -3e-6 (three times the count's gap) and -3e-3
+        found, count, gap = _checked(CRITICAL * (1 + excess))
+        assert found.stable is False and found.index == 2 and count == 2 and found.note == ""
+        assert max(found.eigenvalues[:2]) < -gap
+
+
+def test_at_the_threshold_the_error_estimate_decides_undecided():
+    found, _, _ = _checked(CRITICAL * (1 + 1e-14))
+    assert found.stable is None and abs(found.eigenvalues[0]) <= found.error
+    assert "lies within its error estimate" in found.note and "disagree" not in found.note
+
+
+def test_the_count_contour_keeps_off_the_spectrum():
+    assert closed.contour_gap([-5.0, 2.0]) == closed.COUNT_RESOLUTION
+    gap = closed.contour_gap([-1.1e-6, -1e-6, 3.0])
+    assert gap > closed.COUNT_RESOLUTION and min(abs(v + gap) for v in (-1.1e-6, -1e-6)) >= gap / 2
+
+
+def test_a_very_stiff_twist_is_decided_within_its_rounding_floor():
+    """C = 1e12 B: rounding of the second variation (eps |A|, |A| ~ C modes^2) bounds the accuracy; the
+    modes stop doubling there (more made a spurious negative eigenvalue), and the error includes it."""
+    summary = rods.compute(_michell(1.5, **{'twisting = "1.4"': 'twisting = "1e12"'}), want=["stability"]).summary
+    soft = rods.compute(_michell(1.5, **{'twisting = "1.4"': 'twisting = "1e6"'}), want=["stability"]).summary
+    assert summary["closed_stable"] is True and summary["constrained_index"] == 0
+    lowest, error = summary["lowest_eigenvalues"][0], summary["lowest_eigenvalues_error"]
+    assert 0 < error < lowest and abs(lowest - soft["lowest_eigenvalues"][0]) <= error
+    assert any("rounding floor" in warning for warning in summary["warnings"])
+
+
+def _study_row(name, index):
+    the_study = sweep.study(SCENES / f"{name}.toml")
+    values, document = sweep.grid(the_study.document, the_study.axes, name)[index]
+    return values, sweep.run_point(document, str(the_study.path))
+
+
+def test_the_inhomogeneity_study_meets_michell_at_amplitude_zero_and_falls_below_it():
+    (amplitude,), row = _study_row("ring_inhomogeneity_sweep", 0)
+    assert amplitude == 0 and row["status"] == "ok"
+    assert abs(row["critical_torsional_moment"] / math.sqrt(3) - 1) <= 1e-10
+    (largest,), last = _study_row("ring_inhomogeneity_sweep", -1)
+    assert largest > 0 and last["status"] == "ok" and last["critical_torsional_moment"] < math.sqrt(3) - 0.1
+
+
+def test_the_soft_spot_study_starts_at_the_homogeneous_ring_and_stays_stable():
+    """Depth 0 is a homogeneous ring of length 50 (the (ring) family gives the same lowest eigenvalue);
+    the deepest spots of the study lower the lowest eigenvalue but leave the ring stable."""
+    (depth,), row = _study_row("soft_spot_depth_sweep", 0)
+    homogeneous = closed.spectral(ring(0.0, curvature=2 * math.pi / 50, twisting=lambda x: 1.5 + 0 * x))
+    assert depth == 0 and row["status"] == "ok" and row["closed_stable"] is True
+    assert abs(row["lowest_eigenvalues[0]"] - homogeneous.eigenvalues[0]) <= 1e-9
+    (deepest,), last = _study_row("soft_spot_depth_sweep", -1)
+    assert deepest >= 0.7 and last["status"] == "ok" and last["closed_stable"] is True and last["constrained_index"] == 0
+    assert last["constrained_index_by_monodromy"] == 0
+    assert 0 < last["lowest_eigenvalues[0]"] < row["lowest_eigenvalues[0]"] - 0.1
+
+
+def test_sweep_rows_carry_the_lowest_eigenvalue_and_plot_the_closed_columns_first():
+    flat = sweep._scalars({"lowest_eigenvalues": [-0.5, 2.0], "zero_modes": ["spin"], "empty": [], "a": {"b": 1}})
+    assert flat == {"lowest_eigenvalues[0]": -0.5, "a.b": 1}
+    axes = [sweep.Axis("x", (0.0, 1.0))]
+    table = [{"x": x, "aaa": x, "critical_torsional_moment": 1 + x, "lowest_eigenvalues[0]": -x, "constrained_index": int(x),
+              "closure_gap_relative": x} for x in (0.0, 1.0)]
+    assert _plotted(axes, table) == ["critical_torsional_moment", "lowest_eigenvalues[0]", "constrained_index", "aaa"]
+
+
+@pytest.mark.parametrize("name", ["ring_inhomogeneity_sweep", "soft_spot_depth_sweep"])
+def test_the_studies_are_small(name):
+    the_study = sweep.study(SCENES / f"{name}.toml")
+    assert len(sweep.grid(the_study.document, the_study.axes, name)) <= 12 and "figure" in the_study.want
