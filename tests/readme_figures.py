@@ -24,6 +24,16 @@ def summary(name):
     return rods.compute(scene, want=[w for w in scene.want if w != "figure"]).summary
 
 
+@cache
+def study_point(name, index):
+    """(the varied values, the row) of one point of a shipped study, as `rods sweep` computes it."""
+    from simulate import sweep
+
+    the_study = sweep.study(SCENES / f"{name}.toml")
+    values, document = sweep.grid(the_study.document, the_study.axes, name)[index]
+    return values, sweep.run_point(document, str(the_study.path))
+
+
 def _constant(name, key):
     return summary(name)["constants"][key]
 
@@ -36,6 +46,10 @@ FIGURES = [
                                    f"{_constant('inverse-nucleosome', 'stiffness_min'):.2f} ... {_constant('inverse-nucleosome', 'stiffness_max'):.2f}"),
     ("inverse-ring-defects", lambda: f"B drops from {_constant('inverse-ring-defects', 'stiffness_max'):.2f} to "
                                      f"{_constant('inverse-ring-defects', 'stiffness_min'):.2f} at each bump"),
+    ("ring_inhomogeneity_sweep", lambda: f"{study_point('ring_inhomogeneity_sweep', -1)[1]['critical_torsional_moment']:.5f} "
+                                         f"at a0 = {study_point('ring_inhomogeneity_sweep', -1)[0][0]:g}"),
+    ("soft_spot_depth_sweep", lambda: f"{study_point('soft_spot_depth_sweep', 0)[1]['lowest_eigenvalues[0]']:.5f} "
+                                      f"(the homogeneous ring)"),
 ]
 # (scene, value, bound, text): rounding-level values, printed as the bound they stay under
 BOUNDS = [
