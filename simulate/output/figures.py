@@ -75,12 +75,13 @@ def stability_png(scene, found):
 
 
 def _plotted(axes, table):
-    """The numeric summary scalars that vary over the sweep, most telling first (at most four)."""
+    """The numeric summary scalars that vary over the sweep, most telling first (at most four; no error
+    estimates or bounds)."""
     skip = {a.name for a in axes} | {"warnings", "samples", "tolerance", "length", "seconds"}
     names = []
     for name in sorted({k for row in table for k in row}):
         values = {row.get(name) for row in table if isinstance(row.get(name), (int, float)) and not isinstance(row.get(name), bool)}
-        if name in skip or name.endswith("_error") or name.startswith("constants.") or len(values) < 2:
+        if name in skip or name.endswith(("_error", "_bound")) or name.startswith("constants.") or len(values) < 2:
             continue
         names.append(name)
     names.sort(key=lambda n: (PLOTTED_FIRST.index(n) if n in PLOTTED_FIRST else len(PLOTTED_FIRST), n))

@@ -130,7 +130,7 @@ def test_sweep_rows_carry_the_lowest_eigenvalue_and_plot_the_closed_columns_firs
     assert flat == {"lowest_eigenvalues[0]": -0.5, "a.b": 1}
     axes = [sweep.Axis("x", (0.0, 1.0))]
     table = [{"x": x, "aaa": x, "critical_torsional_moment": 1 + x, "lowest_eigenvalues[0]": -x, "constrained_index": int(x),
-              "closure_gap_relative": x} for x in (0.0, 1.0)]
+              "closure_gap_relative": x, "critical_torsional_moment_bound": 100 + x * 1e-14} for x in (0.0, 1.0)]
     assert _plotted(axes, table) == ["critical_torsional_moment", "lowest_eigenvalues[0]", "constrained_index", "aaa"]
 
 
