@@ -1,5 +1,6 @@
-"""The closed-rod studies and figure of issue #24: the michell figure, the two [sweep] studies, the
-verdict near a threshold, and a stiff twisting stiffness."""
+"""The closed-rod studies and figure of issue #24: the michell figure, the two [sweep] studies (as the
+session's `rods reproduce` ran them), the verdict near a threshold, and a stiff twisting stiffness."""
+import json
 import math
 from pathlib import Path
 
@@ -31,10 +32,11 @@ def _checked(moment):
     return found, count, gap
 
 
-def test_the_michell_scene_asks_for_its_figure_and_gets_it_only_then():
-    result = rods.compute(rods.load(SCENES / "michell.toml"))
-    assert result.stability_figure.startswith(b"\x89PNG\r\n\x1a\n")
-    assert rods.compute(rods.load(SCENES / "michell.toml")).stability_figure == result.stability_figure
+def test_the_michell_scene_asks_for_its_figure_and_gets_it_only_then(reproduced):
+    _, _, out = reproduced
+    drawn = (out / "michell" / "stability.png").read_bytes()
+    assert drawn.startswith(b"\x89PNG\r\n\x1a\n")
+    assert rods.compute(rods.load(SCENES / "michell.toml")).stability_figure == drawn  # the same bytes again
     assert rods.compute(rods.load(SCENES / "michell.toml"), want=["stability"]).stability_figure is None
 
 
@@ -98,31 +100,33 @@ def test_a_very_stiff_twist_is_decided_within_its_rounding_floor():
     assert any("rounding floor" in warning for warning in summary["warnings"])
 
 
-def _study_row(name, index):
-    the_study = sweep.study(SCENES / f"{name}.toml")
-    values, document = sweep.grid(the_study.document, the_study.axes, name)[index]
-    return values, sweep.run_point(document, str(the_study.path))
+def _study_rows(reproduced, name):
+    """The rows of a shipped study as `rods reproduce` ran it, in grid order, every one ok."""
+    status, _, out = reproduced
+    rows = json.loads((out / "sweeps" / name / "sweep.json").read_text())["rows"]
+    assert status == 0 and rows and all(row["status"] == "ok" for row in rows)
+    return rows
 
 
-def test_the_inhomogeneity_study_meets_michell_at_amplitude_zero_and_falls_below_it():
-    (amplitude,), row = _study_row("ring_inhomogeneity_sweep", 0)
-    assert amplitude == 0 and row["status"] == "ok"
-    assert abs(row["critical_torsional_moment"] / math.sqrt(3) - 1) <= 1e-10
-    (largest,), last = _study_row("ring_inhomogeneity_sweep", -1)
-    assert largest > 0 and last["status"] == "ok" and last["critical_torsional_moment"] < math.sqrt(3) - 0.1
+def test_the_inhomogeneity_study_meets_michell_at_amplitude_zero_and_falls_below_it(reproduced):
+    rows = _study_rows(reproduced, "ring_inhomogeneity_sweep")
+    assert rows[0]["solution.a0"] == 0
+    assert abs(rows[0]["critical_torsional_moment"] / math.sqrt(3) - 1) <= 1e-10
+    critical = [row["critical_torsional_moment"] for row in rows]
+    assert rows[-1]["solution.a0"] > 0 and critical[-1] < math.sqrt(3) - 0.1
+    assert all(later < earlier for earlier, later in zip(critical, critical[1:]))  # the softer, the sooner
 
 
-def test_the_soft_spot_study_starts_at_the_homogeneous_ring_and_stays_stable():
+def test_the_soft_spot_study_starts_at_the_homogeneous_ring_and_stays_stable(reproduced):
     """Depth 0 is a homogeneous ring of length 50 (the (ring) family gives the same lowest eigenvalue);
-    the deepest spots of the study lower the lowest eigenvalue but leave the ring stable."""
-    (depth,), row = _study_row("soft_spot_depth_sweep", 0)
+    the deepest spots of the study lower the lowest eigenvalue but leave the ring stable, by both methods."""
+    rows = _study_rows(reproduced, "soft_spot_depth_sweep")
     homogeneous = closed.spectral(ring(0.0, curvature=2 * math.pi / 50, twisting=lambda x: 1.5 + 0 * x))
-    assert depth == 0 and row["status"] == "ok" and row["closed_stable"] is True
-    assert abs(row["lowest_eigenvalues[0]"] - homogeneous.eigenvalues[0]) <= 1e-9
-    (deepest,), last = _study_row("soft_spot_depth_sweep", -1)
-    assert deepest >= 0.7 and last["status"] == "ok" and last["closed_stable"] is True and last["constrained_index"] == 0
-    assert last["constrained_index_by_monodromy"] == 0
-    assert 0 < last["lowest_eigenvalues[0]"] < row["lowest_eigenvalues[0]"] - 0.1
+    assert rows[0]["depth"] == 0 and abs(rows[0]["lowest_eigenvalues[0]"] - homogeneous.eigenvalues[0]) <= 1e-9
+    assert rows[-1]["depth"] >= 0.7
+    for row in rows:
+        assert row["closed_stable"] is True and row["constrained_index"] == 0 == row["constrained_index_by_monodromy"]
+    assert 0 < rows[-1]["lowest_eigenvalues[0]"] < rows[0]["lowest_eigenvalues[0]"] - 0.1
 
 
 def test_sweep_rows_carry_the_lowest_eigenvalue_and_plot_the_closed_columns_first():
