@@ -203,7 +203,10 @@ def _scene_line(summary, code, out):
     elif "closed_stable" in summary:
         extra += ", closed stability undecided"
     if summary.get("critical_torsional_moment") is not None:
-        extra += f", critical M3 {summary['critical_torsional_moment']:.10g}"
+        unit = f" {summary['units']['critical_torsional_moment']}" if "units" in summary else ""
+        extra += f", critical M3 {summary['critical_torsional_moment']:.10g}{unit}"
+        if "units" in summary:  # a physical ring: its excess twist at the loss of stability
+            extra += f" ({summary['critical_excess_twist_turns']:.4g} turns)"
     mark = "FAILED" if code else "WARN" if summary["warnings"] else "ok"
     return f"  {mark:6s} {summary['scene']:32s} {verdict}{expected}{extra}  -> {out}/{summary['scene']}/"
 

@@ -25,8 +25,10 @@ from .solvers.spectral import DEGREE, antiderivative
 from .solvers.stability import RELATIVE_TARGET, Refused, critical_length, inherit, jacobi_matrix
 from .solvers import closed_stability
 from .scene.schema import closes
+from .scene import units as scene_units
 
 EQUILIBRIUM, NOT_EQUILIBRIUM = "equilibrium", "not-an-equilibrium"
+EPSILON = float(numpy.finfo(float).eps)
 PANEL_LENGTH = 8.0  # the adaptive integrals' first mesh: one panel per 8 units of length
 MAX_SAMPLE_VALUES = 10**8  # samples x columns held in memory at once
 
@@ -302,6 +304,17 @@ def monodromy_check(rod, found):
     return count, low, distance, gap
 
 
+def twist_per_moment(scene):
+    """(int_0^L ds / C) / (2 pi) and its error: the ring's twist in turns per unit M3 (k3 = M3 / C on a
+    ring, tau_F = 0; the rod's natural state is untwisted, so this twist is its excess twist)."""
+    inverse = lambda x: 1.0 / scene.twisting(x)[None, :]
+    size = scene.length * float(numpy.max(inverse(numpy.linspace(0.0, scene.length, 257))))
+    integral = antiderivative(inverse, scene.length, 1e-13 * size, max_nodes=scene.max_nodes,
+                              panel_length=scene.length / 8, breakpoints=breakpoints(scene.twisting, scene.length))
+    value = float(integral(numpy.array([scene.length]))[0][0])
+    return value / (2 * math.pi), (abs(integral.error) + 4 * EPSILON * abs(value)) / (2 * math.pi)
+
+
 def closed_rod_stability(state):
     scene, fields = state.scene, state.fields
     rod = closed_rod(scene, fields)
@@ -317,6 +330,7 @@ def closed_rod_stability(state):
         critical, error, _ = closed_stability.critical_torsional_moment(lambda m: closed_rod(scene, fields, m), bound,
                                                                         pencil=pencil)
         values.update(critical=critical, critical_error=error, critical_bound=bound, pencil=pencil)
+        values.update(twist_per_moment=twist_per_moment(scene))
     state.values["closed_stability"] = values
     if found.note:
         state.warnings.append(f"stability: {found.note}")
@@ -525,7 +539,7 @@ def compute(scene, want=None):
                   state.values.get("stability", state.values.get("closed_stability", {}).get("closed")))
 
 
-def _closed_summary(values):
+def _closed_summary(values, moment):
     found = values["closed"]
     out = {
         "closed_stable": found.stable,
@@ -547,6 +561,18 @@ def _closed_summary(values):
         out["critical_torsional_moment"] = values["critical"]
         out["critical_torsional_moment_error"] = values["critical_error"]
         out["critical_torsional_moment_bound"] = values["critical_bound"]
+        out.update(_excess_twist(values, moment))
+    return out
+
+
+def _excess_twist(values, moment):
+    """The ring's excess twist M3 int ds / C / (2 pi) in turns, now and at critical_torsional_moment."""
+    per_moment, per_moment_error = values["twist_per_moment"]
+    out = {"excess_twist_turns": moment * per_moment}
+    critical = values["critical"]
+    out["critical_excess_twist_turns"] = None if critical is None else critical * per_moment
+    out["critical_excess_twist_turns_error"] = None if critical is None else (
+        values["critical_error"] * per_moment + critical * per_moment_error + EPSILON * critical * per_moment)
     return out
 
 
@@ -577,7 +603,7 @@ def _summary(state, quantities, seconds):
     if fields.admissible is not None:
         summary["admissible_interval"] = fields.admissible
     if "closed_stability" in values:
-        summary.update(_closed_summary(values["closed_stability"]))
+        summary.update(_closed_summary(values["closed_stability"], scene.torsional_moment))
     if "stability" in values:
         found = values["stability"]
         summary["critical_length"] = None if found.critical_length is None else float(found.critical_length)
@@ -592,4 +618,6 @@ def _summary(state, quantities, seconds):
         summary["not_computed"] = [q for q in quantities if q not in state.computed]
         summary["note"] = (f"not an equilibrium: {fields.equilibrium_source} reaches {values['equilibrium_residual_max']:.6g} "
                            f"at s = {values['equilibrium_residual_at']:.6g}; nothing else was computed")
+    if scene.units is not None:
+        summary["units"] = scene_units.reported(scene.units, summary)
     return summary

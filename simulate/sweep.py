@@ -19,6 +19,7 @@ import tomllib
 from pathlib import Path
 
 from .scene.errors import SceneError
+from .scene.units import is_quantity
 from .output.files import json_text, strict, write_atomic
 
 MAX_POINTS = 100_000
@@ -100,6 +101,8 @@ def _slot(document, name, label):
         hint = f" (did you mean {near[0]!r}?)" if near else ""
         raise SceneError(f"{label}: --vary {name}", f"no such number in the scene{hint}; its numbers: {', '.join(numbers) or 'none'}")
     value = section[key]
+    if "units" in document and is_quantity(value):  # "3 kT": the varied numbers are in the scene's [units]
+        return table, key
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(f"{label}: --vary {name}", f"{table}.{key} is {value!r}, not a number")
     return table, key

@@ -12,6 +12,7 @@ from .errors import SceneError
 from .expressions import Profile
 from .formula import FUNCTIONS, exact_number, parse
 from .budgets import MAX_NODES
+from . import units as scene_units
 
 FAMILIES = {
     "ring": {"curvature", "a0", "b0", "c0"},
@@ -38,6 +39,7 @@ TABLES = {
     "solution": None,  # checked against the family
     "output": {"want", "samples", "tolerance", "max_nodes"},
     "sweep": None,  # read by `rods sweep` (simulate.sweep); a scene run ignores it
+    "units": {"length", "energy"},  # the scene's units (simulate.scene.units; needs pint)
 }
 EXPECTATIONS = ("equilibrium", "not-an-equilibrium")
 MAX_FILE_BYTES = 1 << 20
@@ -61,6 +63,7 @@ class Scene:
     parameters: dict = field(default_factory=dict)
     max_nodes: int = MAX_NODES  # budget of each adaptive integral
     allowed_folders: tuple = ()  # folders besides the scene's own (and below) that it may read files from
+    units: tuple = None  # (length unit, energy unit) of a scene with a [units] table; its numbers are in them
 
     @property
     def name(self):
@@ -158,8 +161,8 @@ def from_document(data, path="scene.toml", allowed_folders=()):
     path = Path(path)
     label = f"scene {path.name}"
     _check_keys(label, data, TABLES)
-    for name in ("rod", "solution", "output", "parameters"):
-        if name not in data and name != "parameters":
+    for name in ("rod", "solution", "output", "parameters", "units"):
+        if name not in data and name not in ("parameters", "units"):
             raise SceneError(label, f"missing table [{name}]")
         if name in data and not isinstance(data[name], dict):
             raise SceneError(label, f"[{name}] must be a table, got {_kind(data[name])}")
@@ -173,7 +176,7 @@ def from_document(data, path="scene.toml", allowed_folders=()):
     _check_keys(f"{label}: [solution]", solution, FAMILIES[family] | COMMON_SOLUTION_KEYS)
     if "length" not in rod:
         raise SceneError(f"{label}: [rod]", "missing key 'length'")
-    if family in BRINGS_ITS_OWN_B and "bending" in rod:
+    if family in BRINGS_ITS_OWN_B and "bending" in rod and family != "ring":  # a ring's constant B: check decides
         raise SceneError(f"{label}: [rod] bending", f"the {family} family takes B(s) from {BRINGS_ITS_OWN_B[family]}")
     if family not in BRINGS_ITS_OWN_B and "bending" not in rod:
         raise SceneError(f"{label}: [rod]", "missing key 'bending'")
@@ -195,7 +198,7 @@ def from_document(data, path="scene.toml", allowed_folders=()):
     scene = Scene(path, rod["length"], rod.get("bending", "1"), rod.get("twisting"), rod.get("torsional_moment", 0.0),
                   family, settings, tuple(want), output.get("samples", 1001), output.get("tolerance", 1e-10),
                   solution.get("expect", "equilibrium"), frame, solution.get("initial_position"),
-                  data.get("parameters", {}), output.get("max_nodes", MAX_NODES), allowed_folders)
+                  data.get("parameters", {}), output.get("max_nodes", MAX_NODES), allowed_folders, data.get("units"))
     return check(scene)
 
 
@@ -214,15 +217,21 @@ def check(scene):
     path = Path(path)
     label = f"scene {path.name}"
     parameters = _parameters(label, scene.parameters)
+    units = scene_units.scene_units(f"{label}: [units]", scene.units)
     family = _family(label, scene.family)
-    settings = _settings(label, family, scene.settings)
-    length = float(_number(f"{label}: [rod] length", scene.length, positive=True))
-    bending = _profile(f"{label}: [rod] bending", scene.bending, parameters)
+    settings = _settings(label, family, scene.settings, units)
+    rod = {key: _in_units(f"{label}: [rod] {key}", getattr(scene, key), units, dimension)
+           for key, dimension in scene_units.ROD_FIELDS.items()}
+    length = float(_number(f"{label}: [rod] length", rod["length"], positive=True))
+    bending = _profile(f"{label}: [rod] bending", rod["bending"], parameters)
+    if family == "ring" and bending.text != "1" and _homogeneous_ring(family, bending, settings):
+        settings["c0"] = float(bending(0.0)) * settings["curvature"] ** 2  # (ring) with a0 = b0 = 0: B = c0 / K^2
+        bending = _profile(f"{label}: [rod] bending", "1", parameters)
     if family in BRINGS_ITS_OWN_B and bending.text != "1":
         raise SceneError(f"{label}: [rod] bending", f"the {family} family takes B(s) from {BRINGS_ITS_OWN_B[family]}")
-    twisting = None if scene.twisting is None else _profile(f"{label}: [rod] twisting", scene.twisting, parameters,
-                                                             orders=2, symbol="C")
-    moment = float(_number(f"{label}: [rod] torsional_moment", scene.torsional_moment))
+    twisting = None if rod["twisting"] is None else _profile(f"{label}: [rod] twisting", rod["twisting"], parameters,
+                                                              orders=2, symbol="C")
+    moment = float(_number(f"{label}: [rod] torsional_moment", rod["torsional_moment"]))
     expect = scene.expect
     if not isinstance(expect, str) or expect not in EXPECTATIONS:
         raise SceneError(f"{label}: [solution] expect", f"must be one of {', '.join(EXPECTATIONS)}, got {expect!r}")
@@ -241,10 +250,30 @@ def check(scene):
     if isinstance(folders, (str, Path)) or not all(isinstance(f, (str, Path)) for f in folders):
         raise SceneError(label, f"allowed_folders: expected a tuple of folders, got {folders!r}")
     checked = Scene(path, length, bending, twisting, moment, family, settings, want, samples, tolerance, expect, frame,
-                    position, parameters, max_nodes, tuple(Path(f) for f in folders))
+                    position, parameters, max_nodes, tuple(Path(f) for f in folders), units)
     _validate_family(checked, label)
     _CHECKED.add(checked)
     return checked
+
+
+def _in_units(where, value, units, dimension):
+    """A value given with a unit ("126 bp") as a number in the scene's units; any other value as it is."""
+    if isinstance(value, str) and scene_units.is_quantity(value):
+        return scene_units.convert(where, value, dimension, units)
+    return value
+
+
+def _homogeneous_ring(family, bending, solution):
+    """A ring given by a constant [rod] bending B and curvature K alone: (ring) with c0 = B K^2, a0 = b0 = 0."""
+    if family != "ring" or {"a0", "b0", "c0"} & set(solution) or "curvature" not in solution:
+        return False
+    if isinstance(bending, Profile):
+        return not _mentions_s(bending.tree)
+    return isinstance(bending, (int, float)) and not isinstance(bending, bool) or scene_units.is_quantity(bending)
+
+
+def _mentions_s(tree):
+    return tree == ("s",) or isinstance(tree, tuple) and any(_mentions_s(part) for part in tree)
 
 
 def _family(label, family):
@@ -289,8 +318,9 @@ def _profile(where, given, parameters, orders=3, symbol="B"):
     return Profile(tree, str(text), where, orders=orders, symbol=symbol)
 
 
-def _settings(label, family, given):
-    """A fresh copy of the family's [solution] keys, numbers checked (a caller's dict is never changed)."""
+def _settings(label, family, given, units=None):
+    """A fresh copy of the family's [solution] keys, numbers checked (a caller's dict is never changed);
+    a number given with a unit is converted to the scene's units."""
     if not isinstance(given, dict):
         raise SceneError(f"{label}: [solution]", f"must be a table, got {_kind(given)}")
     allowed = FAMILIES[family] | ({"target"} if family == "design" else set())  # target: derived below, again
@@ -298,7 +328,10 @@ def _settings(label, family, given):
     settings = {}
     for key, value in given.items():
         if key in allowed and key != "target":
-            settings[key] = value if key in NON_NUMBERS else float(_number(f"{label}: [solution] {key}", value))
+            where = f"{label}: [solution] {key}"
+            if key in scene_units.SOLUTION_FIELDS:
+                value = _in_units(where, value, units, scene_units.SOLUTION_FIELDS[key])
+            settings[key] = value if key in NON_NUMBERS else float(_number(where, value))
     return settings
 
 

@@ -1,0 +1,180 @@
+"""Physical units in scenes (simulate/scene/units.py, the `units` extra): parsing, dimensions, refusals,
+the DNA rings in nm/kT, bp and m/J, and the excess twist at the loss of stability (Michell)."""
+import dataclasses
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import rods
+from simulate.scene import units
+from simulate.scene.errors import SceneError
+
+pint = pytest.importorskip("pint")  # the `units` extra (in the `test` extra too)
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+KT = 298.15 * 1.380649e-23  # J: k_B (exact in SI) times the toolkit's temperature
+BP = 0.34e-9  # m
+
+
+def _ring(rod, units_table='length = "nm"\nenergy = "kT"', solution='curvature = "1/126 turn/bp"', want='"stability"'):
+    text = (f"[units]\n{units_table}\n[rod]\n{rod}\n[solution]\nfamily = \"ring\"\n{solution}\n"
+            f"[output]\nwant = [{want}]\nsamples = 51\n")
+    return rods.loads(text, "dna.toml")
+
+
+DNA_ROD = 'length = "126 bp"\nbending = "50 kT nm"\ntwisting = "86 kT nm"\ntorsional_moment = "2 kT"'
+
+
+def test_kt_and_the_base_pair_are_this_registrys_own_and_kt_is_not_the_kilotesla():
+    ureg = units.registry("test")
+    assert (1 * ureg.parse_units("kT")).to("J").magnitude == pytest.approx(KT, rel=1e-12)
+    assert (1 * ureg.parse_units("bp")).to("nm").magnitude == pytest.approx(0.34, rel=1e-15)
+    assert "base_pair" not in pint.UnitRegistry() and "base_pair" not in pint.get_application_registry()
+
+
+def test_quantities_are_converted_to_the_scenes_units():
+    scene = _ring(DNA_ROD)
+    assert scene.units == ("nm", "kT")
+    assert scene.length == pytest.approx(126 * 0.34, rel=1e-15)
+    assert scene.twisting(0.0) == pytest.approx(86.0, rel=1e-15)
+    assert scene.torsional_moment == pytest.approx(2.0, rel=1e-15)
+    assert scene.settings["curvature"] == pytest.approx(2 * math.pi / (126 * 0.34), rel=1e-15)
+    # a constant B on a ring is (ring) with c0 = B K^2
+    assert scene.settings["c0"] / scene.settings["curvature"] ** 2 == pytest.approx(50.0, rel=1e-14)
+    persistence = _ring(DNA_ROD.replace('"50 kT nm"', '"50 nm persistence"'))
+    assert persistence.settings["c0"] == pytest.approx(scene.settings["c0"], rel=1e-15)
+    in_pn = _ring(DNA_ROD.replace('"2 kT"', f'"{2 * KT * 1e21!r} pN nm"'))
+    assert in_pn.torsional_moment == pytest.approx(2.0, rel=1e-12)
+    powers = _ring(DNA_ROD, solution='curvature = "0.14666632369700244 nm^-1"')
+    assert powers.settings["curvature"] == pytest.approx(scene.settings["curvature"], rel=1e-15)
+
+
+@pytest.mark.parametrize("field, given, expected", [
+    ("length", '"3 kT"', "a length"),
+    ("bending", '"50 nm"', "an energy x length"),
+    ("twisting", '"86 kT"', "an energy x length"),
+    ("torsional_moment", '"3 kT nm"', "an energy"),
+    ("torsional_moment", '"3 nm persistence"', "a persistence length gives a stiffness"),
+])
+def test_a_wrong_dimension_is_refused_naming_the_field_the_value_and_the_dimension(field, given, expected):
+    rod = "\n".join(line if not line.startswith(f"{field} =") else f"{field} = {given}" for line in DNA_ROD.splitlines())
+    with pytest.raises(SceneError) as raised:
+        _ring(rod)
+    message = str(raised.value)
+    assert f"[rod] {field}" in message and given.strip('"') in message and expected in message, message
+
+
+def test_a_wrong_curvature_dimension_and_unknown_units_are_refused():
+    with pytest.raises(SceneError, match=r"\[solution\] curvature: '1 nm' is a length; expected an inverse length"):
+        _ring(DNA_ROD, solution='curvature = "1 nm"')
+    with pytest.raises(SceneError, match=r"\[rod\] length: '126 bq_pairs': unknown unit"):
+        _ring(DNA_ROD.replace("126 bp", "126 bq_pairs"))
+    with pytest.raises(SceneError, match=r"\[rod\] length: '126 __class__': unknown unit"):
+        _ring(DNA_ROD.replace("126 bp", "126 __class__"))
+    with pytest.raises(SceneError, match=r"\[units\] length: 'kT' is not a length"):
+        _ring(DNA_ROD, units_table='length = "kT"\nenergy = "kT"')
+    with pytest.raises(SceneError, match=r"\[units\]: missing key 'energy'"):
+        _ring(DNA_ROD, units_table='length = "nm"')
+    with pytest.raises(SceneError, match=r"\[units\] energy: 'nm\(\)' is not a unit"):
+        _ring(DNA_ROD, units_table='length = "nm"\nenergy = "nm()"')
+
+
+def test_text_outside_the_unit_grammar_never_reaches_pint():
+    for text in ("3 __import__('os')", "3 nm; x", "3 (nm)", "3 nm.real", "3 2", "nm 3"):
+        assert units.split(text) is None, text
+    assert units.split("1/126 turn/bp") == ("1/126", "turn/bp", False)
+    assert units.split("50 nm persistence") == ("50", "nm", True)
+
+
+def test_a_unit_without_a_units_table_is_refused_and_numbers_stay_as_they_were():
+    text = (SCENES / "michell.toml").read_text()
+    with pytest.raises(SceneError, match=r"\[rod\] torsional_moment: '1.5 kT' has a unit, so the scene needs a \[units\] table"):
+        rods.loads(text.replace("torsional_moment = 1.5", 'torsional_moment = "1.5 kT"'), "michell.toml")
+    with pytest.raises(SceneError, match=r"\[rod\] twisting: '1.4 kT nm' has a unit"):
+        rods.loads(text.replace('twisting = "1.4"', 'twisting = "1.4 kT nm"'), "michell.toml")
+    scene = rods.load(SCENES / "michell.toml")
+    assert scene.units is None and scene.torsional_moment == 1.5
+
+
+def test_without_pint_a_scene_with_units_is_refused_naming_the_field_and_the_extra(monkeypatch):
+    monkeypatch.setitem(sys.modules, "pint", None)  # `import pint` raises ImportError
+    units._pint_registry.cache_clear()
+    try:
+        with pytest.raises(SceneError) as raised:
+            rods.load(SCENES / "dna-126bp.toml")
+    finally:
+        units._pint_registry.cache_clear()
+    assert "[units] length" in str(raised.value) and "pip install -e '.[units]'" in str(raised.value)
+
+
+def test_a_scene_without_units_never_imports_pint():
+    code = ("import sys, rods; rods.compute(rods.load('scenes/fig2c.toml'), want=['curvature']); "
+            "rods.loads(open('scenes/michell.toml').read(), 'michell.toml'); print('pint' in sys.modules)")
+    found = subprocess.run([sys.executable, "-c", code], cwd=SCENES.parent, capture_output=True, text=True, check=True)
+    assert found.stdout.strip() == "False"
+
+
+# the same 126 bp ring (B = 50 kT nm, C = 86 kT nm, M3 = 2 kT) in three unit systems:
+# (length unit in m, energy unit in J, its [units] table, its [rod] table)
+SYSTEMS = {
+    "nm, kT": (1e-9, KT, 'length = "nm"\nenergy = "kT"', DNA_ROD),
+    "bp, kT": (BP, KT, 'length = "bp"\nenergy = "kT"',
+               'length = 126\nbending = "50 nm persistence"\ntwisting = "86 kT nm"\ntorsional_moment = 2'),
+    "m, J": (1.0, 1.0, 'length = "m"\nenergy = "J"',
+             f'length = "{126 * BP!r} m"\nbending = "{50 * KT * 1e-9!r} J m"\ntwisting = "{86 * KT * 1e-9!r} J m"\n'
+             f'torsional_moment = "{2 * KT!r} J"'),
+}
+
+
+def test_the_dna_ring_in_nm_kt_in_bp_and_in_m_j_gives_one_verdict_and_numbers_scaled_by_their_dimension():
+    found = {}
+    for name, (length, energy, table, rod) in SYSTEMS.items():
+        solution = 'curvature = "1/126 turn/bp"' if name != "bp, kT" else f"curvature = {2 * math.pi / 126!r}"
+        summary = rods.compute(_ring(rod, table, solution)).summary
+        found[name] = summary, length, energy
+    base, base_length, base_energy = found["nm, kT"]
+    assert base["closed_stable"] is True and base["units"]["critical_torsional_moment"] == "kT"
+    for name, (summary, length, energy) in found.items():
+        assert summary["units"]["scene"] == dict(zip(("length", "energy"), name.split(", ")))
+        assert (summary["closed_stable"], summary["constrained_index"]) == (base["closed_stable"], base["constrained_index"])
+        assert summary["length"] * length == pytest.approx(base["length"] * base_length, rel=1e-12), name
+        assert summary["lowest_eigenvalues"] == pytest.approx(base["lowest_eigenvalues"], rel=1e-9), name
+        moment = summary["critical_torsional_moment"] * energy
+        assert moment == pytest.approx(base["critical_torsional_moment"] * base_energy, rel=1e-10), name
+        assert summary["critical_excess_twist_turns"] == pytest.approx(base["critical_excess_twist_turns"], rel=1e-10)
+        assert summary["excess_twist_turns"] == pytest.approx(base["excess_twist_turns"], rel=1e-10)
+        assert summary["units"]["constants.ring_c0"] == f"{summary['units']['scene']['energy']} / " \
+                                                         f"{summary['units']['scene']['length']}"
+
+
+@pytest.mark.parametrize("radius, bending, twisting", [(1.0, 1.0, 1.4), (7.5, 50.0, 86.0), (0.2, 3.0, 0.5)])
+def test_the_critical_excess_twist_is_michells_sqrt_3_b_over_c_whatever_the_length(radius, bending, twisting):
+    """M3* = sqrt(3) B / R and twist density M3 / C over L = 2 pi R: sqrt(3) B / C turns."""
+    text = (f"[rod]\nlength = {2 * math.pi * radius!r}\nbending = {bending!r}\ntwisting = \"{twisting!r}\"\n"
+            f"torsional_moment = 0\n[solution]\nfamily = \"ring\"\ncurvature = {1 / radius!r}\n"
+            "[output]\nwant = [\"stability\"]\nsamples = 51\n")
+    summary = rods.compute(rods.loads(text, "ring.toml")).summary
+    expected = math.sqrt(3) * bending / twisting
+    assert abs(summary["critical_excess_twist_turns"] - expected) <= 1e-10 * expected
+    assert summary["critical_excess_twist_turns_error"] <= 1e-10 * expected
+    assert "units" not in summary  # a scene without units reports none
+
+
+def test_the_dna_rings_are_stable_untwisted_and_unstable_past_their_critical_excess_twist():
+    for name, bp in (("dna-126bp", 126), ("dna-168bp", 168)):
+        scene = rods.load(SCENES / f"{name}.toml")
+        summary = rods.compute(scene).summary
+        assert summary["closed_stable"] is True and summary["excess_twist_turns"] == 0.0
+        radius = bp * 0.34 / (2 * math.pi)
+        assert summary["critical_torsional_moment"] == pytest.approx(math.sqrt(3) * 50 / radius, rel=1e-10)
+        assert summary["critical_excess_twist_turns"] == pytest.approx(math.sqrt(3) * 50 / 86, rel=1e-10)
+        assert summary["units"]["critical_torsional_moment"] == "kT" and summary["units"]["length"] == "nm"
+        critical = summary["critical_torsional_moment"]
+        for factor, stable in ((0.97, True), (1.03, False)) if bp == 126 else ((1.03, False),):
+            twisted = rods.compute(dataclasses.replace(scene, torsional_moment=factor * critical)).summary
+            assert twisted["closed_stable"] is stable, (name, factor)
+            # an excess twist of a fraction of a turn: the material frame does not close, the Frenet frame does
+            assert twisted["excess_twist_turns"] == pytest.approx(factor * summary["critical_excess_twist_turns"])
+            assert twisted["zero_mode_residual"] <= 1e-10
