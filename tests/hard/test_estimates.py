@@ -22,7 +22,8 @@ TIGHT = 10.0
 # every shipped scene whose centerline is a turning-angle integral with a high-precision reference
 WITH_REFERENCE = ["fig1", "fig2a", "fig2b", "fig2c", "twisted_helix", "critical_length_sweep", "dna_ring",
                   "twisted_ring", "lancret-nonfree", "lancret-untwisted", "inverse-nucleosome", "inverse-ring-defects",
-                  "inverse-helix", "michell", "ring_inhomogeneity_sweep", "soft_spot_depth_sweep"]
+                  "inverse-helix", "michell", "ring_inhomogeneity_sweep", "soft_spot_depth_sweep",
+                  "dna-126bp", "dna-168bp"]
 FIG2C_PERIOD = lambda: 50 * mpmath.pi  # B = 1 + 0.1 sin(s / 25 + 2)
 
 
