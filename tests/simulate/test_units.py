@@ -178,3 +178,16 @@ def test_the_dna_rings_are_stable_untwisted_and_unstable_past_their_critical_exc
             # an excess twist of a fraction of a turn: the material frame does not close, the Frenet frame does
             assert twisted["excess_twist_turns"] == pytest.approx(factor * summary["critical_excess_twist_turns"])
             assert twisted["zero_mode_residual"] <= 1e-10
+
+
+def test_a_sweep_varies_a_field_given_with_a_unit_in_the_scenes_units():
+    from simulate.scene.schema import from_document
+    from simulate.sweep import grid, parse_vary, study
+
+    the_study = study(SCENES / "dna-126bp.toml", ["rod.torsional_moment=0:15:4"])
+    points = grid(the_study.document, the_study.axes, "dna-126bp")
+    moments = [from_document(point, "dna-126bp.toml").torsional_moment for _, point in points]
+    assert moments == [0.0, 5.0, 10.0, 15.0]  # kT, the scene's energy unit
+    with pytest.raises(SceneError, match="not a number"):  # a string that is no quantity is still refused
+        document = dict(the_study.document, rod=dict(the_study.document["rod"], twisting="86"))
+        grid(document, [parse_vary("rod.twisting=1:2:2")], "dna-126bp")
