@@ -242,7 +242,8 @@ def check(scene):
     samples = int(_number(f"{label}: [output] samples", scene.samples, integer=True))
     if samples < 2 or samples > 10**7:
         raise SceneError(f"{label}: [output] samples", f"must be between 2 and 10^7, got {samples}")
-    tolerance = float(_number(f"{label}: [output] tolerance", scene.tolerance, positive=True))
+    tolerance = _in_units(f"{label}: [output] tolerance", scene.tolerance, units, scene_units.OUTPUT_FIELDS["tolerance"])
+    tolerance = float(_number(f"{label}: [output] tolerance", tolerance, positive=True))
     max_nodes = int(_number(f"{label}: [output] max_nodes", scene.max_nodes, integer=True))
     if not 64 <= max_nodes <= 2 ** 26:
         raise SceneError(f"{label}: [output] max_nodes", f"must be between 64 and 2^26, got {max_nodes}")

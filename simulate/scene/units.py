@@ -35,6 +35,7 @@ ROD_FIELDS = {"length": LENGTH, "bending": STIFFNESS, "twisting": STIFFNESS, "to
 SOLUTION_FIELDS = {"curvature": CURVATURE, "initial_curvature": CURVATURE, "torsion": CURVATURE,
                    "a0": FORCE, "b0": FORCE, "c0": FORCE,  # (ring): B K^2, an energy per length
                    "moment_constant": MOMENT, "tension": FORCE}
+OUTPUT_FIELDS = {"tolerance": LENGTH}  # the centerline's absolute error: a length
 DIMENSION_NAMES = {LENGTH: "a length (e.g. nm, bp)",
                    STIFFNESS: "an energy x length (a stiffness: e.g. kT nm, pN nm^2, or '50 nm persistence')",
                    MOMENT: "an energy (a moment: e.g. kT, pN nm)",

@@ -18,10 +18,13 @@ KT = 298.15 * 1.380649e-23  # J: k_B (exact in SI) times the toolkit's temperatu
 BP = 0.34e-9  # m
 
 
-def _ring(rod, units_table='length = "nm"\nenergy = "kT"', solution='curvature = "1/126 turn/bp"', want='"stability"'):
-    text = (f"[units]\n{units_table}\n[rod]\n{rod}\n[solution]\nfamily = \"ring\"\n{solution}\n"
-            f"[output]\nwant = [{want}]\nsamples = 51\n")
-    return rods.loads(text, "dna.toml")
+def _text(rod, units_table='length = "nm"\nenergy = "kT"', solution='curvature = "1/126 turn/bp"'):
+    return (f"[units]\n{units_table}\n[rod]\n{rod}\n[solution]\nfamily = \"ring\"\n{solution}\n"
+            "[output]\nwant = [\"stability\"]\nsamples = 51\n")
+
+
+def _ring(*arguments, **keywords):
+    return rods.loads(_text(*arguments, **keywords), "dna.toml")
 
 
 DNA_ROD = 'length = "126 bp"\nbending = "50 kT nm"\ntwisting = "86 kT nm"\ntorsional_moment = "2 kT"'
@@ -47,6 +50,8 @@ def test_quantities_are_converted_to_the_scenes_units():
     assert persistence.settings["c0"] == pytest.approx(scene.settings["c0"], rel=1e-15)
     in_pn = _ring(DNA_ROD.replace('"2 kT"', f'"{2 * KT * 1e21!r} pN nm"'))
     assert in_pn.torsional_moment == pytest.approx(2.0, rel=1e-12)
+    assert rods.loads(_text(DNA_ROD).replace("samples = 51", 'samples = 51\ntolerance = "1e-3 pm"'),
+                      "dna.toml").tolerance == pytest.approx(1e-6, rel=1e-12)
     powers = _ring(DNA_ROD, solution='curvature = "0.14666632369700244 nm^-1"')
     assert powers.settings["curvature"] == pytest.approx(scene.settings["curvature"], rel=1e-15)
 
