@@ -7,10 +7,13 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import rods
 from simulate.scene import units
 from simulate.scene.errors import SceneError
+from tests.strategies import unit_factors
 
 pint = pytest.importorskip("pint")  # the `units` extra (in the `test` extra too)
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
@@ -196,3 +199,14 @@ def test_a_sweep_varies_a_field_given_with_a_unit_in_the_scenes_units():
     with pytest.raises(SceneError, match="not a number"):  # a string that is no quantity is still refused
         document = dict(the_study.document, rod=dict(the_study.document["rod"], twisting="86"))
         grid(document, [parse_vary("rod.twisting=1:2:2")], "dna-126bp")
+
+
+@given(magnitude=unit_factors(), sign=st.sampled_from([1.0, -1.0]))
+@settings(max_examples=60, deadline=None)
+def test_any_magnitude_converts_by_the_units_factor_alone_and_keeps_its_dimension_check(magnitude, sign):
+    value = sign * magnitude
+    assert units.convert("x", f"{value!r} nm", units.LENGTH, ("bp", "kT")) == pytest.approx(value / 0.34, rel=1e-15)
+    assert units.convert("x", f"{value!r} pN nm", units.MOMENT, ("nm", "kT")) == pytest.approx(
+        value * 1e-21 / KT, rel=1e-13)
+    with pytest.raises(SceneError, match="expected a length"):
+        units.convert("x", f"{value!r} kT", units.LENGTH, ("nm", "kT"))
