@@ -27,7 +27,8 @@ FAMILIES = {
 }
 NON_NUMBERS = {"closed", "branch", "force", "target_curvature", "target_csv", "target_torsion", "member"}  # [solution] keys read by the family
 MEMBERS = ("uniform", "initial")
-BRINGS_ITS_OWN_B = {"ring": "(ring): give curvature, a0, b0, c0 in [solution]",
+BRINGS_ITS_OWN_B = {"ring": "(ring): give curvature, a0, b0, c0 in [solution] (or a constant bending with curvature "
+                            "alone: the homogeneous ring, c0 = B K^2)",
                     "lancret": "(lancret_B_of_w): give lambda, energy, D, s0, lancret_ratio in [solution]",
                     "design": "(inverse_stiffness): give target_curvature or target_csv in [solution]"}
 COMMON_SOLUTION_KEYS = {"family", "expect", "initial_frame", "initial_position"}

@@ -210,3 +210,14 @@ def test_any_magnitude_converts_by_the_units_factor_alone_and_keeps_its_dimensio
         value * 1e-21 / KT, rel=1e-13)
     with pytest.raises(SceneError, match="expected a length"):
         units.convert("x", f"{value!r} kT", units.LENGTH, ("nm", "kT"))
+
+
+def test_a_ring_takes_a_constant_bending_only_without_a0_b0_c0():
+    text = (SCENES / "michell.toml").read_text()
+    given = rods.loads(text.replace("c0 = 1.0", "").replace('twisting = "1.4"', 'twisting = "1.4"\nbending = 2'),
+                       "michell.toml")
+    assert given.settings["c0"] == 2.0 and given.bending.text == "1"  # K = 1: c0 = B K^2
+    for bending, where in (('"2"', "c0 = 1.0"), ('"1 + 0.1*s"', "")):
+        changed = text.replace('twisting = "1.4"', f'twisting = "1.4"\nbending = {bending}')
+        with pytest.raises(SceneError, match=r"\[rod\] bending: the ring family takes B\(s\) from \(ring\)"):
+            rods.loads(changed if where else changed.replace("c0 = 1.0", ""), "michell.toml")
