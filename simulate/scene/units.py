@@ -69,12 +69,13 @@ def _pint_registry():
 
     registry = pint.UnitRegistry()
     quiet = logging.getLogger("pint.util")  # bp is pint's basis point: redefined here, on purpose
-    level, quiet.level = quiet.level, logging.ERROR
+    level = quiet.level
+    quiet.setLevel(logging.ERROR)
     try:
         for definition in DEFINITIONS:
             registry.define(definition)
     finally:
-        quiet.level = level
+        quiet.setLevel(level)
     return registry
 
 
