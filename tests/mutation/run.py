@@ -67,6 +67,8 @@ def run_guard(guard, project):
         command = [sys.executable, "-m", "rods", *guard[1:]]
     done = subprocess.run(command, cwd=project, env=_environment(project), capture_output=True, text=True,
                           timeout=GUARD_SECONDS)
+    if done.returncode != 0 and project.parent.name.startswith("unmutated-"):  # say why, or nothing can be fixed
+        print(f"mutation: unmutated guard {_name(guard)}:\n{done.stdout[-3000:]}{done.stderr[-1000:]}", file=sys.stderr)
     return done.returncode == 0
 
 

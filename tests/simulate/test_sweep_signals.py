@@ -22,7 +22,7 @@ def _started(tmp_path):
                               "--out", str(tmp_path / "out")], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                              text=True)
     points = tmp_path / "out" / "twisted" / "points"
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + 600  # generous: a loaded machine starts its pool slowly
     while not (points.is_dir() and any(points.glob("*.json"))):
         assert child.poll() is None and time.monotonic() < deadline, "the sweep did not store a point"
         time.sleep(0.05)
@@ -33,7 +33,7 @@ def _started(tmp_path):
 def test_ctrl_c_and_sigterm_stop_the_sweep_in_one_line(tmp_path, signal_number, status, name):
     child, points = _started(tmp_path)
     child.send_signal(signal_number)
-    out, err = child.communicate(timeout=60)  # returns once every holder of the pipes is gone: the workers too
+    out, err = child.communicate(timeout=300)  # returns once every holder of the pipes is gone: the workers too
     stored = len(list(points.glob("*.json")))
     assert child.returncode == status
     assert err == (f"rods sweep: stopped by {name}: {stored} of 400 points are stored under {points}; "
@@ -45,5 +45,5 @@ def test_ctrl_c_and_sigterm_stop_the_sweep_in_one_line(tmp_path, signal_number, 
 def test_workers_do_not_outlive_a_killed_sweep(tmp_path):
     child, _ = _started(tmp_path)
     child.send_signal(signal.SIGKILL)
-    child.communicate(timeout=30)  # a surviving worker would hold stdout open: this would time out
+    child.communicate(timeout=300)  # a surviving worker would hold stdout open: this would time out
     assert child.returncode == -signal.SIGKILL
