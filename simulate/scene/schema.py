@@ -379,9 +379,6 @@ def check_wants(scene, label):
     needs_twist = {"material-frame", "twist-density", "stability"} & set(scene.want)
     if needs_twist and scene.twisting is None:
         raise SceneError(f"{label}: [rod]", f"missing key 'twisting': {', '.join(sorted(needs_twist))} needs C(s)")
-    if "stability" in scene.want and closes(scene) and scene.family == "design":
-        raise SceneError(f"{label}: [output] want", "'stability' of a closed rod is decided for the ring family and closed "
-                                                    "planar k_F = c/B rods; a closed design curve is not covered")
 
 
 def _validate_family(scene, label):

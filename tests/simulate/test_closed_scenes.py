@@ -2,6 +2,7 @@
 import math
 from pathlib import Path
 
+import numpy
 import pytest
 
 import rods
@@ -86,3 +87,21 @@ def test_a_closed_rods_stability_is_reachable_from_the_result():
     found = result["stability"]
     assert found is result.stability and "stability" in result
     assert found.stable is result.summary["closed_stable"] and found.index == result.summary["constrained_index"]
+
+
+def test_a_closed_design_gets_the_closed_test_and_agrees_with_its_planar_twin():
+    """inverse-ring-defects designs B = c / k_target on a closed curve: the closed planar k_F = c / B rod
+    with that B is the same rod, so the two spectra agree up to the design's fitted force (|F| ~ 1e-6 against
+    B K^2 ~ 1e-2: its terms in H move the eigenvalues by ~1e-4 relative)."""
+    text = (SCENES / "inverse-ring-defects.toml").read_text().replace("[rod]\n", '[rod]\ntwisting = "1.5"\n', 1)
+    design = rods.compute(rods.loads(text, "design.toml"), want=["stability"]).summary
+    assert design["closed_stable"] is True and design["constrained_index"] == design["constrained_index_by_monodromy"] == 0
+    c = design["constants"]["moment_at_0"]
+    target = "K*(1 + 0.5*(exp(4*(cos(3*0.1*s) - 1)) - mean_bump))"
+    twin = (f'[rod]\nlength = 62.83185307179586\nbending = "{c!r}/({target})"\ntwisting = "1.5"\ntorsional_moment = 0\n'
+            '[parameters]\nK = 0.1\nmean_bump = 0.2070019212239867\n[solution]\nfamily = "planar"\nclosed = true\n'
+            '[output]\nwant = ["stability"]\n')
+    planar = rods.compute(rods.loads(twin, "twin.toml")).summary
+    assert planar["closed_stable"] is True
+    force = design["constants"]["force_magnitude"] / (c * 0.1)  # relative to B K^2
+    assert numpy.allclose(design["lowest_eigenvalues"], planar["lowest_eigenvalues"], rtol=max(1e-12, 10 * force), atol=0)
