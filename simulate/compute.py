@@ -219,6 +219,12 @@ def stability(state):
     scene, fields = state.scene, state.fields
     if closes(scene):
         return closed_rod_stability(state)
+    if scene.family == "ring":
+        turns = scene.length * scene.settings["curvature"] / (2 * math.pi)
+        if round(turns) >= 1 and abs(turns - round(turns)) <= NEARLY_CLOSED * turns:
+            state.warnings.append(f"stability: the ring is {turns:.12g} turns, not whole turns to 1e-9: it is tested as an "
+                                  "open rod clamped at both ends, not as a closed ring (give the length or curvature "
+                                  "of whole turns for the closed test)")
     try:
         found = critical_length(jacobi_matrix(scene, fields), scene.length, whole_rod="figure" in scene.want)
         if fields.refined is not None:  # a computed equilibrium: the critical length inherits its error
@@ -251,6 +257,7 @@ def _refusal(scene, refused):
 
 
 CLOSED_EQUILIBRIUM = 1e-9  # closure gap / L and F's spread / (<B> (2 pi / L)^2) at most this
+NEARLY_CLOSED = 1e-2  # a ring within 1 % of whole turns that is not closed to 1e-9 is told which test it gets
 CRITICAL_BOUND = 100.0  # critical_torsional_moment is looked for in (0, 100 <B> K]
 
 
@@ -328,7 +335,11 @@ def closed_rod_stability(state):
         bound = CRITICAL_BOUND * mean_b * scene.settings["curvature"]
         pencil = {}
         critical, error, _ = closed_stability.critical_torsional_moment(lambda m: closed_rod(scene, fields, m), bound,
-                                                                        pencil=pencil)
+                                                                        pencil=pencil, unit=mean_b * scene.settings["curvature"])
+        if critical == 0:  # unstable (or neutral) at M3 = 0 already: there is no threshold to lose
+            critical, error = None, None
+            state.warnings.append("stability: the ring is unstable (or neutral) already at M3 = 0 (e.g. more than one turn): "
+                                  "critical_torsional_moment is null, there is no threshold")
         values.update(critical=critical, critical_error=error, critical_bound=bound, pencil=pencil)
         values.update(twist_per_moment=twist_per_moment(scene))
     state.values["closed_stability"] = values
@@ -571,7 +582,7 @@ def _excess_twist(values, moment):
     out = {"excess_twist_turns": moment * per_moment}
     critical = values["critical"]
     out["critical_excess_twist_turns"] = None if critical is None else critical * per_moment
-    out["critical_excess_twist_turns_error"] = None if critical is None else (
+    out["critical_excess_twist_turns_error"] = None if critical is None else float(
         values["critical_error"] * per_moment + critical * per_moment_error + EPSILON * critical * per_moment)
     return out
 

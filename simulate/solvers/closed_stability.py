@@ -27,6 +27,7 @@ import numpy
 from generated import numpy_kernels as kernels
 
 RELATIVE_TARGET = 1e-10  # on the lowest eigenvalues, relative to the scale
+EPS = float(numpy.finfo(float).eps)
 START_MODES, MAX_MODES = 16, 256
 EIGENVALUES_REPORTED = 6
 RANK_TOLERANCE = 1e-9  # constraint rows: singular values below this fraction of the largest are dependent
@@ -286,13 +287,21 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
     residual = zero_mode_residual(sampled, modes, forms)
     lowest = values[:EIGENVALUES_REPORTED]
     index = int(numpy.sum(values < -error))
-    undecided = bool(numpy.any(numpy.abs(values) <= error))
+    # an eigenvalue within its error of 0 leaves the verdict open only when none is clearly negative:
+    # one below -error already makes the rod unstable (its count, the index, is then a lower bound)
+    undecided = index == 0 and bool(numpy.any(numpy.abs(values) <= error))
+    near_zero = int(numpy.sum(numpy.abs(values) <= error))
     note = ""
     if error > wanted and floor >= change:
         note = (f"the rounding floor eps |A| = {floor:.3g} of the second variation on {modes} modes (its largest eigenvalue "
                 f"is {floor / numpy.finfo(float).eps:.3g} times the scale: a stiff C / B?) is above the relative target {target:g}")
     elif error > wanted:
         note = f"the lowest eigenvalues moved by {error:.3g} from {modes // 2} to {modes} modes (limit {limit})"
+    if index and near_zero:
+        nearest = float(values[numpy.argmin(numpy.abs(values))])
+        note = (note + "; " if note else "") + (f"unstable: {index} eigenvalues below -{error:.3g}; {near_zero} more within "
+                                                f"the error of 0 (e.g. {nearest:.3g}: a mode at its threshold), so the index "
+                                                f"{index} may be up to {index + near_zero}")
     if undecided:
         nearest = float(values[numpy.argmin(numpy.abs(values))])
         note = (note + "; " if note else "") + (f"the eigenvalue {nearest:.3g} lies within its error estimate {error:.3g} "
@@ -302,32 +311,41 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
                            [float(v) for v in values])
 
 
-def critical_torsional_moment(rod_at, bound, modes=START_MODES, pencil=None):
+def critical_torsional_moment(rod_at, bound, modes=START_MODES, pencil=None, unit=1.0):
     """Smallest M3 in (0, bound] where the ring loses stability: H is affine in M3, so the reduced matrix
     is A0 + M3 A1 and the answer is the smallest positive root of the pencil (None if above bound).
 
-    rod_at(M3) -> ClosedRod. Modes are doubled until the root moves by at most RELATIVE_TARGET. A dict
-    `pencil` receives the last A0, A1 (as slope), the scale and the modes (for eigenvalue_curves).
-    """
+    rod_at(M3) -> ClosedRod; `unit` a natural size of M3 (<B> K), where the slope is sampled so that it
+    is not lost to the rounding of A0. Modes are doubled until the root moves by at most RELATIVE_TARGET.
+    The error adds rounding: 8 eps (|v|^T |A0| |v| + M3 |v|^T |A1| |v|) / |v^T A1 v| at the root's null vector v
+    (first order, entrywise).
+    A dict `pencil` receives the last A0, A1 (as slope), the scale and the modes (for eigenvalue_curves).
+    Already unstable (or neutral) at M3 = 0: (0, 0, modes): no threshold to lose."""
     previous = None
     while True:
-        sampled0, sampled1 = sample(rod_at(0.0), points_for(modes)), sample(rod_at(1.0), points_for(modes))
+        sampled0, sampled1 = sample(rod_at(0.0), points_for(modes)), sample(rod_at(unit), points_for(modes))
         _, a0 = constrained_spectrum(sampled0, modes)
-        _, a_one = constrained_spectrum(sampled1, modes)
-        slope = a_one - a0
+        _, a_unit = constrained_spectrum(sampled1, modes)
+        slope = (a_unit - a0) / unit
         if pencil is not None:
             pencil.update(a0=a0, slope=slope, scale=sampled0.scale, modes=modes)
         lowest = numpy.linalg.eigvalsh(a0)[0]
-        if lowest <= 0:
+        if lowest <= EPS * numpy.linalg.norm(a0, 2):
             return 0.0, 0.0, modes  # unstable (or neutral) already without torsion
         factor = numpy.linalg.cholesky(a0)
         inverse = numpy.linalg.inv(factor)
-        generalised = numpy.linalg.eigvalsh(inverse @ slope @ inverse.T)
-        roots = [-1 / mu for mu in generalised if mu < 0]
-        value = min(roots) if roots else numpy.inf
+        generalised, vectors = numpy.linalg.eigh(inverse @ slope @ inverse.T)
+        negative = [i for i, mu in enumerate(generalised) if mu < 0]
+        value = -1 / generalised[negative[0]] if negative else numpy.inf  # eigh is ascending: the most negative mu
         if previous is not None and (abs(value - previous) <= RELATIVE_TARGET * abs(value) or 2 * modes > MAX_MODES
                                      or (numpy.isinf(value) and numpy.isinf(previous))):
-            error = abs(value - previous) if numpy.isfinite(value) else 0.0
+            error = 0.0
+            if numpy.isfinite(value):
+                null = inverse.T @ vectors[:, negative[0]]
+                null /= numpy.linalg.norm(null)
+                size = numpy.abs(null)  # entrywise rounding of A0 and A1 seen by the null vector (not |A|_2: modes^2 looser)
+                rounding = 8 * EPS * (size @ numpy.abs(a0) @ size + value * (size @ numpy.abs(slope) @ size)) / abs(null @ slope @ null)
+                error = abs(value - previous) + rounding
             return (None if value > bound else float(value)), float(error), modes
         previous, modes = value, 2 * modes
 

@@ -105,3 +105,64 @@ def test_a_closed_design_gets_the_closed_test_and_agrees_with_its_planar_twin():
     assert planar["closed_stable"] is True
     force = design["constants"]["force_magnitude"] / (c * 0.1)  # relative to B K^2
     assert numpy.allclose(design["lowest_eigenvalues"], planar["lowest_eigenvalues"], rtol=max(1e-12, 10 * force), atol=0)
+
+
+def _michell(**values):
+    """michell.toml with its numbers replaced, stability only."""
+    text = (SCENES / "michell.toml").read_text().replace('want = ["stability", "figure"]', 'want = ["stability"]')
+    for old, new in values.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    return rods.compute(rods.loads(text, "michell.toml")).summary
+
+
+@pytest.mark.parametrize("sign", [1, -1])
+def test_clearly_negative_eigenvalues_decide_even_with_a_mode_at_its_threshold(sign):
+    """M3 = sqrt(8) is mode 3's threshold (two eigenvalues at 0) and past mode 2's (two at -1.98): unstable."""
+    summary = _michell(**{"torsional_moment = 1.5": f"torsional_moment = {sign * math.sqrt(8)!r}"})
+    assert summary["closed_stable"] is False and summary["constrained_index"] == summary["constrained_index_by_monodromy"] == 2
+    assert any("may be up to 4" in warning for warning in summary["warnings"]), summary["warnings"]
+
+
+@pytest.mark.parametrize("energy", [1e-100, 1e48, 1e100])
+def test_the_critical_moment_scales_with_the_energy_unit(energy):
+    """B, C and M3 times a factor: the critical M3 times the same factor (the pencil is sampled at <B> K,
+    not at M3 = 1, which is lost in the rounding of A0 when B is 1e48)."""
+    summary = _michell(**{'twisting = "1.4"': f'twisting = "{1.4 * energy!r}"', "c0 = 1.0": f"c0 = {energy!r}",
+                          "torsional_moment = 1.5": f"torsional_moment = {1.5 * energy!r}"})
+    assert summary["closed_stable"] is True
+    assert abs(summary["critical_torsional_moment"] / energy - math.sqrt(3)) <= 1e-10
+    assert summary["critical_torsional_moment_error"] / energy <= 1e-10
+
+
+def test_the_critical_moments_error_bounds_the_spread_over_rotations_of_one_ring():
+    """B = 1 + 0.45 cos s, 1 - 0.45 cos s, 1 + 0.45 sin s are one ring turned: their critical M3 agree within
+    the errors (which include the rounding of the pencil, not only the change from the last mode doubling)."""
+    found = []
+    for a0, b0 in ((0.45, 0.0), (-0.45, 0.0), (0.0, 0.45), (0.45 / math.sqrt(2), 0.45 / math.sqrt(2))):
+        text = (SCENES / "ring_inhomogeneity_sweep.toml").read_text()
+        text = text.split("[sweep]")[0].replace("\na0 = 0.0", f"\na0 = {a0!r}\nb0 = {b0!r}")
+        summary = rods.compute(rods.loads(text, "turned.toml")).summary
+        found.append((summary["critical_torsional_moment"], summary["critical_torsional_moment_error"]))
+    for value, error in found:
+        assert all(abs(value - other) <= error + other_error for other, other_error in found)
+        assert error <= 1e-12 * value  # and tight: rounding-level
+
+
+def test_a_ring_already_unstable_without_torsion_has_no_critical_moment():
+    """Two turns (K = 2 on the same length): unstable at M3 = 0, so no threshold; null with a warning, not 0."""
+    summary = _michell(**{"curvature = 1.0": "curvature = 2.0", "c0 = 1.0": "c0 = 4.0"})
+    assert summary["closed_stable"] is False and summary["critical_torsional_moment"] is None
+    assert any("unstable (or neutral) already at M3 = 0" in warning for warning in summary["warnings"])
+
+
+def test_a_ring_nearly_of_whole_turns_is_told_it_gets_the_open_test():
+    summary = _michell(**{"length = 6.283185307179586": "length = 6.2832"})
+    assert "clamped_stable" in summary and "closed_stable" not in summary
+    assert any("not whole turns to 1e-9" in warning for warning in summary["warnings"])
+
+
+def test_the_excess_twist_numbers_are_plain_floats():
+    summary = rods.compute(rods.load(SCENES / "michell.toml"), want=["stability"]).summary
+    for key in ("excess_twist_turns", "critical_excess_twist_turns", "critical_excess_twist_turns_error"):
+        assert type(summary[key]) is float, (key, type(summary[key]))
