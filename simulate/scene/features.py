@@ -16,6 +16,7 @@ DEEP = 0.5  # a dip matters when B_min is below this fraction of the profile's m
 NARROW = 4.0  # an isolated extremum narrower than this (half the coarsest graded panel) is a feature
 ISOLATED = 0.1  # ... when also narrower than this fraction of the distance to the next extremum
 NOTICEABLE = 1e-6  # ... and when it moves B by more than this fraction of the median
+TYPICAL_SAMPLES = 1 << 16  # the median is taken over at most about this many of the samples
 
 
 def _refined(profile, x, lo, hi):
@@ -36,7 +37,9 @@ def _found(profile, length):
     count = int(min(MAX_SAMPLES, max(4001, SAMPLES_PER_UNIT * length + 1)))
     s = numpy.linspace(0.0, length, count)
     values = profile(s)
-    typical = float(numpy.median(values))
+    # the median of at most TYPICAL_SAMPLES of them, evenly strided: a scale, robust to a narrow feature, at a
+    # fraction of the cost of partitioning all of them (on a long rod)
+    typical = float(numpy.median(values[::max(1, values.size // TYPICAL_SAMPLES)]))
     spacing = s[1] - s[0]
     inner = values[1:-1]
     # strictly below (above) the left neighbour: a flat stretch counts once, at its left end

@@ -15,7 +15,7 @@ import numpy
 from ..scene.expressions import linear_coefficients
 from ..scene.errors import SceneError
 from ..scene.features import breakpoints
-from .spectral import (DEGREE, EPS, LONG_EPS, MAX_NODES, MESH_SAMPLES, TWO_PI, Mesh, antiderivative, aligned, antiderivative_at, at_fractions, at_samples,
+from .spectral import (DEGREE, bare_mesh, EPS, LONG_EPS, MAX_NODES, MESH_SAMPLES, TWO_PI, Mesh, antiderivative, aligned, antiderivative_at, at_fractions, at_samples,
                        fraction_values, integrate, mesh, node_integration, nodes, product)
 
 FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from (then bisected where needed)
@@ -262,10 +262,11 @@ def axial_rounding(alpha, samples):
     return (1.0 if abs(ca) == 1 else 1.5) * EPS * abs(ca) * float(numpy.abs(samples).max())
 
 
-def with_floor(error, grid, turning_rate, alpha, x0, samples):
+def with_floor(error, grid, turning_rate, alpha, x0, samples, floor=None):
     """(the estimate, the conditioning floor): the error measured or modelled on the grid, plus the
-    floor (no float64 computation gets below it) and the rounding of z."""
-    floor = conditioning_floor(grid, turning_rate, alpha, x0)
+    floor (no float64 computation gets below it; `floor` if it is already known for these panels)
+    and the rounding of z."""
+    floor = conditioning_floor(grid, turning_rate, alpha, x0) if floor is None else floor
     error += floor
     error += axial_rounding(alpha, samples)
     return error, floor
@@ -299,7 +300,7 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
     def x_on(panels, points):
         """x at `points` equally spaced points of each of `panels` equal panels (from each left end)."""
         if panels not in found:
-            grid = mesh(numpy.linspace(0.0, length, panels + 1), ())
+            grid = bare_mesh(numpy.linspace(0.0, length, panels + 1))
             found[panels] = grid, on_mesh(grid, turning_rate, alpha, x0)
             spent[0] += grid.points.size
         grid, (values, offsets) = found[panels]
@@ -322,13 +323,14 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
             panels *= 2
             if 4 * panels * DEGREE > max_nodes:
                 return None
-    if floor_of(panels) > tolerance / 2:  # below the conditioning floor: the adaptive mesh says so
+    floors = {panels: floor_of(panels)}
+    if floors[panels] > tolerance / 2:  # below the conditioning floor: the adaptive mesh says so
         return None
     for _ in range(EQUAL_TRIES):
         panels = _dividing(panels, samples, 2.0 if len(samples) > MESH_SAMPLES else 1.25)
         grid = mesh(numpy.linspace(0.0, length, panels + 1), samples)
         error, floor = with_floor(extended_error(grid, turning_rate, alpha, x0, samples), grid, turning_rate, alpha,
-                                  x0, samples)
+                                  x0, samples, floors.get(panels))
         spent[0] += 5 * grid.points.size  # the rate in float64 twice (x, the floor), in extended precision thrice
         if error <= tolerance:
             return _decision(grid, error, floor, MEASURED, tolerance, alpha, samples, spent[0])
@@ -423,7 +425,7 @@ def extended_error(grid, turning_rate, alpha, x0, samples):
     middles = (grid.edges[:-1] + grid.edges[1:]) / 2
     extended = []
     for edges in (grid.edges, numpy.sort(numpy.concatenate([grid.edges, middles]))):
-        on = mesh(edges, (), dtype=numpy.longdouble)
+        on = bare_mesh(edges, dtype=numpy.longdouble)
         values, offsets = on_mesh(on, turning_rate, alpha, x0)
         if values.dtype != numpy.longdouble:
             return None

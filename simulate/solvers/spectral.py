@@ -47,7 +47,18 @@ def product(a, b):
         controller = _blas()
         if controller is not None:
             with controller.limit(limits=1, user_api="blas"):
-                return a @ b
+                return _times(a, b)
+    return _times(a, b)
+
+
+def _times(a, b):
+    """a @ b, a stack times one matrix (or vector) as one 2-d product: numpy.dot of the flattened
+    stack, one BLAS call instead of one per matrix of the stack, and for numpy.longdouble (no BLAS)
+    about twice as fast as matmul's loop (measured: (4, 32) @ (32, 650) 356 us against 726 us)."""
+    if a.ndim > 2 and b.ndim <= 2 and a.dtype == b.dtype:
+        return numpy.dot(a.reshape(-1, a.shape[-1]), b).reshape(a.shape[:-1] + b.shape[1:])
+    if a.ndim <= 2 and b.ndim <= 2 and a.dtype == b.dtype:
+        return numpy.dot(a, b)
     return a @ b
 
 
@@ -289,8 +300,8 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
     flat = (lo[:, None] + half[:, None] * (points[None, :] + 1)).reshape(-1)
     dense = _kept_dense(half.tobytes(), half.dtype.str, degree) if half.size <= DENSE_PANELS else None
     samples = numpy.asarray(samples, dtype=float)
-    # beyond MESH_SAMPLES, one map shared by every panel where the samples allow it (else built a chunk at a time)
-    per_panel = aligned(edges, samples) if samples.size > MESH_SAMPLES and numpy.dtype(dtype) == numpy.dtype(float) else None
+    # one map shared by every panel where the samples allow it (beyond MESH_SAMPLES, else built a chunk at a time)
+    per_panel = aligned(edges, samples) if numpy.dtype(dtype) == numpy.dtype(float) else None
     if per_panel is not None:
         return Mesh(edges, flat, half, at_points, total, None, None, None, None, None, dense,
                     layout=uniform_weights(degree, per_panel))
@@ -311,6 +322,20 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
         blocks = numpy.zeros((half.size, degree, fullest), dtype=dtype)
         blocks[panel, :, slot] = weights
     return Mesh(edges, flat, half, at_points, total, panel, weights, blocks, slot, samples, dense)
+
+
+def bare_mesh(edges, degree=DEGREE, dtype=float):
+    """The Mesh on `edges` without samples (to integrate, and to evaluate anywhere): built once for
+    each set of edges, degree and precision, and shared read-only by every scene of that length."""
+    return _bare_mesh(numpy.asarray(edges, dtype=float).tobytes(), degree, numpy.dtype(dtype).str)
+
+
+@lru_cache(maxsize=64)
+def _bare_mesh(edges, degree, dtype):
+    grid = mesh(numpy.frombuffer(edges, dtype=float).copy(), (), degree, numpy.dtype(dtype))
+    for array in (grid.edges, grid.points, grid.half):
+        array.flags.writeable = False
+    return grid
 
 
 def aligned(edges, samples):
