@@ -5,6 +5,7 @@ n = (-cos theta, -sin theta, 0), b = t x n (planar curves: a = pi/2). Closed for
 the turning rate allows them (constant rate; rate A / B with B linear); otherwise both integrals
 are adaptive piecewise-Chebyshev antiderivatives.
 """
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
@@ -172,6 +173,7 @@ class CurveMesh:
     estimate: str  # how the error was estimated
     floor: float  # the conditioning floor, included in `error`
     axial: numpy.ndarray  # z = cos(alpha) s at the samples
+    measured: tuple = None  # on_mesh's float64 (values, offsets) on the grid, as measured: for the deciding call alone
 
     @cached_property  # read on every call
     def method(self):
@@ -237,8 +239,8 @@ def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NOD
         decision = decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples)
         spent = decision.evaluations
         if decided is not None:
-            decided["curve"] = decision
-    values, offsets = on_mesh(decision.grid, turning_rate, alpha, x0)
+            decided["curve"] = dataclasses.replace(decision, measured=None)  # later calls integrate again
+    values, offsets = decision.measured if spent and decision.measured else on_mesh(decision.grid, turning_rate, alpha, x0)
     return _sampled_curve(decision.grid, values, offsets, alpha, decision.method, decision, samples, spent)
 
 
@@ -272,7 +274,7 @@ def with_floor(error, grid, turning_rate, alpha, x0, samples, floor=None):
     return error, floor
 
 
-def _decision(grid, error, floor, how, tolerance, alpha, samples, evaluations, exhausted=""):
+def _decision(grid, error, floor, how, tolerance, alpha, samples, evaluations, exhausted="", measured=None):
     """The CurveMesh, with a note where the tolerance is not met."""
     if exhausted:
         note = exhausted
@@ -282,7 +284,7 @@ def _decision(grid, error, floor, how, tolerance, alpha, samples, evaluations, e
                 f"(estimated by {how}){below}")
     else:
         note = ""
-    return CurveMesh(grid, error, note, evaluations, how, floor, axis_cosine(alpha) * samples)
+    return CurveMesh(grid, error, note, evaluations, how, floor, axis_cosine(alpha) * samples, measured)
 
 
 MEASURED = "float64 against extended precision"
@@ -307,12 +309,20 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
         return at_fractions(grid.half, values[1:], offsets[1:], range(points), points)
 
     def difference(coarse):
-        """max |x on `coarse` panels - x on twice as many| at 8 points of every coarse panel: a guide to
-        the truncation; what the chosen mesh vouches for is measured at every sample."""
-        return float(numpy.abs(x_on(coarse, 8) - x_on(2 * coarse, 4).reshape(2, coarse, 8)).max())
+        """max |x on `coarse` panels - x on a finer mesh| at 8 points of every coarse panel: a guide to
+        the truncation; what the chosen mesh vouches for is measured at every sample. The finer mesh
+        is the finest already computed when it has at least twice as many panels (so that a search
+        down from the first mesh integrates each coarser one alone), else twice as many."""
+        finest = max(found, default=0)
+        if finest <= 2 * coarse:
+            return float(numpy.abs(x_on(coarse, 8) - x_on(2 * coarse, 4).reshape(2, coarse, 8)).max())
+        grid, (values, offsets) = found[finest]
+        at = (numpy.arange(coarse)[:, None] + numpy.arange(8)[None, :] / 8) * (length / coarse)
+        reference = antiderivative_at(grid, values[1:], offsets[1:], at).reshape(2, coarse, 8)
+        return float(numpy.abs(x_on(coarse, 8) - reference).max())
 
     # the measured error is about the truncation twice (see extended_error), plus rounding and the floor
-    floor_of = lambda panels: conditioning_floor(found[panels][0], turning_rate, alpha, x0)
+    floor_of = lambda panels: conditioning_floor(found[panels][0], turning_rate, alpha, x0, found[panels][1][0][:1])
     target = tolerance / 4
     panels = first
     if difference(panels) <= target:
@@ -329,11 +339,17 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
     for _ in range(EQUAL_TRIES):
         panels = _dividing(panels, samples, 2.0 if len(samples) > MESH_SAMPLES else 1.25)
         grid = mesh(numpy.linspace(0.0, length, panels + 1), samples)
-        error, floor = with_floor(extended_error(grid, turning_rate, alpha, x0, samples), grid, turning_rate, alpha,
-                                  x0, samples, floors.get(panels))
-        spent[0] += 5 * grid.points.size  # the rate in float64 twice (x, the floor), in extended precision thrice
+        if panels not in found:  # else the probe's values: the same points
+            found[panels] = grid, on_mesh(grid, turning_rate, alpha, x0)
+            spent[0] += grid.points.size
+        ours = found[panels][1]
+        if panels not in floors:
+            floors[panels] = conditioning_floor(grid, turning_rate, alpha, x0, ours[0][:1])
+        error, floor = with_floor(extended_error(grid, turning_rate, alpha, x0, samples, ours), grid, turning_rate,
+                                  alpha, x0, samples, floors[panels])
+        spent[0] += 3 * grid.points.size  # the rate in extended precision on the grid and on its bisection
         if error <= tolerance:
-            return _decision(grid, error, floor, MEASURED, tolerance, alpha, samples, spent[0])
+            return _decision(grid, error, floor, MEASURED, tolerance, alpha, samples, spent[0], measured=ours)
         panels *= 2
         if 2 * panels * DEGREE > max_nodes:
             break
@@ -395,27 +411,29 @@ def reduced_angle(edges, turning_rate):
     return lambda s: antiderivative_at(grid, rates, offsets, s)[0]
 
 
-def conditioning_floor(grid, turning_rate, alpha, x0):
+def conditioning_floor(grid, turning_rate, alpha, x0, rates=None):
     """What the centerline moves when its inputs move by their rounding: the rate theta' by a unit
     roundoff eps / 2 (x moves by v = sin(alpha) int theta (cos theta, sin theta) ds per unit relative
     change), alpha by eps / 2 (x by at most L per radian; a planar curve's pi / 2 is exact), and x0
-    by one ulp, eps (a family computes it in a few roundings). No float64 computation gets below it."""
+    by one ulp, eps (a family computes it in a few roundings). No float64 computation gets below it.
+    `rates`: theta' at the grid's points (1, panels, degree), when already evaluated."""
     sa = math.sin(alpha)
-    rates = turning_rate(grid.points).reshape(1, grid.panels, grid.degree)
+    rates = turning_rate(grid.points).reshape(1, grid.panels, grid.degree) if rates is None else rates
     theta, _, _ = integrate(grid, rates, (0.0,))
     _, _, v = integrate(grid, numpy.concatenate([sa * theta * numpy.cos(theta), sa * theta * numpy.sin(theta)]), (0.0, 0.0))
     planar = alpha == PLANAR  # exactly pi / 2: not a rounded input
     return EPS * (float(numpy.hypot(*v)) / 2 + abs(x0) + (0.0 if planar else float(grid.edges[-1]) * abs(alpha) / 2))
 
 
-def extended_error(grid, turning_rate, alpha, x0, samples):
+def extended_error(grid, turning_rate, alpha, x0, samples, ours=None):
     """Error of x computed in float64 on `grid`, at the samples and at three points inside every
     panel (between samples, where an interpolant errs most), measured rather than modelled.
 
     The same computation in extended precision (numpy.longdouble) on the grid differs from the
     float64 one by its rounding alone, and on the bisected grid also by the grid's truncation:
     error = |x64 - x_fine| + |x_same - x_fine| (this bounds x_fine's own truncation) + x_fine's
-    rounding. None where there is no extended precision, or the rate does not keep it.
+    rounding. None where there is no extended precision, or the rate does not keep it. `ours`: the
+    float64 (values, offsets) of on_mesh on the grid, when they are already computed.
     """
     if LONG_EPS > EPS / 100:
         return None
@@ -430,7 +448,7 @@ def extended_error(grid, turning_rate, alpha, x0, samples):
         if values.dtype != numpy.longdouble:
             return None
         extended.append((on, values, offsets))
-    values, offsets = on_mesh(grid, turning_rate, alpha, x0)  # float64 as every call evaluates it
+    values, offsets = on_mesh(grid, turning_rate, alpha, x0) if ours is None else ours  # float64 as every call evaluates it
     ours_inside = antiderivative_at(grid, values[1:], offsets[1:], inside)  # anywhere: from the coefficients
     per_panel = aligned(grid.edges, samples) if grid.sample_count == samples.size else None
     if per_panel is not None:  # by maps shared by every panel, at a spread of the samples
@@ -474,15 +492,20 @@ def _on_layout(grid, extended, samples, inside, per_panel):
     quarters = inside.astype(numpy.longdouble).reshape(panels, 3)
     left, right = 2 * chosen < per_panel, 2 * chosen >= per_panel
     lefts, rights = slice(0, None, 2), slice(1, None, 2)
-    # the point k / per_panel of a panel is the point 2 k / per_panel of its left half, 2 k - per_panel of its right one
-    same = _moved(coarse, values, offsets, slice(None), chosen, per_panel, targets)
-    fine = numpy.concatenate([_moved(halves, fine_values, fine_offsets, lefts, 2 * chosen[left], per_panel, targets[:, left]),
-                              _moved(halves, fine_values, fine_offsets, rights, 2 * chosen[right] - per_panel, per_panel,
-                                     targets[:, right])], axis=2)
-    same_inside = _moved(coarse, values, offsets, slice(None), (1, 2, 3), 4, quarters)
-    fine_inside = numpy.concatenate([_moved(halves, fine_values, fine_offsets, lefts, (2,), 4, quarters[:, :1]),
-                                     _moved(halves, fine_values, fine_offsets, rights, (0, 2), 4, quarters[:, 1:])], axis=2)
-    return measured, (_ended(coarse, values, offsets, same), same_inside.reshape(2, -1)), \
+    # the samples and the inside points in one product per mesh (and half of the bisection), on the
+    # common denominator 4 per_panel: the point k / per_panel of a panel is the point 2 k / per_panel of
+    # its left half, 2 k - per_panel of its right one; its quarters are the halves' middles and ends
+    whole = 4 * per_panel
+    count, on_left = chosen.size, int(left.sum())
+    same = _moved(coarse, values, offsets, slice(None), numpy.r_[4 * chosen, per_panel * numpy.arange(1, 4)], whole,
+                  numpy.concatenate([targets, quarters], axis=1))
+    fine_left = _moved(halves, fine_values, fine_offsets, lefts, numpy.r_[8 * chosen[left], 2 * per_panel], whole,
+                       numpy.concatenate([targets[:, left], quarters[:, :1]], axis=1))
+    fine_right = _moved(halves, fine_values, fine_offsets, rights, numpy.r_[8 * chosen[right] - whole, 0, 2 * per_panel],
+                        whole, numpy.concatenate([targets[:, right], quarters[:, 1:]], axis=1))
+    fine = numpy.concatenate([fine_left[:, :, :on_left], fine_right[:, :, :count - on_left]], axis=2)
+    fine_inside = numpy.concatenate([fine_left[:, :, on_left:], fine_right[:, :, count - on_left:]], axis=2)
+    return measured, (_ended(coarse, values, offsets, same[:, :, :count]), same[:, :, count:].reshape(2, -1)), \
         (_ended(halves, fine_values, fine_offsets, fine), fine_inside.reshape(2, -1))
 
 

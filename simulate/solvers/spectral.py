@@ -30,7 +30,10 @@ DENSE_PANELS = 4  # a mesh of at most this many panels integrates by one matrix 
 TWO_PI = {numpy.dtype(float): 2 * numpy.pi, numpy.dtype(numpy.longdouble): 2 * numpy.arccos(numpy.longdouble(-1))}
 
 
-SERIAL_WORK = 1 << 15  # multiply-adds above which OpenBLAS may split a product over threads
+# multiply-adds above which OpenBLAS splits a product over threads (its gemm threshold, 65536 x
+# GEMM_MULTITHREAD_THRESHOLD = 4); below it a product runs on one thread anyway, and limiting the
+# threads (about 50 us a time) would cost more than the product
+SERIAL_WORK = 1 << 18
 
 
 @lru_cache(maxsize=1)
@@ -271,7 +274,7 @@ class Mesh:
     blocks: numpy.ndarray  # (panels, degree, fullest) or None
     slot: numpy.ndarray  # (samples,) position of each sample within its panel's block
     samples: numpy.ndarray = None  # kept where the maps are built when used (more than MESH_SAMPLES)
-    dense: numpy.ndarray = None  # at most DENSE_PANELS panels: values -> antiderivative at the points, left ends, end
+    dense: numpy.ndarray = None  # float64, at most DENSE_PANELS panels: values -> antiderivative at the points, left ends, end
     layout: numpy.ndarray = None  # equal panels, each holding the same equally spaced samples: (degree, per panel)
     _where: dict = field(default_factory=dict, compare=False)  # components -> indices into the products
 
@@ -298,7 +301,10 @@ def mesh(edges, samples, degree=DEGREE, dtype=float):
     lo, hi = edges[:-1].astype(dtype), edges[1:].astype(dtype)
     half = (hi - lo) / 2
     flat = (lo[:, None] + half[:, None] * (points[None, :] + 1)).reshape(-1)
-    dense = _kept_dense(half.tobytes(), half.dtype.str, degree) if half.size <= DENSE_PANELS else None
+    # float64 only: BLAS makes the dense product one fast call; without BLAS (longdouble) its zeros cost
+    # four times the panel sums' work
+    few = half.size <= DENSE_PANELS and half.dtype == numpy.float64
+    dense = _kept_dense(half.tobytes(), half.dtype.str, degree) if few else None
     samples = numpy.asarray(samples, dtype=float)
     # one map shared by every panel where the samples allow it (beyond MESH_SAMPLES, else built a chunk at a time)
     per_panel = aligned(edges, samples) if numpy.dtype(dtype) == numpy.dtype(float) else None

@@ -113,11 +113,13 @@ def test_a_mesh_for_many_samples_keeps_no_per_sample_maps_and_samples_alike():
 def test_a_mesh_of_few_panels_integrates_by_its_dense_map_as_by_panel_sums(panels, dtype):
     import dataclasses
 
-    from simulate.solvers.spectral import DENSE_PANELS, TWO_PI, integrate, mesh
+    from simulate.solvers.spectral import DENSE_PANELS, TWO_PI, _at_points_and_end, _dense, integrate, mesh
 
     edges = numpy.r_[0.0, numpy.cumsum(numpy.linspace(1.0, 2.0, panels))] * 7.0
     grid = mesh(edges, numpy.linspace(0.0, edges[-1], 11), dtype=dtype)
-    assert panels <= DENSE_PANELS and grid.dense is not None
+    assert panels <= DENSE_PANELS and (grid.dense is not None) == (numpy.dtype(dtype) == numpy.float64)  # BLAS only
+    if grid.dense is None:  # the dense path is still right in extended precision, where it is not chosen
+        grid = dataclasses.replace(grid, dense=_dense(grid.half, _at_points_and_end(grid.degree, numpy.dtype(dtype))))
     summed = dataclasses.replace(grid, dense=None)
     values = numpy.stack([5 * numpy.cos(grid.points), numpy.exp(grid.points / 20)]).reshape(2, panels, -1)
     for angle in (False, True):
