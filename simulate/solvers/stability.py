@@ -108,8 +108,14 @@ def balanced(matrix, length):
     coupling = numpy.max(numpy.abs(probe[:, blocks == 0][:, :, blocks == 3]))  # w' = delta M / B, delta M / C
     stiffness = 1.0 / coupling
     units = length * 2.0 ** LENGTH_GRID
-    scales = numpy.stack([numpy.ones_like(units), units, stiffness / units ** 2, stiffness / units], axis=1)[:, blocks]
-    worst = [float(numpy.max(_norms(probe * (scale[None, :] / scale[:, None])))) for scale in scales]
+    per_block = numpy.stack([numpy.ones_like(units), units, stiffness / units ** 2, stiffness / units], axis=1)  # (units, 4)
+    scales = per_block[:, blocks]
+    # the row sums of |D^-1 A D| for every unit at once: sum_j |A_ij| d_j / d_i, with d_j one value per block
+    # of unknowns, is sum over blocks b of (sum_{j in b} |A_ij|) d_b / d_i
+    magnitudes = numpy.abs(probe)
+    summed = numpy.stack([magnitudes[:, :, blocks == b].sum(axis=-1) for b in range(per_block.shape[1])], axis=-1)
+    rows = (summed @ per_block.T) / scales.T[None, :, :]  # (points, unknowns, units)
+    worst = [float(value) for value in rows.max(axis=(0, 1))]
     # ||A|| is often flat towards long units (no force: only 1/l terms fall off); the shortest unit within
     # BALANCE of the least norm keeps the scaled unknowns of comparable size, and Phi well conditioned
     best = int(numpy.argmax(numpy.array(worst) <= BALANCE * min(worst)))
