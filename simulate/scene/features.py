@@ -49,25 +49,39 @@ def _found(profile, length):
     # the sampled second difference screens the extrema, so that B' and B'' are formed only for candidates
     bends = numpy.abs(values[extrema - 1] - 2 * values[extrema] + values[extrema + 1]) / spacing ** 2
     noticeable = extrema[numpy.abs(values[extrema] - typical) > NOTICEABLE * abs(typical)]  # not rounding's wiggles
+    is_deep = minima[extrema - 1] & (values[extrema] <= DEEP * typical)
+    depth = numpy.abs(values[extrema] - typical)
+    distance = _to_nearest(extrema, noticeable, s, length)
+    with numpy.errstate(divide="ignore", invalid="ignore"):
+        sampled = numpy.where(bends > 0, numpy.sqrt(2 * depth / bends), spacing)
+    narrow = (depth > NOTICEABLE * abs(typical)) & (sampled < 2 * NARROW) & (sampled < 2 * ISOLATED * distance)
     found = []
-    for rank, i in enumerate(extrema):
-        deep = bool(minima[i - 1]) and values[i] <= DEEP * typical
-        if not deep:
-            depth = abs(values[i] - typical)
-            place = numpy.searchsorted(noticeable, i)
-            neighbours = [abs(s[j] - s[i]) for j in noticeable[max(place - 1, 0):place + 2] if j != i]
-            distance = min(neighbours) if neighbours else length
-            sampled = numpy.sqrt(2 * depth / bends[rank]) if bends[rank] > 0 else spacing
-            if not (depth > NOTICEABLE * abs(typical) and sampled < 2 * NARROW and sampled < 2 * ISOLATED * distance):
-                continue
+    candidate = is_deep | narrow  # the rest are neither deep nor narrow even as sampled
+    for i, deep, distance in zip(extrema[candidate], is_deep[candidate], distance[candidate]):
         x = _refined(profile, s[i], s[i - 1], s[i + 1])
         value, bend = float(profile(x)), float(profile(x, 2))
         depth = abs(value - typical)
         width = numpy.sqrt(2 * (value if deep else depth) / abs(bend)) if abs(bend) > 0 and value > 0 else spacing
         if not deep and not (width < NARROW and width < ISOLATED * distance):
             continue
-        found.append((x, float(width), deep))
+        found.append((x, float(width), bool(deep)))
     return found
+
+
+def _to_nearest(extrema, noticeable, s, length):
+    """For each extremum (an index into s), the distance to the nearest noticeable extremum other than
+    itself, or `length` where there is none."""
+    place = numpy.searchsorted(noticeable, extrema)
+    distance = numpy.full(extrema.size, float(length))
+    left = place >= 1
+    distance[left] = numpy.abs(s[noticeable[place[left] - 1]] - s[extrema[left]])
+    # the next one to the right: at place, unless that is the extremum itself
+    at = numpy.minimum(place, max(noticeable.size - 1, 0))
+    itself = (place < noticeable.size) & (noticeable[at] == extrema) if noticeable.size else numpy.zeros(extrema.size, bool)
+    right = place + itself
+    has = right < noticeable.size
+    distance[has] = numpy.minimum(distance[has], numpy.abs(s[noticeable[right[has]]] - s[extrema[has]]))
+    return distance
 
 
 def features(profile, length):
