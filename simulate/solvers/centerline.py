@@ -516,7 +516,7 @@ def _moved(on, values, offsets, which, numerators, denominator, targets):
     numerators = numpy.asarray(numerators)
     found = at_fractions(half, values[1:, which], offsets[1:, which], numerators, denominator)
     # the move is a few units of rounding of s: the tangent along it is needed to a few digits only
-    tangent = product(values[1:, which].astype(float), fraction_values(on.degree, tuple(numerators), denominator))
+    tangent = product(values[1:, which].astype(float), fraction_values(on.degree, numerators, denominator))
     placed = lo[:, None] + 2 * half[:, None] * (numerators.astype(values.dtype) / denominator)
     return found + tangent * (targets - placed)
 

@@ -360,33 +360,40 @@ def aligned(edges, samples):
     return (count - 1) // panels
 
 
-@lru_cache(maxsize=256)
 def fraction_weights(degree, numerators, denominator, dtype=numpy.dtype(float)):
     """(degree, len(numerators)): values at a panel's points -> their antiderivative from the panel's
-    left end at x = -1 + 2 k / denominator for each k of `numerators` (a tuple), per unit half width,
+    left end at x = -1 + 2 k / denominator for each integer k of `numerators`, per unit half width,
     in `dtype`; built in extended precision where there is one, rounded once. Read-only: one map
-    shared by every panel of every mesh that asks for those points."""
-    exact = numpy.longdouble if LONG_EPS <= EPS / 100 else float
-    x = -1 + 2 * numpy.array(numerators, dtype=exact) / exact(denominator)
-    weights = (chebyshev.chebvander(x, degree) @ sample_rule(degree, exact)[3]).T.astype(dtype)
-    weights.flags.writeable = False
-    return weights
+    shared by every panel of every mesh that asks for those points (kept by the numerators' bytes:
+    a tuple of hundreds of numpy integers took 0.3 ms to hash and compare)."""
+    return _fraction_map(True, degree, _key(numerators), denominator, numpy.dtype(dtype))
 
 
-@lru_cache(maxsize=256)
 def fraction_values(degree, numerators, denominator, dtype=numpy.dtype(float)):
     """(degree, len(numerators)): values at a panel's points -> the interpolant's values at
     x = -1 + 2 k / denominator (as fraction_weights, without integrating)."""
+    return _fraction_map(False, degree, _key(numerators), denominator, numpy.dtype(dtype))
+
+
+def _key(numerators):
+    return numpy.asarray(numerators, dtype=numpy.int64).reshape(-1).tobytes()
+
+
+@lru_cache(maxsize=512)
+def _fraction_map(integrated, degree, numerators, denominator, dtype):
     exact = numpy.longdouble if LONG_EPS <= EPS / 100 else float
-    x = -1 + 2 * numpy.array(numerators, dtype=exact) / exact(denominator)
-    weights = (rule(degree, exact)[1] @ chebyshev.chebvander(x, degree - 1).T).astype(dtype)
+    x = -1 + 2 * numpy.frombuffer(numerators, dtype=numpy.int64).astype(exact) / exact(denominator)
+    if integrated:
+        weights = (chebyshev.chebvander(x, degree) @ sample_rule(degree, exact)[3]).T.astype(dtype)
+    else:
+        weights = (rule(degree, exact)[1] @ chebyshev.chebvander(x, degree - 1).T).astype(dtype)
     weights.flags.writeable = False
     return weights
 
 
 def uniform_weights(degree, per_panel):
     """fraction_weights at per_panel equally spaced points from the left end, in float64."""
-    return fraction_weights(degree, tuple(range(per_panel)), per_panel)
+    return fraction_weights(degree, numpy.arange(per_panel), per_panel)
 
 
 def at_fractions(half, values, offsets, numerators, denominator):
@@ -394,7 +401,7 @@ def at_fractions(half, values, offsets, numerators, denominator):
     ends are `offsets`, at x = -1 + 2 k / denominator (k in `numerators`) of every panel of half
     widths `half`: (components, panels, points), in the values' precision, by one product."""
     dtype = values.dtype
-    found = product(values * half.astype(dtype)[:, None], fraction_weights(values.shape[2], tuple(numerators),
+    found = product(values * half.astype(dtype)[:, None], fraction_weights(values.shape[2], numerators,
                                                                             denominator, dtype))
     found += offsets[:, :, None]
     return found
