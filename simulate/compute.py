@@ -459,6 +459,8 @@ class Result:
         closed rod, the constrained second variation's (`.stable`, `.index`, `.eigenvalues`)."""
         if name in self._others():
             return self._others()[name]
+        if name not in self.tables and isinstance(name, str) and name in self.summary:
+            raise KeyError(f"{name!r} is a number of the summary, not a table: result.summary[{name!r}] = {self.summary[name]!r}")
         if name not in self.tables:
             available = ", ".join(list(self.tables) + list(self._others()))
             hint = nearest(str(name), WANTS) if name not in WANTS else ""

@@ -166,3 +166,9 @@ def test_the_excess_twist_numbers_are_plain_floats():
     summary = rods.compute(rods.load(SCENES / "michell.toml"), want=["stability"]).summary
     for key in ("excess_twist_turns", "critical_excess_twist_turns", "critical_excess_twist_turns_error"):
         assert type(summary[key]) is float, (key, type(summary[key]))
+
+
+def test_a_summary_number_asked_of_the_result_points_to_the_summary():
+    result = rods.compute(rods.load(SCENES / "michell.toml"), want=["stability"])
+    with pytest.raises(KeyError, match=r"a number of the summary, not a table: result.summary\['critical_torsional_moment'\]"):
+        result["critical_torsional_moment"]

@@ -14,13 +14,19 @@ from tests.simulate.test_sweep import STUDY
 ROOT = Path(__file__).resolve().parents[2]
 
 
+def _as_from_a_terminal():
+    """SIGINT as a terminal's foreground job has it: a test run in the background (nohup ... &) ignores it,
+    and a child inherits that, so Ctrl-C would never reach the sweep."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _started(tmp_path):
     """A sweep of many points in a child process, once its first point is stored."""
     scene = tmp_path / "twisted.toml"
     scene.write_text(STUDY)
     child = subprocess.Popen([sys.executable, "-m", "rods", "sweep", str(scene), "--vary", "amp=0:0.4:400", "--workers", "2",
                               "--out", str(tmp_path / "out")], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                             text=True)
+                             text=True, preexec_fn=_as_from_a_terminal)
     points = tmp_path / "out" / "twisted" / "points"
     deadline = time.monotonic() + 600  # generous: a loaded machine starts its pool slowly
     while not (points.is_dir() and any(points.glob("*.json"))):
