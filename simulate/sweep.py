@@ -94,7 +94,7 @@ def _slot(document, name, label):
     else:
         table, key = "parameters", name
     numbers = sorted(f"{t}.{k}" if t != "parameters" else k for t, section in document.items() if isinstance(section, dict)
-                     for k, v in section.items() if isinstance(v, (int, float)) and not isinstance(v, bool))
+                     for k, v in section.items() if _variable(document, v))
     section = document.get(table)
     if not isinstance(section, dict) or key not in section:
         near = difflib.get_close_matches(name, numbers, n=1, cutoff=0.6)
@@ -106,6 +106,13 @@ def _slot(document, name, label):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(f"{label}: --vary {name}", f"{table}.{key} is {value!r}, not a number")
     return table, key
+
+
+def _variable(document, value):
+    """A value --vary may set: a plain number, or a number with a unit ("3 kT") in a scene with [units]."""
+    if isinstance(value, bool):
+        return False
+    return isinstance(value, (int, float)) or "units" in document and is_quantity(value)
 
 
 def grid(document, axes, label):

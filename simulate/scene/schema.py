@@ -65,6 +65,7 @@ class Scene:
     max_nodes: int = MAX_NODES  # budget of each adaptive integral
     allowed_folders: tuple = ()  # folders besides the scene's own (and below) that it may read files from
     units: tuple = None  # (length unit, energy unit) of a scene with a [units] table; its numbers are in them
+    numbers_in: tuple = None  # set by `check`: the units its numbers were converted to (() without units)
 
     @property
     def name(self):
@@ -219,26 +220,28 @@ def check(scene):
     label = f"scene {path.name}"
     parameters = _parameters(label, scene.parameters)
     units = scene_units.scene_units(f"{label}: [units]", scene.units)
+    _same_units(label, scene.numbers_in, units)
     family = _family(label, scene.family)
     settings = _settings(label, family, scene.settings, units)
-    rod = {key: _in_units(f"{label}: [rod] {key}", getattr(scene, key), units, dimension)
+    rod = {key: _in_units(f"{label}: [rod] {key}", getattr(scene, key), units, dimension,
+                          formula=key in ("bending", "twisting"))
            for key, dimension in scene_units.ROD_FIELDS.items()}
     length = float(_number(f"{label}: [rod] length", rod["length"], positive=True))
-    bending = _profile(f"{label}: [rod] bending", rod["bending"], parameters)
+    bending = _stiffness(f"{label}: [rod] bending", rod["bending"], parameters, units)
     if family == "ring" and bending.text != "1" and _homogeneous_ring(family, bending, settings):
         settings["c0"] = float(bending(0.0)) * settings["curvature"] ** 2  # (ring) with a0 = b0 = 0: B = c0 / K^2
         bending = _profile(f"{label}: [rod] bending", "1", parameters)
     if family in BRINGS_ITS_OWN_B and bending.text != "1":
         raise SceneError(f"{label}: [rod] bending", f"the {family} family takes B(s) from {BRINGS_ITS_OWN_B[family]}")
-    twisting = None if rod["twisting"] is None else _profile(f"{label}: [rod] twisting", rod["twisting"], parameters,
-                                                              orders=2, symbol="C")
+    twisting = None if rod["twisting"] is None else _stiffness(f"{label}: [rod] twisting", rod["twisting"], parameters,
+                                                                units, orders=2, symbol="C")
     moment = float(_number(f"{label}: [rod] torsional_moment", rod["torsional_moment"]))
     expect = scene.expect
     if not isinstance(expect, str) or expect not in EXPECTATIONS:
         raise SceneError(f"{label}: [solution] expect", f"must be one of {', '.join(EXPECTATIONS)}, got {expect!r}")
     frame = None if scene.initial_frame is None else _frame(f"{label}: [solution] initial_frame", scene.initial_frame)
-    position = None if scene.initial_position is None else _vector(f"{label}: [solution] initial_position",
-                                                                   scene.initial_position)
+    position = None if scene.initial_position is None else _position(f"{label}: [solution] initial_position",
+                                                                     scene.initial_position, units)
     want = _wants(label, scene.want)
     samples = int(_number(f"{label}: [output] samples", scene.samples, integer=True))
     if samples < 2 or samples > 10**7:
@@ -252,17 +255,56 @@ def check(scene):
     if isinstance(folders, (str, Path)) or not all(isinstance(f, (str, Path)) for f in folders):
         raise SceneError(label, f"allowed_folders: expected a tuple of folders, got {folders!r}")
     checked = Scene(path, length, bending, twisting, moment, family, settings, want, samples, tolerance, expect, frame,
-                    position, parameters, max_nodes, tuple(Path(f) for f in folders), units)
+                    position, parameters, max_nodes, tuple(Path(f) for f in folders), units, units or ())
     _validate_family(checked, label)
     _CHECKED.add(checked)
     return checked
 
 
-def _in_units(where, value, units, dimension):
-    """A value given with a unit ("126 bp") as a number in the scene's units; any other value as it is."""
+def _same_units(label, numbers_in, units):
+    """A checked scene's numbers are in the units they were converted to: a scene made from it by
+    dataclasses.replace with other units would relabel them unconverted, so it is refused."""
+    if numbers_in is None or tuple(numbers_in) == (units or ()):
+        return
+    def shown(given):
+        return f"length {given[0]!r}, energy {given[1]!r}" if given else "none (plain numbers)"
+    raise SceneError(f"{label}: units", f"changed from {shown(tuple(numbers_in))} to {shown(units)}, but the scene's "
+                                        "numbers were already converted to the old units and would be relabelled, not "
+                                        "converted; write the scene's numbers in the new units, or reload the scene "
+                                        "file with the new [units] table")
+
+
+def _in_units(where, value, units, dimension, formula=False):
+    """A value given with a unit ("126 bp") as a number in the scene's units; any other value as it is
+    (a string that starts with a number but has a unit outside the grammar is refused, unless the
+    field takes a formula, whose own parser then judges it)."""
     if isinstance(value, str) and scene_units.is_quantity(value):
         return scene_units.convert(where, value, dimension, units)
+    unit = None if formula else scene_units.unit_outside_grammar(value)
+    if unit is not None:
+        raise SceneError(where, f"{value!r}: the unit part {unit!r} is not in the unit grammar "
+                                f"({scene_units.GRAMMAR})")
     return value
+
+
+def _stiffness(where, given, parameters, units, **profile):
+    """_profile of a field that takes a formula or a number with a unit: in a scene with [units], text that is
+    no formula but starts with a number says that its unit part is not in the unit grammar."""
+    try:
+        return _profile(where, given, parameters, **profile)
+    except SceneError as error:
+        unit = scene_units.unit_outside_grammar(given) if units is not None else None
+        if unit is None:
+            raise
+        raise SceneError(where, f"{given!r} is neither an expression nor a number with a unit: its unit part {unit!r} "
+                                f"is not in the unit grammar ({scene_units.GRAMMAR})") from error
+
+
+def _position(where, value, units):
+    """[solution] initial_position: three lengths (numbers, or with a length unit: "4 nm")."""
+    if not isinstance(value, (list, tuple)) or len(value) != 3:
+        raise SceneError(where, f"expected a list of three numbers, got {value!r}")
+    return _vector(where, [_in_units(where, x, units, scene_units.LENGTH) for x in value])
 
 
 def _homogeneous_ring(family, bending, solution):

@@ -9,8 +9,9 @@ the computation (scale-free) never sees a unit. Numbers without a unit, formulas
 
 The magnitude is split off here and read as a decimal number (or a ratio p/q of two); only the unit
 part reaches pint, and only when it matches a whitelist grammar: names, `*`, `/`, spaces and
-integer powers (`^2`, `**-1`). pint's unit parser tokenises and evaluates its own tree (no Python
-eval since pint 0.7); the grammar keeps anything else from reaching it at all.
+integer powers (`^2`, `**-1`), after µ/μ (micro) and Å (angstrom) are written as ASCII names.
+pint's unit parser tokenises and evaluates its own tree (no Python eval since pint 0.7); the grammar
+keeps anything else from reaching it at all.
 
 Scenes without units never import pint.
 """
@@ -48,14 +49,36 @@ UNIT = re.compile(rf"{FACTOR}(?:(?:\s*[*/]\s*|\s+){FACTOR})*")
 QUANTITY = re.compile(rf"\s*(?P<magnitude>{NUMBER}(?:/{NUMBER})?)\s+(?P<unit>.*?)(?:\s+(?P<persistence>persistence))?\s*")
 
 
+GRAMMAR = "unit names (nm, bp, kT, pN, µm, Å) joined by spaces, * and /, with integer powers (^2, **-1); no parentheses"
+SPELLINGS = {"\u00b5": "micro", "\u03bc": "micro",  # the micro sign and the Greek mu: the micro prefix
+             "\u00c5": "angstrom", "\u212b": "angstrom"}  # the letter A with ring and the angstrom sign
+
+
+def ascii_unit(text):
+    """`text` with the non-ASCII unit spellings µ, μ (micro) and Å (angstrom) written in ASCII names,
+    before the whitelist grammar reads it."""
+    for spelling, name in SPELLINGS.items():
+        text = text.replace(spelling, name)
+    return text
+
+
 def split(text):
     """(magnitude text, unit text, persistence?) of "<magnitude> <unit> [persistence]", or None."""
     if not isinstance(text, str):
         return None
     match = QUANTITY.fullmatch(text)
-    if match is None or not UNIT.fullmatch(match["unit"]):
+    if match is None or not UNIT.fullmatch(ascii_unit(match["unit"])):
         return None
-    return match["magnitude"], match["unit"], match["persistence"] is not None
+    return match["magnitude"], ascii_unit(match["unit"]), match["persistence"] is not None
+
+
+def unit_outside_grammar(text):
+    """The unit part of a string that starts with a number but whose unit the grammar does not read
+    ("1 turn/(126 bp)", "0.15 /nm"), or None."""
+    if not isinstance(text, str) or is_quantity(text):
+        return None
+    match = QUANTITY.fullmatch(text)
+    return None if match is None else text[match.start("unit"):].strip()
 
 
 def is_quantity(value):
@@ -94,11 +117,10 @@ def unit_of(where, text, shown=None):
     ureg = registry(where)
     import pint
 
-    if not isinstance(text, str) or not UNIT.fullmatch(text.strip()):
-        raise SceneError(where, f"{shown!r} is not a unit (names such as nm, bp, kT, pN joined by spaces, *, / "
-                                "and integer powers ^2)")
+    if not isinstance(text, str) or not UNIT.fullmatch(ascii_unit(text.strip())):
+        raise SceneError(where, f"{shown!r} is not a unit ({GRAMMAR})")
     try:
-        return ureg.parse_units(text.strip())
+        return ureg.parse_units(ascii_unit(text.strip()))
     except pint.UndefinedUnitError as error:
         raise SceneError(where, f"{shown!r}: unknown unit ({error})") from None
     except (pint.PintError, ValueError, TypeError) as error:
@@ -128,7 +150,7 @@ def scene_units(where, given):
 
 def _target(units, dimension):
     ureg = registry("[units]")
-    length, energy = (ureg.parse_units(text) for text in units)
+    length, energy = (ureg.parse_units(ascii_unit(text)) for text in units)
     return length ** dimension[0] * energy ** dimension[1]
 
 
@@ -147,11 +169,7 @@ def convert(where, text, dimension, units):
                                 "energy units (e.g. length = \"nm\", energy = \"kT\")")
     ureg = registry(where)
     unit = unit_of(where, unit_text, text)
-    numerator, _, denominator = magnitude.partition("/")
-    value = Fraction(numerator) / Fraction(denominator) if denominator else Fraction(numerator)
-    if denominator and Fraction(denominator) == 0:
-        raise SceneError(where, f"{text!r}: division by zero in the magnitude")
-    quantity = float(value) * unit
+    quantity = _magnitude(where, text, magnitude) * unit
     if persistence:
         if dimension != STIFFNESS:
             raise SceneError(where, f"{text!r}: a persistence length gives a stiffness (B = Lp kT); "
@@ -162,10 +180,38 @@ def convert(where, text, dimension, units):
     target = _target(units, dimension)
     if quantity.dimensionality != target.dimensionality:
         raise SceneError(where, f"{text!r} is {_dimensionality(quantity)}; expected {DIMENSION_NAMES[dimension]}")
-    number = float(quantity.to(target).magnitude)
+    try:
+        number = float(quantity.to(target).magnitude)
+    except (OverflowError, ZeroDivisionError):
+        number = math.inf
     if not math.isfinite(number):
-        raise SceneError(where, f"{text!r} is not a finite number in the scene's units")
+        raise SceneError(where, f"{text!r} is not a finite number in the scene's units ({_unit_names(units)})")
+    if number == 0 and quantity.magnitude != 0:
+        raise SceneError(where, f"{text!r} is too small for a floating-point number in the scene's units "
+                                f"({_unit_names(units)}): it would silently become 0")
     return number
+
+
+def _magnitude(where, text, magnitude):
+    """The float that the magnitude "<number>" or "<number>/<number>" of `text` stands for, read exactly
+    (a Fraction) first: SceneError for a division by zero, an overflow to inf and an underflow to 0."""
+    numerator, _, denominator = magnitude.partition("/")
+    if denominator and Fraction(denominator) == 0:
+        raise SceneError(where, f"{text!r}: division by zero in the magnitude")
+    value = Fraction(numerator) / Fraction(denominator) if denominator else Fraction(numerator)
+    try:
+        number = float(value)
+    except OverflowError:
+        raise SceneError(where, f"{text!r}: the magnitude is not a finite floating-point number "
+                                "(beyond 1.8e308)") from None
+    if number == 0 and value != 0:
+        raise SceneError(where, f"{text!r}: the magnitude is too small for a floating-point number "
+                                "(below 5e-324): it would silently become 0")
+    return number
+
+
+def _unit_names(units):
+    return f"length in {units[0]}, energy in {units[1]}"
 
 
 def _dimensionality(quantity):

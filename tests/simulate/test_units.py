@@ -2,6 +2,7 @@
 the DNA rings in nm/kT, bp and m/J, and the excess twist at the loss of stability (Michell)."""
 import dataclasses
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -13,6 +14,7 @@ from hypothesis import strategies as st
 import rods
 from simulate.scene import units
 from simulate.scene.errors import SceneError
+from simulate.scene.schema import check
 from tests.strategies import unit_factors
 
 pint = pytest.importorskip("pint")  # the `units` extra (in the `test` extra too)
@@ -221,3 +223,94 @@ def test_a_ring_takes_a_constant_bending_only_without_a0_b0_c0():
         changed = text.replace('twisting = "1.4"', f'twisting = "1.4"\nbending = {bending}')
         with pytest.raises(SceneError, match=r"\[rod\] bending: the ring family takes B\(s\) from \(ring\)"):
             rods.loads(changed if where else changed.replace("c0 = 1.0", ""), "michell.toml")
+
+
+def test_replacing_the_units_of_a_loaded_scene_is_refused_since_its_numbers_are_already_converted():
+    scene = rods.load(SCENES / "dna-126bp.toml")
+    assert scene.length == pytest.approx(42.84) and scene.numbers_in == ("nm", "kT")
+    for changes in ({"units": ("m", "J")}, {"units": ("m", "J"), "torsional_moment": "5 kT"}, {"units": None}):
+        with pytest.raises(SceneError, match=r"units: changed from length 'nm', energy 'kT' to .*write the scene's "
+                                             r"numbers in the new units, or reload"):
+            check(dataclasses.replace(scene, **changes))
+    same = check(dataclasses.replace(scene, torsional_moment="5 kT"))  # the same units: converted as loaded
+    assert same.torsional_moment == 5.0 and same.length == scene.length
+    in_metres = rods.loads((SCENES / "dna-126bp.toml").read_text().replace('"nm"', '"m"').replace('"kT"', '"J"', 1),
+                           "dna-126bp.toml")  # reloading with the new [units] converts every number
+    assert in_metres.length == pytest.approx(126 * BP, rel=1e-14)
+    assert in_metres.twisting(0.0) == pytest.approx(86 * KT * 1e-9, rel=1e-12)
+
+
+@pytest.mark.parametrize("given, message", [
+    ("1e400 kT", "the magnitude is not a finite floating-point number"),
+    ("1/0 kT", "division by zero in the magnitude"),
+    ("1e-400 kT", "the magnitude is too small for a floating-point number .*would silently become 0"),
+])
+def test_a_magnitude_that_overflows_divides_by_zero_or_underflows_is_a_scene_error_naming_field_and_value(given, message):
+    with pytest.raises(SceneError, match=rf"\[rod\] torsional_moment: '{given}': {message}"):
+        _ring(DNA_ROD.replace('"2 kT"', f'"{given}"'))
+    assert _ring(DNA_ROD.replace('"2 kT"', '"0 kT"')).torsional_moment == 0.0  # an exact zero stays zero
+
+
+@pytest.mark.parametrize("energy, given, message", [
+    ("yJ", "1e308 kT", r"not a finite number in the scene's units \(length in nm, energy in yJ\)"),
+    ("YJ", "1e-320 kT", r"too small for a floating-point number in the scene's units .*silently become 0"),
+])
+def test_a_conversion_that_overflows_or_underflows_is_refused(energy, given, message):
+    with pytest.raises(SceneError, match=rf"\[rod\] torsional_moment: '{given}' (is )?{message}"):
+        _ring(DNA_ROD.replace('"2 kT"', f'"{given}"'), units_table=f'length = "nm"\nenergy = "{energy}"')
+
+
+def test_the_command_line_names_a_non_finite_field_and_still_runs_the_other_scenes(tmp_path):
+    text = (SCENES / "dna-126bp.toml").read_text()
+    (tmp_path / "bad.toml").write_text(text.replace('torsional_moment = "0 kT"', 'torsional_moment = "1/0 kT"'))
+    (tmp_path / "good.toml").write_text(text)
+    run = subprocess.run([sys.executable, "-m", "rods", "scene", "bad.toml", "good.toml", "--out", "out"],
+                         cwd=tmp_path, capture_output=True, text=True)
+    assert "Traceback" not in run.stderr and "bad.toml: [rod] torsional_moment: '1/0 kT'" in run.stderr
+    assert run.returncode != 0 and (tmp_path / "out" / "good" / "summary.json").exists()
+
+
+@pytest.mark.parametrize("unit, nanometres", [("\u00b5m", 1000.0), ("\u03bcm", 1000.0), ("\u00c5", 0.1),
+                                              ("\u212b", 0.1)])
+def test_micro_signs_and_the_angstrom_are_read_as_units(unit, nanometres):
+    assert units.convert("x", f"3 {unit}", units.LENGTH, ("nm", "kT")) == pytest.approx(3 * nanometres, rel=1e-14)
+    scene = _ring(DNA_ROD, units_table=f'length = "{unit}"\nenergy = "kT"')  # 126 bp = 42.84 nm
+    assert scene.length == pytest.approx(42.84 / nanometres, rel=1e-14)
+
+
+@pytest.mark.parametrize("given, unit", [("1 turn/(126 bp)", "turn/(126 bp)"), ("0.1466663 /nm", "/nm")])
+def test_a_number_with_a_unit_outside_the_grammar_says_the_unit_is_not_in_the_grammar(given, unit):
+    with pytest.raises(SceneError, match=rf"\[solution\] curvature: '{re.escape(given)}': the unit part "
+                                         rf"'{re.escape(unit)}' is not in the unit grammar .*no parentheses"):
+        _ring(DNA_ROD, solution=f'curvature = "{given}"')
+    with pytest.raises(SceneError, match=r"\[rod\] bending: '50 kT \(nm\)' is neither an expression nor a number "
+                                         r"with a unit: its unit part 'kT \(nm\)' is not in the unit grammar"):
+        _ring(DNA_ROD.replace('"50 kT nm"', '"50 kT (nm)"'))
+
+
+def test_initial_position_entries_may_be_lengths_with_a_unit():
+    scene = _ring(DNA_ROD, solution='curvature = "1/126 turn/bp"\ninitial_position = ["4 nm", 0, "10 \u00c5"]')
+    assert scene.initial_position == pytest.approx((4.0, 0.0, 1.0), rel=1e-14)
+    with pytest.raises(SceneError, match=r"initial_position: '4 kT' is an energy"):
+        _ring(DNA_ROD, solution='curvature = "1/126 turn/bp"\ninitial_position = ["4 kT", 0, 0]')
+
+
+def test_an_unknown_vary_lists_the_fields_written_with_a_unit():
+    from simulate.sweep import grid, study
+
+    the_study = study(SCENES / "dna-126bp.toml", ["rod.samples=3"])
+    with pytest.raises(SceneError, match="no such number in the scene") as refused:
+        grid(the_study.document, the_study.axes, "dna-126bp")
+    listed = str(refused.value).partition("its numbers: ")[2].split(", ")
+    assert {"rod.torsional_moment", "rod.length", "rod.bending", "rod.twisting", "solution.curvature",
+            "output.samples"} <= set(listed)
+
+
+def test_the_readme_units_example_loads_verbatim():
+    readme = (SCENES.parent / "README.md").read_text()
+    section = readme.partition("## Physical units (the `units` extra)")[2].partition("\n## ")[0]
+    blocks = re.findall(r"```toml\n(.*?)```", section, re.S)
+    assert blocks
+    for block in blocks:
+        scene = rods.loads(block, "readme.toml")
+        assert scene.length == pytest.approx(42.84) and scene.want == ("stability",)
