@@ -31,7 +31,7 @@ LANCRET_SCENES = "tests/simulate/test_lancret_scenes.py"
 JACOBI_KERNELS = "tests/generated/test_jacobi_kernels.py"
 ELASTICA = "tests/simulate/test_elastica.py"
 STABILITY = "tests/simulate/test_stability.py"
-VERDICTS = "tests/simulate/test_stability_verdicts.py"
+STABILITY_VERDICTS = "tests/simulate/test_stability_verdicts.py"
 ESTIMATES = "tests/hard/test_estimates.py"
 NUMERICS = "tests/simulate/test_numerics.py"
 BENCH_ROWS = "tests/bench/test_rows.py"
@@ -214,23 +214,23 @@ FAULTS = (
     Fault("stability-straight-full", "the straight rod tested on the full, degenerate system", "simulate/solvers/stability.py",
           "if fields.straight:", "if False:", (STABILITY,)),
     Fault("stability-root-past-l", "a conjugate point past L (within half a step) taken as the critical length",
-          "simulate/solvers/stability.py", "root if root is not None and root <= length else None", "root", (VERDICTS,)),
+          "simulate/solvers/stability.py", "root if root is not None and root <= length else None", "root", (STABILITY_VERDICTS,)),
     Fault("stability-richardson-63", "the two-mesh estimate divided by 63 (the fine mesh's own error) instead of 31",
-          "simulate/solvers/stability.py", "abs(first[0] - before[0]) / 31", "abs(first[0] - before[0]) / 63", (VERDICTS,)),
+          "simulate/solvers/stability.py", "abs(first[0] - before[0]) / 31", "abs(first[0] - before[0]) / 63", (STABILITY_VERDICTS,)),
     Fault("stability-units-raw", "the march on A in the scene's units (no nondimensionalisation)", "simulate/solvers/stability.py",
           "return (lambda points: matrix(points) * ratio), worst[best]", "return matrix, float(numpy.max(_norms(probe)))",
-          (VERDICTS,)),
+          (STABILITY_VERDICTS,)),
     Fault("stability-resolution-unchecked", "meshes that do not resolve A are believed", "simulate/solvers/stability.py",
-          "if not numpy.all(variation <= RESOLVED):", "if False:", (VERDICTS,)),
+          "if not numpy.all(variation <= RESOLVED):", "if False:", (STABILITY_VERDICTS,)),
     Fault("stability-pencil-unshifted", "the pencil solved through J' alone (singular at Euler's double root)",
-          "simulate/solvers/stability.py", "SHIFT = 0.1  #", "SHIFT = 0.0  #", (VERDICTS,)),
+          "simulate/solvers/stability.py", "SHIFT = 0.1  #", "SHIFT = 0.0  #", (STABILITY_VERDICTS,)),
     Fault("stability-no-bisection", "Newton on the pencil left to stall between two roots a hair apart",
           "simulate/solvers/stability.py", "            following = (below + above) / 2", "            following = following",
-          (VERDICTS,)),
+          (STABILITY_VERDICTS,)),
     Fault("stability-elastica-not-straight", "the straight elastica (k_F(0) = 0, F along t) tested on the full system",
-          "simulate/families.py", "straight = k0 == 0 and fy == 0", "straight = False", (VERDICTS,)),
+          "simulate/families.py", "straight = k0 == 0 and fy == 0", "straight = False", (STABILITY_VERDICTS,)),
     Fault("stability-no-inherited-error", "the critical length on a computed elastica without the equilibrium's error",
-          "simulate/compute.py", "if fields.refined is not None:", "if False:", (VERDICTS,)),
+          "simulate/compute.py", "if fields.refined is not None:", "if False:", (STABILITY_VERDICTS,)),
     # the bench's rows
     Fault("bench-ratio-inverted", "a ratio taken as faster / slower", "bench/user_path.py",
           "statistics.median(a / b for a, b in zip(rounds[slower], rounds[faster]))",

@@ -18,3 +18,15 @@ def test_each_fault_changes_one_place_and_names_existing_guards(fault):
     assert fault.old != fault.new and fault.guards
     for guard in fault.guards:
         assert not isinstance(guard, str) or (ROOT / guard.split("::")[0]).is_file()  # a file, or a test in one
+
+
+def test_no_guard_name_is_assigned_twice():
+    """A second `VERDICTS = ...` silently moved nine stability faults onto another file's tests, where
+    they survived: every module-level name of faults.py is bound once."""
+    import ast
+    from pathlib import Path
+
+    tree = ast.parse((Path(__file__).parent / "faults.py").read_text())
+    names = [target.id for node in tree.body if isinstance(node, ast.Assign) for target in node.targets
+             if isinstance(target, ast.Name)]
+    assert sorted({n for n in names if names.count(n) > 1}) == []
