@@ -304,10 +304,10 @@ def monodromy_check(rod, found):
                          f"{count} by the monodromy count")
     near = [value for value in found.spectrum if -gap <= value < -found.error]
     if near:
+        margin = (f"{abs(max(near)) / found.error:.3g} times its error estimate {found.error:.3g} from 0" if found.error > 0
+                  else "its error estimate is 0")
         _add_note(found, f"{len(near)} negative eigenvalue(s) from {min(near):.3g} to {max(near):.3g} lie closer to 0 than the "
-                         f"monodromy count resolves ({gap:.3g}): their sign is Rayleigh-Ritz's alone, "
-                         f"{abs(max(near)) / found.error:.3g} times its error estimate {found.error:.3g} from 0" if found.error > 0
-                         else f"its error estimate is 0")
+                         f"monodromy count resolves ({gap:.3g}): their sign is Rayleigh-Ritz's alone, {margin}")
     return count, low, distance, gap
 
 
