@@ -28,13 +28,6 @@ def test_explain_an_unknown_label_names_it(capsys):
     assert "no step labelled 'dif_9'" in capsys.readouterr().err
 
 
-def test_reproduce_runs_everything_and_fits_on_one_screen(reproduced):
-    status, lines, tmp_path = reproduced
-    assert status == 0, "\n".join(lines)
-    assert len(lines) <= 40 and lines[-1] == "reproduce: ok"  # one terminal screen
-    assert (tmp_path / "check.json").exists() and (tmp_path / "fig2b" / "centerline.csv").exists()
-    assert (tmp_path / "fig2c" / "figure.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
 
 def test_bench_is_a_subcommand_with_its_options(capsys):
     import pytest

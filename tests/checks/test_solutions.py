@@ -46,15 +46,6 @@ def test_check_writes_the_sections_asked_for_to_the_json(tmp_path):
     assert set(json.loads(target.read_text())) == {"theorems", "beyond"}
 
 
-def test_every_check_row_in_the_json_is_verified_with_its_fields(reproduced):
-    report = json.loads((reproduced[2] / "check.json").read_text())  # rods reproduce ran every section
-    assert set(report) == {"equations", "solutions", "theorems", "beyond"}
-    for row in report["solutions"] + report["theorems"] + report["beyond"]:
-        assert {"name", "status", "method", "max_residual", "detail"} <= set(row)
-        assert set(row) <= {"name", "status", "method", "max_residual", "detail", "residuals", "threshold"}
-        assert isinstance(row["residuals"], int) and row["residuals"] > 0  # what the fingerprint counts
-        assert row["status"] == "verified"
-
 
 def test_the_inverse_design_row_verifies_the_family_and_fails_a_wrong_one():
     import dataclasses

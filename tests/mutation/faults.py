@@ -47,6 +47,7 @@ CLOSED_DERIVE = "tests/derive/test_closed.py"
 CLOSED_CHECK = "tests/checks/test_closed_check.py"
 CLOSED_KERNELS = "tests/generated/test_closed_kernels.py"
 CLOSED_SOLVER = "tests/simulate/test_closed_stability.py"
+REPRODUCE = "tests/test_reproduce.py"  # one `rods reproduce` run: only where nothing cheaper judges
 
 FAULTS = (
     # the derivation (regenerated)
@@ -180,7 +181,7 @@ FAULTS = (
     Fault("folder-not-retired", "the old folder is not moved aside before the swap", "simulate/output/files.py",
           "if target.exists() or target.is_symlink():", "if False:", (BAD_INPUT,)),
     Fault("json-nan", "summary.json may hold NaN", "simulate/output/files.py",
-          "allow_nan=False", "allow_nan=True", (BAD_INPUT,)),
+          "allow_nan=False", "allow_nan=True", (BAD_INPUT, REPRODUCE)),
     Fault("same-stem", "two scenes with one stem write one folder", "rods/cli.py",
           "if scene.name in stems:", "if False:", (BAD_INPUT,)),
     # the second variation

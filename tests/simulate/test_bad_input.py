@@ -98,13 +98,6 @@ def test_a_kink_is_fine_where_only_the_centerline_is_asked(tmp_path):
     strict_json((tmp_path / "out" / "kink" / "summary.json").read_text())
 
 
-def test_every_shipped_summary_is_strict_json(reproduced):
-    out = reproduced[2]
-    names = sorted(path.stem for path in SHIPPED.glob("*.toml"))
-    assert names and all((out / name / "summary.json").exists() for name in names), names
-    for name in names:
-        strict_json((out / name / "summary.json").read_text())
-
 
 # 4. every user mistake is exit 3 naming file, table and key
 

@@ -1,6 +1,6 @@
-"""The closed-rod studies and figure of issue #24: the michell figure, the two [sweep] studies (as the
-session's `rods reproduce` ran them), the verdict near a threshold, and a stiff twisting stiffness."""
-import json
+"""The closed-rod studies of issue #24: the eigenvalue curves of the michell figure, the verdict near a
+threshold, and a stiff twisting stiffness (the figure and the two [sweep] studies as `rods reproduce`
+wrote them: tests/test_reproduce.py)."""
 import math
 from pathlib import Path
 
@@ -31,13 +31,6 @@ def _checked(moment):
     count, _, _, gap = compute.monodromy_check(ring(moment), found)
     return found, count, gap
 
-
-def test_the_michell_scene_asks_for_its_figure_and_gets_it_only_then(reproduced):
-    _, _, out = reproduced
-    drawn = (out / "michell" / "stability.png").read_bytes()
-    assert drawn.startswith(b"\x89PNG\r\n\x1a\n")
-    assert rods.compute(rods.load(SCENES / "michell.toml")).stability_figure == drawn  # the same bytes again
-    assert rods.compute(rods.load(SCENES / "michell.toml"), want=["stability"]).stability_figure is None
 
 
 def test_the_eigenvalue_curves_are_the_spectrum_and_cross_zero_at_the_critical_moment():
@@ -100,33 +93,7 @@ def test_a_very_stiff_twist_is_decided_within_its_rounding_floor():
     assert any("rounding floor" in warning for warning in summary["warnings"])
 
 
-def _study_rows(reproduced, name):
-    """The rows of a shipped study as `rods reproduce` ran it, in grid order, every one ok."""
-    status, _, out = reproduced
-    rows = json.loads((out / "sweeps" / name / "sweep.json").read_text())["rows"]
-    assert status == 0 and rows and all(row["status"] == "ok" for row in rows)
-    return rows
 
-
-def test_the_inhomogeneity_study_meets_michell_at_amplitude_zero_and_falls_below_it(reproduced):
-    rows = _study_rows(reproduced, "ring_inhomogeneity_sweep")
-    assert rows[0]["solution.a0"] == 0
-    assert abs(rows[0]["critical_torsional_moment"] / math.sqrt(3) - 1) <= 1e-10
-    critical = [row["critical_torsional_moment"] for row in rows]
-    assert rows[-1]["solution.a0"] > 0 and critical[-1] < math.sqrt(3) - 0.1
-    assert all(later < earlier for earlier, later in zip(critical, critical[1:]))  # the softer, the sooner
-
-
-def test_the_soft_spot_study_starts_at_the_homogeneous_ring_and_stays_stable(reproduced):
-    """Depth 0 is a homogeneous ring of length 50 (the (ring) family gives the same lowest eigenvalue);
-    the deepest spots of the study lower the lowest eigenvalue but leave the ring stable, by both methods."""
-    rows = _study_rows(reproduced, "soft_spot_depth_sweep")
-    homogeneous = closed.spectral(ring(0.0, curvature=2 * math.pi / 50, twisting=lambda x: 1.5 + 0 * x))
-    assert rows[0]["depth"] == 0 and abs(rows[0]["lowest_eigenvalues[0]"] - homogeneous.eigenvalues[0]) <= 1e-9
-    assert rows[-1]["depth"] >= 0.7
-    for row in rows:
-        assert row["closed_stable"] is True and row["constrained_index"] == 0 == row["constrained_index_by_monodromy"]
-    assert 0 < rows[-1]["lowest_eigenvalues[0]"] < rows[0]["lowest_eigenvalues[0]"] - 0.1
 
 
 def test_sweep_rows_carry_the_lowest_eigenvalue_and_plot_the_closed_columns_first():
