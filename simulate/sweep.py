@@ -117,10 +117,12 @@ def _variable(document, value):
 
 def grid(document, axes, label):
     """Every point of the grid, in order (the last axis fastest): (values, point document)."""
-    names = [axis.name for axis in axes]
-    if len(set(names)) != len(names):
-        raise SceneError(f"{label}: --vary", f"a name is varied twice: {', '.join(names)}")
     slots = [_slot(document, axis.name, label) for axis in axes]
+    for k, slot in enumerate(slots):  # "a0" and "parameters.a0" are one field
+        if slot in slots[:k]:
+            twice = [axis.name for axis, other in zip(axes, slots) if other == slot]
+            raise SceneError(label, f"{' and '.join(dict.fromkeys(twice))} vary one field ({'.'.join(slot)}) twice: "
+                                    "vary it once")
     total = math.prod(len(axis.values) for axis in axes)
     if total > MAX_POINTS:
         raise SceneError(f"{label}: --vary", f"{total} points: more than {MAX_POINTS}")

@@ -46,7 +46,8 @@ DIMENSION_NAMES = {LENGTH: "a length (e.g. nm, bp)",
 NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 FACTOR = r"(?:[A-Za-z_]+|1)(?:\s*(?:\^|\*\*)\s*[+-]?\d+)?"
 UNIT = re.compile(rf"{FACTOR}(?:(?:\s*[*/]\s*|\s+){FACTOR})*")
-QUANTITY = re.compile(rf"\s*(?P<magnitude>{NUMBER}(?:/{NUMBER})?)\s+(?P<unit>.*?)(?:\s+(?P<persistence>persistence))?\s*")
+QUANTITY = re.compile(rf"\s*(?P<magnitude>{NUMBER}(?:/{NUMBER})?)(?:\s+|\s*(?=/))(?P<unit>.*?)"
+                      rf"(?:\s+(?P<persistence>persistence))?\s*")  # "0.05 / nm" and "0.05/nm": per nm
 
 
 GRAMMAR = "unit names (nm, bp, kT, pN, µm, Å) joined by spaces, * and /, with integer powers (^2, **-1); no parentheses"
@@ -67,14 +68,18 @@ def split(text):
     if not isinstance(text, str):
         return None
     match = QUANTITY.fullmatch(text)
-    if match is None or not UNIT.fullmatch(ascii_unit(match["unit"])):
+    if match is None:
         return None
-    return match["magnitude"], ascii_unit(match["unit"]), match["persistence"] is not None
+    unit = ascii_unit(match["unit"])
+    unit = f"1 {unit}" if unit.startswith("/") else unit  # a reciprocal unit: "/ nm" is "1 / nm"
+    if not UNIT.fullmatch(unit):
+        return None
+    return match["magnitude"], unit, match["persistence"] is not None
 
 
 def unit_outside_grammar(text):
     """The unit part of a string that starts with a number but whose unit the grammar does not read
-    ("1 turn/(126 bp)", "0.15 /nm"), or None."""
+    ("1 turn/(126 bp)", "0.15 nm^(-1)"), or None."""
     if not isinstance(text, str) or is_quantity(text):
         return None
     match = QUANTITY.fullmatch(text)
@@ -225,7 +230,7 @@ def reported(units, summary):
     """Which unit each quantity of `summary` is in: the record a scene with units adds as `units`."""
     length, energy = units
     unit = {LENGTH: length, MOMENT: energy, STIFFNESS: f"{energy} {length}", FORCE: f"{energy} / {length}",
-            CURVATURE: f"1 / {length}"}
+            CURVATURE: f"1 / {length}", RESIDUAL: f"{energy} / {length}^2"}
     record = {"scene": {"length": length, "energy": energy},
               "kT": f"k_B * {TEMPERATURE} K", "bp": "0.34 nm"}
     for key, dimension in REPORTED.items():
@@ -233,10 +238,14 @@ def reported(units, summary):
         if table in summary and (not name or name in summary[table]):
             record[key] = unit[dimension] if dimension in unit else dimension
     record["tables"] = (f"s, x, y, z in {length}; curvature, torsion, k3, xi_rate in {unit[CURVATURE]}; "
-                        f"force (F_n, F_b, F_t) in {unit[FORCE]}; moment in {energy}; B in {unit[STIFFNESS]}")
+                        f"force (F_n, F_b, F_t) in {unit[FORCE]}; moment in {energy}; B in {unit[STIFFNESS]}; "
+                        f"residual (dif_1, dif_2, dif_3) in {unit[RESIDUAL]}")
+    record["computed"] = "each error_estimate in the unit of its quantity; seconds in s"
     return record
 
 
+RESIDUAL = (-2, 1)  # the left sides of (dif_1)-(dif_3): M3 k_F' is an energy per length squared
+NORMALISED = "1 (normalised: see eigenvalue_normalisation)"
 REPORTED = {
     "length": LENGTH, "initial_radius": LENGTH, "closure_gap": LENGTH, "critical_length": LENGTH,
     "critical_length_error": LENGTH, "conjugate_points": LENGTH, "tolerance": LENGTH,
@@ -247,5 +256,12 @@ REPORTED = {
     "critical_torsional_moment_bound": MOMENT, "force_max": FORCE,
     "axis_angle": "rad", "total_turning": "rad",
     "excess_twist_turns": "turn", "critical_excess_twist_turns": "turn", "critical_excess_twist_turns_error": "turn",
-    "lowest_eigenvalues": "1 (normalised: see eigenvalue_normalisation)",
+    "lowest_eigenvalues": NORMALISED, "lowest_eigenvalues_error": NORMALISED, "eigenvalue_lower_bound": NORMALISED,
+    "monodromy_counts_below": NORMALISED, "force_magnitude_spread": FORCE, "equilibrium_residual_at": LENGTH,
+    "equilibrium_residual_max": RESIDUAL, "equilibrium_rounding_bound": RESIDUAL, "residual_max": RESIDUAL,
+    "closure_gap_relative": "1 (relative to the length)", "force_spread_relative": "1 (relative to the force)",
+    "zero_mode_residual": "1 (relative)", "seconds": "s",
+    "constants.lancret_ratio": "1 (k_F / tau_F)", "constants.branch_sign": "1", "constants.force_x": FORCE,
+    "constants.force_y": FORCE, "constants.force_magnitude": FORCE, "constants.moment_at_0": MOMENT,
+    "constants.stiffness_min": STIFFNESS, "constants.stiffness_max": STIFFNESS,
 }

@@ -61,6 +61,9 @@ def test_the_grid_sets_parameters_and_dotted_keys_last_axis_fastest(tmp_path):
         sweep.grid(the_study.document, [sweep.Axis("rod.lenght", (1.0,))], "x")
     with pytest.raises(SceneError, match="not a number"):
         sweep.grid(the_study.document, [sweep.Axis("rod.bending", (1.0,))], "x")
+    for twice in (["amp=0,1", "amp=2,3"], ["amp=0,1", "parameters.amp=2,3"]):  # one field, by one or two names
+        with pytest.raises(SceneError, match=r"amp.* vary one field \(parameters\.amp\) twice: vary it once"):
+            sweep.grid(the_study.document, [sweep.parse_vary(text) for text in twice], "x")
 
 
 def test_failing_points_are_rows_and_the_exit_status_counts_them(tmp_path, capsys):

@@ -278,7 +278,7 @@ def test_micro_signs_and_the_angstrom_are_read_as_units(unit, nanometres):
     assert scene.length == pytest.approx(42.84 / nanometres, rel=1e-14)
 
 
-@pytest.mark.parametrize("given, unit", [("1 turn/(126 bp)", "turn/(126 bp)"), ("0.1466663 /nm", "/nm")])
+@pytest.mark.parametrize("given, unit", [("1 turn/(126 bp)", "turn/(126 bp)"), ("0.1466663 nm^(-1)", "nm^(-1)")])
 def test_a_number_with_a_unit_outside_the_grammar_says_the_unit_is_not_in_the_grammar(given, unit):
     with pytest.raises(SceneError, match=rf"\[solution\] curvature: '{re.escape(given)}': the unit part "
                                          rf"'{re.escape(unit)}' is not in the unit grammar .*no parentheses"):
@@ -286,6 +286,12 @@ def test_a_number_with_a_unit_outside_the_grammar_says_the_unit_is_not_in_the_gr
     with pytest.raises(SceneError, match=r"\[rod\] bending: '50 kT \(nm\)' is neither an expression nor a number "
                                          r"with a unit: its unit part 'kT \(nm\)' is not in the unit grammar"):
         _ring(DNA_ROD.replace('"50 kT nm"', '"50 kT (nm)"'))
+
+
+@pytest.mark.parametrize("given", ["0.1466663 / nm", "0.1466663/nm", "0.1466663 /nm", "0.1466663 nm^-1", "0.1466663 1/nm"])
+def test_a_reciprocal_unit_may_start_with_a_slash(given):
+    assert units.convert("x", given, units.CURVATURE, ("nm", "kT")) == pytest.approx(0.1466663, rel=1e-15)
+    assert units.convert("x", given, units.CURVATURE, ("bp", "kT")) == pytest.approx(0.1466663 * 0.34, rel=1e-14)
 
 
 def test_initial_position_entries_may_be_lengths_with_a_unit():
@@ -314,3 +320,22 @@ def test_the_readme_units_example_loads_verbatim():
     for block in blocks:
         scene = rods.loads(block, "readme.toml")
         assert scene.length == pytest.approx(42.84) and scene.want == ("stability",)
+
+
+COUNTS = {"samples", "constrained_index", "constrained_index_by_monodromy", "fourier_modes"}  # numbers without a unit
+
+
+@pytest.mark.parametrize("text", [
+    _text(DNA_ROD).replace('want = ["stability"]', 'want = ["curvature", "centerline", "force", "residual", "stability"]'),
+    "[units]\nlength = \"nm\"\nenergy = \"kT\"\n[rod]\nlength = \"30 nm\"\nbending = \"50 kT nm\"\ntwisting = \"86 kT nm\"\n"
+    "torsional_moment = \"0.5 kT\"\n[solution]\nfamily = \"generalized-helix\"\ninitial_curvature = \"0.05 / nm\"\n"
+    "[output]\nwant = [\"curvature\", \"torsion\", \"centerline\", \"force\", \"residual\", \"stability\"]\nsamples = 31\n",
+], ids=["ring", "open helix"])
+def test_every_number_a_summary_reports_has_its_unit_in_the_units_record(text):
+    summary = rods.compute(rods.loads(text, "dna.toml")).summary
+    record = summary["units"]
+    numbers = {key for key, value in summary.items() if key not in COUNTS and not isinstance(value, bool)
+               and (isinstance(value, (int, float)) or isinstance(value, list) and value and isinstance(value[0], float))}
+    numbers |= {f"constants.{key}" for key in summary["constants"]}
+    assert numbers and not numbers - set(record), numbers - set(record)
+    assert "error_estimate" in record["computed"] and "residual" in record["tables"]
