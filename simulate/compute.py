@@ -16,7 +16,7 @@ from generated import numpy_kernels as kernels
 from .solvers.centerline import canonical_frame, curve, placement, rate_kind
 from .scene.errors import SceneError
 from .scene.expressions import Profile
-from .scene.formula import parse
+from .scene.formula import degree, parse
 from .families import fields as family_fields
 from .scene.features import breakpoints
 from .plan import GRAPH, plan
@@ -261,6 +261,16 @@ NEARLY_CLOSED = 1e-2  # a ring within 1 % of whole turns that is not closed to 1
 CRITICAL_BOUND = 100.0  # critical_torsional_moment is looked for in (0, 100 <B> K]
 
 
+def ring_curvature(scene, fields):
+    """K of a closed rod that stays an equilibrium at every M3 (a ring): the (ring) family, or a closed
+    planar rod of constant B (k_F = c/B solves (dif_1) for M3 != 0 only when B' = 0); else None."""
+    if scene.family == "ring":
+        return scene.settings["curvature"]
+    if scene.family == "planar" and scene.settings.get("closed") is True and degree(scene.bending.tree) == 0:
+        return float(fields.curvature(numpy.array([0.0]))[0])
+    return None
+
+
 def closed_rod(scene, fields, moment=None):
     return closed_stability.ClosedRod(scene.length, fields.bending, scene.twisting, fields.curvature, fields.curvature_d1,
                                       fields.tension, scene.torsional_moment if moment is None else moment)
@@ -330,12 +340,13 @@ def closed_rod_stability(state):
     count, low, distance, gap = monodromy_check(rod, found)
     values = {"closed": found, "closure_gap_relative": gap_closure, "force_spread_relative": spread,
               "monodromy_count": count, "lower_bound": low, "monodromy_gap": gap}
-    if scene.family == "ring":
+    K = ring_curvature(scene, fields)
+    if K is not None:
         mean_b = float(numpy.mean(fields.bending(numpy.linspace(0, scene.length, 1024, endpoint=False))))
-        bound = CRITICAL_BOUND * mean_b * scene.settings["curvature"]
+        bound = CRITICAL_BOUND * mean_b * K
         pencil = {}
         critical, error, _ = closed_stability.critical_torsional_moment(lambda m: closed_rod(scene, fields, m), bound,
-                                                                        pencil=pencil, unit=mean_b * scene.settings["curvature"])
+                                                                        pencil=pencil, unit=mean_b * K)
         if critical == 0:  # unstable (or neutral) at M3 = 0 already: there is no threshold to lose
             critical, error = None, None
             state.warnings.append("stability: the ring is unstable (or neutral) already at M3 = 0 (e.g. more than one turn): "
@@ -360,7 +371,7 @@ def closed_ring_figure(state):
 
     scene, fields, values = state.scene, state.fields, state.values["closed_stability"]
     mean_b = float(numpy.mean(fields.bending(numpy.linspace(0, scene.length, 1024, endpoint=False))))
-    michell = math.sqrt(3) * mean_b * scene.settings["curvature"]
+    michell = math.sqrt(3) * mean_b * ring_curvature(scene, fields)
     critical = values["critical"]
     reference = critical if critical else michell
     moments = numpy.linspace(0.0, RING_FIGURE_REACH * reference, RING_FIGURE_POINTS)

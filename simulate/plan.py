@@ -59,8 +59,12 @@ def inputs(scene, quantities):
 def describe(scene):
     """The plan as text, for `rods scene --plan`."""
     quantities = plan(scene)
-    lines = [f"scene {scene.name}: family {scene.family}, L = {scene.length:g}, {scene.samples} samples, "
-             f"tolerance {scene.tolerance:g}"]
+    length = f" {scene.units[0]}" if scene.units else ""
+    lines = [f"scene {scene.name}: family {scene.family}, L = {scene.length:g}{length}, {scene.samples} samples, "
+             f"tolerance {scene.tolerance:g}{length}"]
+    if scene.units:
+        lines.append(f"  units: lengths in {scene.units[0]}, energies in {scene.units[1]} (B and C in "
+                     f"{scene.units[1]} {scene.units[0]}, M3 in {scene.units[1]})")
     for number, quantity in enumerate(quantities, 1):
         needs = ", ".join(GRAPH[quantity][0]) or "-"
         lines.append(f"  {number}. {quantity:15s} needs {needs}")

@@ -142,15 +142,16 @@ def closed_ring_png(scene, moments, curves, michell, critical, shown, points, di
     """PNG bytes of a twisted ring's stability: (a) the lowest eigenvalues of the constrained second
     variation against M3, Michell's sqrt(3) <B> K and the computed critical M3 marked; (b) the ring
     and the ring displaced along the lowest mode at M3 = `shown`."""
+    energy, length = (f" {scene.units[1]}", f" ({scene.units[0]})") if scene.units else ("", "")
     fig = plt.figure(figsize=(12, 5), dpi=100)
     left = fig.add_subplot(1, 2, 1)
     left.axhline(0.0, color="0.6", linewidth=0.8)
     left.plot(moments, curves, color="C0", linewidth=1.2)
-    left.axvline(michell, color="C2", linestyle=":", linewidth=1.5, label=rf"Michell $\sqrt{{3}}\,\langle B\rangle K$ = {michell:.6g}")
+    left.axvline(michell, color="C2", linestyle=":", linewidth=1.5, label=rf"Michell $\sqrt{{3}}\,\langle B\rangle K$ = {michell:.6g}{energy}")
     if critical is not None:
-        left.axvline(critical, color="C3", linestyle="--", linewidth=1, label=f"computed critical $M_3$ = {critical:.10g}")
-    left.axvline(shown, color="0.4", linestyle="-.", linewidth=0.8, label=f"mode drawn at $M_3$ = {shown:.6g}")
-    left.set_xlabel("torsional moment $M_3$")
+        left.axvline(critical, color="C3", linestyle="--", linewidth=1, label=f"computed critical $M_3$ = {critical:.10g}{energy}")
+    left.axvline(shown, color="0.4", linestyle="-.", linewidth=0.8, label=f"mode drawn at $M_3$ = {shown:.6g}{energy}")
+    left.set_xlabel(f"torsional moment $M_3${energy and f' ({energy.strip()})'}")
     left.set_ylabel(r"lowest eigenvalues $\lambda / ((2\pi/L)^2 \langle B\rangle)$")
     left.set_xlim(moments[0], moments[-1])
     left.legend(loc="lower left", fontsize=8)
@@ -162,11 +163,11 @@ def closed_ring_png(scene, moments, curves, michell, critical, shown, points, di
     right.plot(*closed(moved).T, color="C3", linewidth=1.6, label="ring + lowest mode")
     _equal_3d(right, numpy.vstack([points, moved]))
     right.view_init(elev=35, azim=-50)
-    right.set_xlabel("x")
-    right.set_ylabel("y")
-    right.set_zlabel("z")
+    right.set_xlabel(f"x{length}")
+    right.set_ylabel(f"y{length}")
+    right.set_zlabel(f"z{length}")
     right.legend(loc="upper left", fontsize=8)
-    verdict = "none below the bound" if critical is None else f"{critical:.10g}"
+    verdict = "none below the bound" if critical is None else f"{critical:.10g}{energy}"
     fig.suptitle(f"{scene.name}: critical torsional moment {verdict}")
     fig.tight_layout()
     return _png(fig)

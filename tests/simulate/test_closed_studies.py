@@ -109,3 +109,20 @@ def test_sweep_rows_carry_the_lowest_eigenvalue_and_plot_the_closed_columns_firs
 def test_the_studies_are_small(name):
     the_study = sweep.study(SCENES / f"{name}.toml")
     assert len(sweep.grid(the_study.document, the_study.axes, name)) <= 12 and "figure" in the_study.want
+
+
+def test_a_closed_planar_rod_of_constant_stiffness_is_a_ring_and_reports_michells_critical_moment():
+    """B = 2 on a circle of radius 3: k_F = c/B is the ring for every M3, so its critical M3 is
+    sqrt(3) B / R, as for the (ring) family; the same rod of varying B (no equilibrium at M3 != 0) has none."""
+    text = (f"[rod]\nlength = {2 * math.pi * 3!r}\nbending = \"2\"\ntwisting = \"1.4\"\ntorsional_moment = 0.5\n"
+            "[solution]\nfamily = \"planar\"\nclosed = true\n[output]\nwant = [\"stability\"]\nsamples = 51\n")
+    summary = rods.compute(rods.loads(text, "planar-ring.toml")).summary
+    ring_text = text.replace('family = "planar"\nclosed = true', "family = \"ring\"\ncurvature = 0.3333333333333333")
+    as_ring = rods.compute(rods.loads(ring_text, "ring.toml")).summary
+    expected = math.sqrt(3) * 2 / 3
+    assert abs(summary["critical_torsional_moment"] - expected) <= summary["critical_torsional_moment_error"] + 1e-12 * expected
+    assert summary["critical_torsional_moment"] == pytest.approx(as_ring["critical_torsional_moment"], rel=1e-12)
+    assert summary["closed_stable"] is True and summary["excess_twist_turns"] == pytest.approx(0.5 * 3 / 1.4)
+    untwisted = text.replace('bending = "2"', 'bending = "2 + 0.1*cos(s/3)"').replace("torsional_moment = 0.5", "torsional_moment = 0")
+    with pytest.raises(rods.SceneError, match="needs a closed equilibrium"):  # k_F = c/B closes its angle, not its curve
+        rods.compute(rods.loads(untwisted, "planar.toml"))

@@ -339,3 +339,26 @@ def test_every_number_a_summary_reports_has_its_unit_in_the_units_record(text):
     numbers |= {f"constants.{key}" for key in summary["constants"]}
     assert numbers and not numbers - set(record), numbers - set(record)
     assert "error_estimate" in record["computed"] and "residual" in record["tables"]
+
+
+def test_the_ring_figure_names_the_scenes_units(monkeypatch):
+    from simulate.output import figures
+
+    drawn = []
+    monkeypatch.setattr(figures, "_png", lambda fig: drawn.append(fig) or b"")
+    scene = rods.loads(_text(DNA_ROD).replace('want = ["stability"]', 'want = ["stability", "figure"]'), "dna.toml")
+    rods.compute(scene)
+    ring = [fig for fig in drawn if fig._suptitle is not None and "critical torsional moment" in fig._suptitle.get_text()]
+    left, right = ring[0].axes
+    assert left.get_xlabel() == "torsional moment $M_3$ (kT)" and right.get_xlabel() == "x (nm)"
+    assert any(text.get_text().endswith(" kT") for text in left.get_legend().get_texts())
+    assert ring[0]._suptitle.get_text().endswith(" kT")
+
+
+def test_the_plan_names_the_scenes_units():
+    from simulate.plan import describe
+
+    lines = describe(rods.load(SCENES / "dna-126bp.toml")).splitlines()
+    assert "L = 42.84 nm" in lines[0] and "tolerance 1e-10 nm" in lines[0]
+    assert lines[1] == "  units: lengths in nm, energies in kT (B and C in kT nm, M3 in kT)"
+    assert "units" not in describe(rods.load(SCENES / "michell.toml"))
