@@ -429,30 +429,28 @@ def extended_error(grid, turning_rate, alpha, x0, samples, ours=None):
     """Error of x computed in float64 on `grid`, at the samples and at three points inside every
     panel (between samples, where an interpolant errs most), measured rather than modelled.
 
-    The same computation in extended precision (numpy.longdouble) on the grid differs from the
-    float64 one by its rounding alone, and on the bisected grid also by the grid's truncation:
-    error = |x64 - x_fine| + |x_same - x_fine| (this bounds x_fine's own truncation) + x_fine's
-    rounding. None where there is no extended precision, or the rate does not keep it. `ours`: the
-    float64 (values, offsets) of on_mesh on the grid, when they are already computed.
+    The same computation in extended precision (numpy.longdouble) on the bisected grid differs from
+    the float64 one by the grid's truncation and rounding (and the bisection's truncation, far
+    smaller): error <= |x64 - x_fine| + x_fine's truncation + x_fine's rounding, and x_fine's
+    truncation is at most what the coarser float64 computation measures against it, |x64 - x_fine|:
+    error <= 2 |x64 - x_fine| + x_fine's rounding. None where there is no extended precision, or the
+    rate does not keep it. `ours`: the float64 (values, offsets) of on_mesh on the grid, when they
+    are already computed.
     """
     if LONG_EPS > EPS / 100:
         return None
     samples = numpy.asarray(samples, dtype=float)
     lo, width = grid.edges[:-1], numpy.diff(grid.edges)
     inside = (lo[:, None] + width[:, None] * numpy.array([0.25, 0.5, 0.75])).reshape(-1)
-    middles = (grid.edges[:-1] + grid.edges[1:]) / 2
-    extended = []
-    for edges in (grid.edges, numpy.sort(numpy.concatenate([grid.edges, middles]))):
-        on = bare_mesh(edges, dtype=numpy.longdouble)
-        values, offsets = on_mesh(on, turning_rate, alpha, x0)
-        if values.dtype != numpy.longdouble:
-            return None
-        extended.append((on, values, offsets))
+    halves = bare_mesh(bisected(grid.edges), dtype=numpy.longdouble)
+    fine_values, fine_offsets = on_mesh(halves, turning_rate, alpha, x0)
+    if fine_values.dtype != numpy.longdouble:
+        return None
     values, offsets = on_mesh(grid, turning_rate, alpha, x0) if ours is None else ours  # float64 as every call evaluates it
     ours_inside = antiderivative_at(grid, values[1:], offsets[1:], inside)  # anywhere: from the coefficients
     per_panel = aligned(grid.edges, samples) if grid.sample_count == samples.size else None
     if per_panel is not None:  # by maps shared by every panel, at a spread of the samples
-        measured, same, fine = _on_layout(grid, extended, samples, inside, per_panel)
+        measured, fine = _on_layout(grid, halves, fine_values, fine_offsets, samples, inside, per_panel)
         ours = at_samples(grid, values[1:], offsets[1:])[:, measured], ours_inside
     else:
         spread = _spread(samples)  # every panel is looked inside anyway: a spread of the samples is enough
@@ -461,29 +459,33 @@ def extended_error(grid, turning_rate, alpha, x0, samples, ours=None):
         else:
             chosen = at_samples(mesh(grid.edges, spread), values[1:], offsets[1:])
         ours = chosen, ours_inside
-        same, fine = ((antiderivative_at(on, values[1:], offsets[1:], spread), antiderivative_at(on, values[1:], offsets[1:], inside))
-                      for on, values, offsets in extended)
+        fine = tuple(antiderivative_at(halves, fine_values[1:], fine_offsets[1:], at) for at in (spread, inside))
     # rounding of the extended sums, and of theta carried into x (uncorrelated from point to point)
-    on, _, offsets = extended[1]
-    nodes, length = on.points.size, float(grid.edges[-1])
+    nodes, length = halves.points.size, float(grid.edges[-1])
     largest = max(float(numpy.abs(part).max()) for part in fine)
-    rounding = LONG_EPS * (math.sqrt(nodes) * largest + length * float(numpy.abs(offsets[0]).max()) / math.sqrt(nodes))
-    on_samples, between = (_measured(*parts) for parts in zip(ours, same, fine))
+    rounding = LONG_EPS * (math.sqrt(nodes) * largest + length * float(numpy.abs(fine_offsets[0]).max()) / math.sqrt(nodes))
+    on_samples, between = (_measured(*parts) for parts in zip(ours, fine))
     return max(on_samples, between) + rounding
 
 
-def _measured(ours, same, fine):
-    """|ours - fine| (rounding and truncation) + |same - fine| (bounds fine's own truncation), at most."""
-    return float(numpy.abs(ours - fine).max() + numpy.abs(same - fine).max())
+def bisected(edges):
+    """The edges with every panel's middle added."""
+    both = numpy.empty(2 * edges.size - 1)
+    both[::2], both[1::2] = edges, (edges[:-1] + edges[1:]) / 2
+    return both
 
 
-def _on_layout(grid, extended, samples, inside, per_panel):
-    """x in extended precision at a spread of the samples, which lie alike in every panel (see
-    spectral.aligned), and at the inside points, on the grid and on its bisection, by products with
-    maps shared by every panel: (the samples measured, same, fine). The maps' points are the samples
-    to the samples' rounding: each value is moved to its sample along the tangent (to first order:
-    the second is below 1e-25 of x)."""
-    (coarse, values, offsets), (halves, fine_values, fine_offsets) = extended
+def _measured(ours, fine):
+    """|ours - fine| (truncation and rounding), twice: the second bounds fine's own truncation."""
+    return 2 * float(numpy.abs(ours - fine).max())
+
+
+def _on_layout(grid, halves, values, offsets, samples, inside, per_panel):
+    """x in extended precision on the bisected grid `halves` at a spread of the samples, which lie
+    alike in every panel of the grid (see spectral.aligned), and at the inside points, by products
+    with maps shared by every panel: (the samples measured, (x at them, x at the inside points)).
+    The maps' points are the samples to the samples' rounding: each value is moved to its sample
+    along the tangent (to first order: the second is below 1e-25 of x)."""
     panels = grid.panels
     every = max(1, math.ceil(panels * per_panel / MEASURED_SAMPLES))
     chosen = numpy.arange(0, per_panel, every)
@@ -492,21 +494,18 @@ def _on_layout(grid, extended, samples, inside, per_panel):
     quarters = inside.astype(numpy.longdouble).reshape(panels, 3)
     left, right = 2 * chosen < per_panel, 2 * chosen >= per_panel
     lefts, rights = slice(0, None, 2), slice(1, None, 2)
-    # the samples and the inside points in one product per mesh (and half of the bisection), on the
-    # common denominator 4 per_panel: the point k / per_panel of a panel is the point 2 k / per_panel of
-    # its left half, 2 k - per_panel of its right one; its quarters are the halves' middles and ends
+    # the samples and the inside points in one product per half, on the common denominator
+    # 4 per_panel: the point k / per_panel of a panel is the point 2 k / per_panel of its left half,
+    # 2 k - per_panel of its right one; its quarters are the halves' middles and ends
     whole = 4 * per_panel
     count, on_left = chosen.size, int(left.sum())
-    same = _moved(coarse, values, offsets, slice(None), numpy.r_[4 * chosen, per_panel * numpy.arange(1, 4)], whole,
-                  numpy.concatenate([targets, quarters], axis=1))
-    fine_left = _moved(halves, fine_values, fine_offsets, lefts, numpy.r_[8 * chosen[left], 2 * per_panel], whole,
+    fine_left = _moved(halves, values, offsets, lefts, numpy.r_[8 * chosen[left], 2 * per_panel], whole,
                        numpy.concatenate([targets[:, left], quarters[:, :1]], axis=1))
-    fine_right = _moved(halves, fine_values, fine_offsets, rights, numpy.r_[8 * chosen[right] - whole, 0, 2 * per_panel],
+    fine_right = _moved(halves, values, offsets, rights, numpy.r_[8 * chosen[right] - whole, 0, 2 * per_panel],
                         whole, numpy.concatenate([targets[:, right], quarters[:, 1:]], axis=1))
     fine = numpy.concatenate([fine_left[:, :, :on_left], fine_right[:, :, :count - on_left]], axis=2)
     fine_inside = numpy.concatenate([fine_left[:, :, on_left:], fine_right[:, :, count - on_left:]], axis=2)
-    return measured, (_ended(coarse, values, offsets, same[:, :, :count]), same[:, :, count:].reshape(2, -1)), \
-        (_ended(halves, fine_values, fine_offsets, fine), fine_inside.reshape(2, -1))
+    return measured, (_ended(halves, values, offsets, fine), fine_inside.reshape(2, -1))
 
 
 def _moved(on, values, offsets, which, numerators, denominator, targets):
