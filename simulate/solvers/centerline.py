@@ -292,10 +292,10 @@ EQUAL_TRIES = 3  # equal meshes measured (each twice as fine as the last) before
 
 
 def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
-    """The fewest equal panels whose x differs from x on twice as many by well within the tolerance
-    (float64 comparisons, no extended precision), rounded up to a count that divides the samples
-    evenly where one is near (shared sample maps, see spectral.aligned); then its error measured once
-    (`extended_error`). None when no such mesh is found within the node budget."""
+    """The fewest equal panels whose x differs from x on a finer equal mesh by well within the
+    tolerance (float64 comparisons, no extended precision), rounded up to a count that divides the
+    samples evenly where one is near (shared sample maps, see spectral.aligned); then its error
+    measured once (`extended_error`). None when no such mesh is found within the node budget."""
     first = max(1, math.ceil(length / FIRST_PANEL))
     found, spent = {}, [0]
 
@@ -308,34 +308,30 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
         grid, (values, offsets) = found[panels]
         return at_fractions(grid.half, values[1:], offsets[1:], range(points), points)
 
-    def difference(coarse):
-        """max |x on `coarse` panels - x on a finer mesh| at 8 points of every coarse panel: a guide to
-        the truncation; what the chosen mesh vouches for is measured at every sample. The finer mesh
-        is the finest already computed when it has at least twice as many panels (so that a search
-        down from the first mesh integrates each coarser one alone), else twice as many."""
-        finest = max(found, default=0)
-        if finest <= 2 * coarse:
-            return float(numpy.abs(x_on(coarse, 8) - x_on(2 * coarse, 4).reshape(2, coarse, 8)).max())
-        grid, (values, offsets) = found[finest]
-        at = (numpy.arange(coarse)[:, None] + numpy.arange(8)[None, :] / 8) * (length / coarse)
-        reference = antiderivative_at(grid, values[1:], offsets[1:], at).reshape(2, coarse, 8)
-        return float(numpy.abs(x_on(coarse, 8) - reference).max())
+    def difference(coarse, fine):
+        """max |x on `coarse` panels - x on `fine` panels| at 8 points of every coarse panel: a guide to
+        the truncation; what the chosen mesh vouches for is measured at every sample."""
+        ours = x_on(coarse, 8)
+        if fine % coarse == 0:  # the same points are fractions of the fine panels: one product
+            reference = x_on(fine, 8).reshape(2, -1)[:, ::fine // coarse].reshape(2, coarse, 8)
+        else:
+            grid, (values, offsets) = found[fine]
+            at = (numpy.arange(coarse)[:, None] + numpy.arange(8)[None, :] / 8) * (length / coarse)
+            reference = antiderivative_at(grid, values[1:], offsets[1:], at).reshape(2, coarse, 8)
+        return float(numpy.abs(ours - reference).max())
 
-    # the measured error is about the truncation twice (see extended_error), plus rounding and the floor
-    floor_of = lambda panels: conditioning_floor(found[panels][0], turning_rate, alpha, x0, found[panels][1][0][:1])
+    # the measured error is about the truncation twice (see extended_error), plus rounding and the floor;
+    # the search coarsens from the first mesh, compared with it, else refines it, compared with twice as many
     target = tolerance / 4
+    x_on(first, 1)
     panels = first
-    if difference(panels) <= target:
-        while panels > 1 and difference(math.ceil(panels / 2)) <= target:
-            panels = math.ceil(panels / 2)
-    else:
-        while difference(panels) > target:
+    while panels > 1 and difference(math.ceil(panels / 2), first) <= target:
+        panels = math.ceil(panels / 2)
+    if panels == first:
+        while difference(panels, 2 * panels) > target:
             panels *= 2
             if 4 * panels * DEGREE > max_nodes:
                 return None
-    floors = {panels: floor_of(panels)}
-    if floors[panels] > tolerance / 2:  # below the conditioning floor: the adaptive mesh says so
-        return None
     for _ in range(EQUAL_TRIES):
         panels = _dividing(panels, samples, 2.0 if len(samples) > MESH_SAMPLES else 1.25)
         grid = mesh(numpy.linspace(0.0, length, panels + 1), samples)
@@ -343,11 +339,12 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
             found[panels] = grid, on_mesh(grid, turning_rate, alpha, x0)
             spent[0] += grid.points.size
         ours = found[panels][1]
-        if panels not in floors:
-            floors[panels] = conditioning_floor(grid, turning_rate, alpha, x0, ours[0][:1])
+        floor = conditioning_floor(grid, turning_rate, alpha, x0, ours[0][:1])
+        if floor > tolerance / 2:  # below the conditioning floor: the adaptive mesh says so
+            return None
         error, floor = with_floor(extended_error(grid, turning_rate, alpha, x0, samples, ours), grid, turning_rate,
-                                  alpha, x0, samples, floors[panels])
-        spent[0] += 3 * grid.points.size  # the rate in extended precision on the grid and on its bisection
+                                  alpha, x0, samples, floor)
+        spent[0] += 2 * grid.points.size  # the rate in extended precision on the bisected grid
         if error <= tolerance:
             return _decision(grid, error, floor, MEASURED, tolerance, alpha, samples, spent[0], measured=ours)
         panels *= 2
@@ -450,8 +447,8 @@ def extended_error(grid, turning_rate, alpha, x0, samples, ours=None):
     ours_inside = antiderivative_at(grid, values[1:], offsets[1:], inside)  # anywhere: from the coefficients
     per_panel = aligned(grid.edges, samples) if grid.sample_count == samples.size else None
     if per_panel is not None:  # by maps shared by every panel, at a spread of the samples
-        measured, fine = _on_layout(grid, halves, fine_values, fine_offsets, samples, inside, per_panel)
-        ours = at_samples(grid, values[1:], offsets[1:])[:, measured], ours_inside
+        chosen, fine = _on_layout(grid, halves, fine_values, fine_offsets, samples, inside, per_panel)
+        ours = _ended(grid, values, offsets, at_fractions(grid.half, values[1:], offsets[1:], chosen, per_panel)), ours_inside
     else:
         spread = _spread(samples)  # every panel is looked inside anyway: a spread of the samples is enough
         if grid.sample_count == samples.size:
@@ -483,7 +480,8 @@ def _measured(ours, fine):
 def _on_layout(grid, halves, values, offsets, samples, inside, per_panel):
     """x in extended precision on the bisected grid `halves` at a spread of the samples, which lie
     alike in every panel of the grid (see spectral.aligned), and at the inside points, by products
-    with maps shared by every panel: (the samples measured, (x at them, x at the inside points)).
+    with maps shared by every panel: (the samples measured in each panel, (x at them and at the end,
+    x at the inside points)).
     The maps' points are the samples to the samples' rounding: each value is moved to its sample
     along the tangent (to first order: the second is below 1e-25 of x)."""
     panels = grid.panels
@@ -505,7 +503,7 @@ def _on_layout(grid, halves, values, offsets, samples, inside, per_panel):
                         whole, numpy.concatenate([targets[:, right], quarters[:, 1:]], axis=1))
     fine = numpy.concatenate([fine_left[:, :, :on_left], fine_right[:, :, :count - on_left]], axis=2)
     fine_inside = numpy.concatenate([fine_left[:, :, on_left:], fine_right[:, :, count - on_left:]], axis=2)
-    return measured, (_ended(halves, values, offsets, fine), fine_inside.reshape(2, -1))
+    return chosen, (_ended(halves, values, offsets, fine), fine_inside.reshape(2, -1))
 
 
 def _moved(on, values, offsets, which, numerators, denominator, targets):
