@@ -437,19 +437,20 @@ def extended_error(grid, turning_rate, alpha, x0, samples, ours=None):
     if LONG_EPS > EPS / 100:
         return None
     samples = numpy.asarray(samples, dtype=float)
-    lo, width = grid.edges[:-1], numpy.diff(grid.edges)
-    inside = (lo[:, None] + width[:, None] * numpy.array([0.25, 0.5, 0.75])).reshape(-1)
     halves = bare_mesh(bisected(grid.edges), dtype=numpy.longdouble)
     fine_values, fine_offsets = on_mesh(halves, turning_rate, alpha, x0)
     if fine_values.dtype != numpy.longdouble:
         return None
     values, offsets = on_mesh(grid, turning_rate, alpha, x0) if ours is None else ours  # float64 as every call evaluates it
-    ours_inside = antiderivative_at(grid, values[1:], offsets[1:], inside)  # anywhere: from the coefficients
     per_panel = aligned(grid.edges, samples) if grid.sample_count == samples.size else None
-    if per_panel is not None:  # by maps shared by every panel, at a spread of the samples
-        chosen, fine = _on_layout(grid, halves, fine_values, fine_offsets, samples, inside, per_panel)
-        ours = _ended(grid, values, offsets, at_fractions(grid.half, values[1:], offsets[1:], chosen, per_panel)), ours_inside
+    if per_panel is not None:  # by maps shared by every panel, at a spread of the samples and the panels' quarters
+        chosen, fine = _on_layout(grid, halves, fine_values, fine_offsets, samples, per_panel)
+        ours = (_ended(grid, values, offsets, at_fractions(grid.half, values[1:], offsets[1:], chosen, per_panel)),
+                at_fractions(grid.half, values[1:], offsets[1:], (1, 2, 3), 4).reshape(2, -1))
     else:
+        lo, width = grid.edges[:-1], numpy.diff(grid.edges)
+        inside = (lo[:, None] + width[:, None] * numpy.array([0.25, 0.5, 0.75])).reshape(-1)
+        ours_inside = antiderivative_at(grid, values[1:], offsets[1:], inside)  # anywhere: from the coefficients
         spread = _spread(samples)  # every panel is looked inside anyway: a spread of the samples is enough
         if grid.sample_count == samples.size:
             chosen = at_samples(grid, values[1:], offsets[1:])[:, numpy.searchsorted(samples, spread)]
@@ -477,10 +478,10 @@ def _measured(ours, fine):
     return 2 * float(numpy.abs(ours - fine).max())
 
 
-def _on_layout(grid, halves, values, offsets, samples, inside, per_panel):
+def _on_layout(grid, halves, values, offsets, samples, per_panel):
     """x in extended precision on the bisected grid `halves` at a spread of the samples, which lie
-    alike in every panel of the grid (see spectral.aligned), and at the inside points, by products
-    with maps shared by every panel: (the samples measured in each panel, (x at them and at the end,
+    alike in every panel of the grid (see spectral.aligned), and at the quarters of the grid's panels
+    (where at_fractions evaluates the float64 x), by products with maps shared by every panel: (the samples measured in each panel, (x at them and at the end,
     x at the inside points)).
     The maps' points are the samples to the samples' rounding: each value is moved to its sample
     along the tangent (to first order: the second is below 1e-25 of x)."""
@@ -489,7 +490,8 @@ def _on_layout(grid, halves, values, offsets, samples, inside, per_panel):
     chosen = numpy.arange(0, per_panel, every)
     measured = numpy.append((numpy.arange(panels)[:, None] * per_panel + chosen).reshape(-1), samples.size - 1)
     targets = samples[measured[:-1]].astype(numpy.longdouble).reshape(panels, -1)
-    quarters = inside.astype(numpy.longdouble).reshape(panels, 3)
+    lo, hi = grid.edges[:-1].astype(numpy.longdouble), grid.edges[1:].astype(numpy.longdouble)
+    quarters = lo[:, None] + (hi - lo)[:, None] * (numpy.arange(1, 4, dtype=numpy.longdouble) / 4)
     left, right = 2 * chosen < per_panel, 2 * chosen >= per_panel
     lefts, rights = slice(0, None, 2), slice(1, None, 2)
     # the samples and the inside points in one product per half, on the common denominator
