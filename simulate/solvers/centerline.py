@@ -289,6 +289,7 @@ def _decision(grid, error, floor, how, tolerance, alpha, samples, evaluations, e
 
 MEASURED = "float64 against extended precision"
 EQUAL_TRIES = 3  # equal meshes measured (each twice as fine as the last) before the adaptive one
+FEW_FRACTIONS = 64  # up to this many panels times panels, the mesh search compares by fractions alone
 
 
 def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
@@ -314,6 +315,9 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
         ours = x_on(coarse, 8)
         if fine % coarse == 0:  # the same points are fractions of the fine panels: one product
             reference = x_on(fine, 8).reshape(2, -1)[:, ::fine // coarse].reshape(2, coarse, 8)
+        elif fine * coarse <= FEW_FRACTIONS:  # few panels: every fine panel at every k / (8 coarse), then the points picked
+            panel, numerator = numpy.divmod(numpy.arange(8 * coarse) * fine, 8 * coarse)
+            reference = x_on(fine, 8 * coarse)[:, panel, numerator].reshape(2, coarse, 8)
         else:
             grid, (values, offsets) = found[fine]
             at = (numpy.arange(coarse)[:, None] + numpy.arange(8)[None, :] / 8) * (length / coarse)

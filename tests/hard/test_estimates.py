@@ -126,6 +126,46 @@ def test_the_measured_error_of_a_mesh_too_coarse_is_still_an_upper_bound(panels)
     assert error <= measured <= TIGHT * error
 
 
+@pytest.mark.parametrize("panels", [2, 4, 8])
+def test_the_measured_error_on_samples_that_share_one_map_is_an_upper_bound(panels):
+    """Samples that lie alike in every panel are measured by shared maps (the extended x moved from
+    the maps' points to the samples, and taken at the panels' exact quarters, where the float64 x is
+    evaluated): the measurement still bounds the true error at every sample, tightly."""
+    from simulate.solvers.centerline import extended_error, on_mesh
+    from simulate.solvers.spectral import aligned, at_samples, mesh
+
+    scene = rods.load(SCENES / "inverse-nucleosome.toml")
+    target, length = scene.settings["target"], scene.length
+    x0 = 1 / float(target(numpy.array([0.0]))[0])
+    samples = numpy.linspace(0.0, length, 8 * panels + 1)  # the quarters among them
+    grid = mesh(numpy.linspace(0.0, length, panels + 1), samples)
+    assert aligned(grid.edges, samples) == 8 and grid.layout is not None
+    exact = numpy.array([[float(v) for v in row] for row in sampled(problem(scene), samples)])
+    ours = at_samples(grid, *on_mesh(grid, target, numpy.pi / 2, x0))[1:]
+    error = float(numpy.abs(ours - exact[:, :2].T).max())
+    measured = extended_error(grid, target, numpy.pi / 2, x0, samples)
+    assert error <= measured <= TIGHT * error
+
+
+def test_the_estimate_adds_the_conditioning_floor_and_the_rounding_of_z_to_what_is_measured():
+    """The inputs' own rounding (the floor: theta' by a unit roundoff, alpha, x0) is what no float64
+    computation, and no measurement against one in extended precision, can see: the estimate adds it."""
+    from simulate.solvers.centerline import axial_rounding, conditioning_floor, with_floor
+    from simulate.solvers.spectral import mesh
+
+    scene = rods.load(SCENES / "fig2c.toml")
+    result = rods.compute(scene, want=["centerline"])
+    computed = result.summary["computed"]["centerline"]
+    grid = mesh(numpy.linspace(0.0, scene.length, 3), result.s)
+    rate = lambda s: 0.2 + 0.01 * numpy.sin(s)
+    alpha = result.summary["axis_angle"]
+    floor = conditioning_floor(grid, rate, alpha, 4.0)
+    assert floor > 0 and computed["conditioning_floor"] > 0
+    estimate, kept = with_floor(1e-13, grid, rate, alpha, 4.0, result.s)
+    assert kept == floor and estimate == 1e-13 + floor + axial_rounding(alpha, result.s)
+    assert computed["error_estimate"] >= computed["conditioning_floor"]
+
+
 @pytest.mark.parametrize("curvature", [1e-6, 1e-3])
 def test_a_nearly_straight_helix_counts_the_rounding_of_its_axial_coordinate(curvature, achieved):
     """As k_F(0) -> 0 the helix tends to its axis and x, y to their closed forms: what is left is
