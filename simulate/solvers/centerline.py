@@ -327,17 +327,21 @@ def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
     # the measured error is about the truncation twice (see extended_error), plus rounding and the floor;
     # the search coarsens from the first mesh, compared with it, else refines it, compared with twice as many
     target = tolerance / 4
+    most = 2.0 if len(samples) > MESH_SAMPLES else 1.25
     x_on(first, 1)
     panels = first
-    while panels > 1 and difference(math.ceil(panels / 2), first) <= target:
-        panels = math.ceil(panels / 2)
+    while panels > 1:  # each candidate a count that divides the samples where one is near: the one then measured
+        coarser = _dividing(math.ceil(panels / 2), samples, most)
+        if coarser >= panels or difference(coarser, first) > target:
+            break
+        panels = coarser
     if panels == first:
         while difference(panels, 2 * panels) > target:
             panels *= 2
             if 4 * panels * DEGREE > max_nodes:
                 return None
     for _ in range(EQUAL_TRIES):
-        panels = _dividing(panels, samples, 2.0 if len(samples) > MESH_SAMPLES else 1.25)
+        panels = _dividing(panels, samples, most)
         grid = mesh(numpy.linspace(0.0, length, panels + 1), samples)
         if panels not in found:  # else the probe's values: the same points
             found[panels] = grid, on_mesh(grid, turning_rate, alpha, x0)
