@@ -489,10 +489,10 @@ def _measured(ours, fine):
 def _on_layout(grid, halves, values, offsets, samples, per_panel):
     """x in extended precision on the bisected grid `halves` at a spread of the samples, which lie
     alike in every panel of the grid (see spectral.aligned), and at the quarters of the grid's panels
-    (where at_fractions evaluates the float64 x), by products with maps shared by every panel: (the samples measured in each panel, (x at them and at the end,
-    x at the inside points)).
-    The maps' points are the samples to the samples' rounding: each value is moved to its sample
-    along the tangent (to first order: the second is below 1e-25 of x)."""
+    (where at_fractions evaluates the float64 x), by products with maps shared by every panel:
+    (the samples measured in each panel, (x at them and at the end, x at the quarters)). The maps'
+    points are the samples to the samples' rounding: each value is moved to its sample along the
+    tangent (to first order: the second is below 1e-25 of x)."""
     panels = grid.panels
     every = max(1, math.ceil(panels * per_panel / MEASURED_SAMPLES))
     chosen = numpy.arange(0, per_panel, every)
