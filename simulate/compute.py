@@ -17,11 +17,11 @@ from .solvers.centerline import canonical_frame, curve, placement, rate_kind
 from .scene.errors import SceneError
 from .scene.expressions import Profile
 from .scene.formula import degree, parse
-from .families import fields as family_fields
+from .families import fields as family_fields, length_unit
 from .scene.features import breakpoints
 from .plan import GRAPH, plan
 from .scene.schema import WANTS, Scene, check, check_wants, nearest
-from .solvers.spectral import DEGREE, antiderivative
+from .solvers.spectral import DEGREE, PANEL_LENGTH, antiderivative
 from .solvers.stability import RELATIVE_TARGET, Refused, critical_length, inherit, jacobi_matrix
 from .solvers import closed_stability
 from .scene.schema import closes
@@ -29,7 +29,6 @@ from .scene import units as scene_units
 
 EQUILIBRIUM, NOT_EQUILIBRIUM = "equilibrium", "not-an-equilibrium"
 EPSILON = float(numpy.finfo(float).eps)
-PANEL_LENGTH = 8.0  # the adaptive integrals' first mesh: one panel per 8 units of length
 MAX_SAMPLE_VALUES = 10**8  # samples x columns held in memory at once
 
 
@@ -160,9 +159,10 @@ def twist_density(state):
 def twist_angle(state):
     scene, fields = state.scene, state.fields
     rate = lambda x: kernels.twist_rate(scene.twisting(x), fields.torsion(x), scene.torsional_moment)[None, :]
-    spikes = breakpoints(fields.bending, scene.length) + breakpoints(scene.twisting, scene.length)
+    spikes = breakpoints(fields.bending, scene.length, unit=fields.unit) + breakpoints(scene.twisting, scene.length, unit=fields.unit)
     # xi is an angle: tolerance / L turns a point at distance L by the tolerance, in any units
-    xi = antiderivative(rate, scene.length, scene.tolerance / scene.length, max_nodes=scene.max_nodes, breakpoints=spikes)
+    xi = antiderivative(rate, scene.length, scene.tolerance / scene.length, max_nodes=scene.max_nodes,
+                        panel_length=PANEL_LENGTH * fields.unit, breakpoints=spikes)
     state.values["xi"] = xi(state.s)[0]
     if not xi.converged:
         state.warnings.append(f"twist-angle: tolerance {scene.tolerance / scene.length:g} (tolerance / L) not met (error estimate {xi.error:.3g}): {xi.note}")
@@ -321,13 +321,13 @@ def monodromy_check(rod, found):
     return count, low, distance, gap
 
 
-def twist_per_moment(scene):
+def twist_per_moment(scene, unit=1.0):
     """(int_0^L ds / C) / (2 pi) and its error: the ring's twist in turns per unit M3 (k3 = M3 / C on a
     ring, tau_F = 0; the rod's natural state is untwisted, so this twist is its excess twist)."""
     inverse = lambda x: 1.0 / scene.twisting(x)[None, :]
     size = scene.length * float(numpy.max(inverse(numpy.linspace(0.0, scene.length, 257))))
     integral = antiderivative(inverse, scene.length, 1e-13 * size, max_nodes=scene.max_nodes,
-                              panel_length=scene.length / 8, breakpoints=breakpoints(scene.twisting, scene.length))
+                              panel_length=scene.length / 8, breakpoints=breakpoints(scene.twisting, scene.length, unit=unit))
     value = float(integral(numpy.array([scene.length]))[0][0])
     return value / (2 * math.pi), (abs(integral.error) + 4 * EPSILON * abs(value)) / (2 * math.pi)
 
@@ -352,7 +352,7 @@ def closed_rod_stability(state):
             state.warnings.append("stability: the ring is unstable (or neutral) already at M3 = 0 (e.g. more than one turn): "
                                   "critical_torsional_moment is null, there is no threshold")
         values.update(critical=critical, critical_error=error, critical_bound=bound, pencil=pencil)
-        values.update(twist_per_moment=twist_per_moment(scene))
+        values.update(twist_per_moment=twist_per_moment(scene, fields.unit))
     state.values["closed_stability"] = values
     if found.note:
         state.warnings.append(f"stability: {found.note}")
@@ -427,12 +427,6 @@ def validate(scene):
     """Refuse before any work what the run would refuse; returns (the plan, the family's fields)."""
     quantities = plan(scene)
     label = f"scene {scene.path.name}"
-    first_mesh = math.ceil(scene.length / PANEL_LENGTH) * DEGREE
-    integrates = ("twist-angle" in quantities or scene.settings.get("closed") is True
-                  or ("turning-angle" in quantities and rate_kind(scene)[0] == "general"))
-    if integrates and first_mesh > scene.max_nodes:
-        raise SceneError(f"{label}: [rod] length", f"{scene.length:g} needs {first_mesh} nodes for the first mesh of its "
-                                                   f"integrals, above the node budget [output] max_nodes = {scene.max_nodes}")
     columns = sum(len(_COLUMNS.get(q, ())) for q in quantities)
     if scene.samples * max(columns, 1) > MAX_SAMPLE_VALUES:
         raise SceneError(f"{label}: [output] samples", f"{scene.samples} samples x {columns} columns exceed the memory budget "
@@ -447,7 +441,23 @@ def validate(scene):
                 scene.twisting.check_positive(scene.length)
             elif item != "B" and bending is not None:
                 bending.check_finite(scene.length, item.count("'"), purpose=quantity)
+    check_first_mesh(scene, quantities, label)
     return quantities, family_fields(scene)
+
+
+def check_first_mesh(scene, quantities, label):
+    """Refuse a scene whose integrals' first mesh (one panel per PANEL_LENGTH length units u) is above
+    the node budget: a curve that turns too often for it, in any units."""
+    integrates = ("twist-angle" in quantities or scene.settings.get("closed") is True
+                  or ("turning-angle" in quantities and rate_kind(scene)[0] == "general"))
+    if not integrates:
+        return
+    panel = PANEL_LENGTH * length_unit(scene)
+    first_mesh = math.ceil(scene.length / panel) * DEGREE
+    if first_mesh > scene.max_nodes:
+        raise SceneError(f"{label}: [rod] length", f"{scene.length:g} needs {first_mesh} nodes for the first mesh of its "
+                                                   f"integrals (panels of {panel:g}, {PANEL_LENGTH:g} length units set by its "
+                                                   f"largest turning rate), above the node budget [output] max_nodes = {scene.max_nodes}")
 
 
 _COLUMNS = {"stiffness": "Bk", "curvature": "k", "torsion": "t", "frenet-frame": "t" * 9, "centerline": "xyz", "twist-density": "kx",

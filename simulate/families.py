@@ -11,7 +11,7 @@ from .solvers.centerline import Curve
 from .scene.errors import SceneError
 from .scene.features import breakpoints
 from .scene.rounding import UNIT
-from .solvers.spectral import antiderivative
+from .solvers.spectral import PANEL_LENGTH, antiderivative
 
 
 @dataclass
@@ -36,6 +36,7 @@ class Fields:
     straight: bool = False  # k_F = 0 identically, by the family's own data (the stability test uses jac_straight)
     refined: Callable = None  # the same equilibrium on a finer mesh, when the family computes it numerically
     warnings: tuple = ()  # what the family's construction could not do as asked (a noisy target fitted to its noise)
+    unit: float = 1.0  # the scene's length unit (length_unit): first meshes and the feature scan are set in it
 
 
 def _zeros(points):  # float64, or extended precision kept
@@ -71,8 +72,9 @@ def planar(scene):
     if settings.get("closed"):
         # int 1/B ~ L mean(1/B): asked to 1e-13 relative, and refused when that cannot be vouched for
         size = scene.length * float(numpy.mean(1.0 / B(numpy.linspace(0.0, scene.length, 257))))
-        compliance = antiderivative(lambda x: 1.0 / B(x)[None, :], scene.length, 1e-13 * size,
-                                    breakpoints=breakpoints(B, scene.length), max_nodes=scene.max_nodes)
+        unit = length_unit(scene)
+        compliance = antiderivative(lambda x: 1.0 / B(x)[None, :], scene.length, 1e-13 * size, panel_length=PANEL_LENGTH * unit,
+                                    breakpoints=breakpoints(B, scene.length, unit=unit), max_nodes=scene.max_nodes)
         if not compliance.converged:
             raise SceneError(f"scene {scene.path.name}: [solution] closed",
                              f"the compliance int_0^L ds/B needed for c = 2 pi / int 1/B is not resolved: {compliance.note}")
@@ -372,7 +374,7 @@ def design(scene):
                          f"the target curvature must be positive: k_F = {float(target(numpy.array([first]))[0]):.6g} at "
                          f"s = {first:.6g}{noise}")
     x0 = 1.0 / float(target(numpy.array([0.0]))[0])
-    shape = spectral_curve(target, math.pi / 2, x0, length, scene.tolerance, scene.max_nodes)
+    shape = spectral_curve(target, math.pi / 2, x0, length, scene.tolerance, scene.max_nodes, unit=length_unit(scene))
     angle = shape.angle
 
     def coordinates(points):
@@ -426,4 +428,52 @@ FAMILIES = {"generalized-helix": generalized_helix, "planar": planar, "ring": ri
 
 
 def fields(scene):
-    return FAMILIES[scene.family](scene)
+    found = FAMILIES[scene.family](scene)
+    found.unit = length_unit(scene, found)
+    return found
+
+
+# The scene's length unit u = 2^round(log2(REFERENCE_CURVATURE / kappa)), kappa the curve's largest turning
+# rate, and at least TURN / L: a change of units of length by 2^k changes u by 2^k, so the meshes,
+# which are set in u, are the same (bit for bit), and any other factor gives those of the nearest power of
+# two. REFERENCE_CURVATURE puts the turning rates of the shipped scenes that integrate (0.21-0.4) at u = 1.
+REFERENCE_CURVATURE = 0.29
+TURN = 2 * math.pi  # a rod that turns by less than a turn is meshed as one that turns once (a straight rod too)
+SQRT_HALF = math.sqrt(0.5)
+PROBE = 257  # points of [0, L] where the turning rate is sampled
+WINDOW = 5  # ... and its largest value taken over running medians of this many points
+
+
+def length_unit(scene, found=None):
+    """u, a power of two (see REFERENCE_CURVATURE), from the scene's curvature scale; `found`: the
+    family's fields, when already built."""
+    kappa = max(curvature_scale(scene, found), TURN / scene.length)
+    mantissa, exponent = math.frexp(REFERENCE_CURVATURE / kappa)  # log2 rounded on the exponent: exact under 2^k
+    return math.ldexp(1.0, exponent - (mantissa < SQRT_HALF))
+
+
+def curvature_scale(scene, found=None):
+    """The largest |theta'| of the family's curve on a probe of [0, L] (of its running medians, so that
+    a narrow spike does not set the unit of the whole rod; 0 where it is not finite), from
+    the scene alone where the fields cost an integral: a design's target, a closed planar rod's
+    k_F = c / B with c = 2 pi / int 1/B from the probe's mean, the elastica's own scale."""
+    settings, probe = scene.settings, numpy.linspace(0.0, scene.length, PROBE)
+    if scene.family == "design":
+        target = settings["target"]
+        if isinstance(target, tuple):  # samples from a CSV file
+            rates = numpy.array([k for _, k in target], dtype=float)
+        else:
+            rates = target(probe) * (math.hypot(1.0, settings["lancret_ratio"]) if "target_torsion" in settings else 1.0)
+    elif scene.family == "planar" and settings.get("closed"):
+        inverse = 1.0 / scene.bending(probe)
+        rates = 2 * math.pi / (scene.length * numpy.mean(inverse)) * inverse
+    elif scene.family == "elastica":
+        force = math.hypot(*settings.get("force", (0.0, 0.0)))
+        rates = numpy.array([settings["initial_curvature"], math.sqrt(force / abs(float(scene.bending(probe[:1])[0])))])
+    else:
+        rates = (found or FAMILIES[scene.family](scene)).turning_rate(probe)
+    rates = numpy.abs(numpy.asarray(rates, dtype=float))
+    rates = rates[numpy.isfinite(rates)]
+    if rates.size >= WINDOW:  # a spike over at most two probe points is the feature scan's: it grades the mesh there
+        rates = numpy.median(numpy.lib.stride_tricks.sliding_window_view(rates, WINDOW), axis=1)
+    return float(rates.max()) if rates.size else 0.0

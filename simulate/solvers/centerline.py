@@ -19,7 +19,7 @@ from ..scene.features import breakpoints
 from .spectral import (DEGREE, bare_mesh, EPS, LONG_EPS, MAX_NODES, MESH_SAMPLES, TWO_PI, Mesh, antiderivative, aligned, antiderivative_at, at_fractions, at_samples,
                        fraction_values, integrate, mesh, node_integration, nodes, product)
 
-FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from (then bisected where needed)
+FIRST_PANEL = 32.0  # length of the panels the mesh decision starts from, in length units (then bisected where needed)
 MEASURED_SAMPLES = 4096  # at most this many samples (and three points inside every panel) measure the error
 
 
@@ -102,9 +102,9 @@ def curve(scene, fields, samples=None, decided=None):
     kind, line = decided["rate"]
     if kind == "general":
         try:
-            breaks = () if "curve" in decided else breakpoints(fields.bending, length)
+            breaks = () if "curve" in decided else breakpoints(fields.bending, length, unit=fields.unit)
             return spectral_curve(fields.turning_rate, alpha, x0, length, scene.tolerance, scene.max_nodes, breaks,
-                                  samples, decided)
+                                  samples, decided, fields.unit)
         except FloatingPointError as error:
             raise SceneError(f"scene {scene.path.name}: centerline", str(error)) from None
     rate = float(fields.turning_rate(numpy.array([0.0]))[0])
@@ -227,16 +227,17 @@ def _sampled_curve(grid, values, offsets, alpha, method, decision, samples, spen
 
 
 def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NODES, breaks=(), samples=None,
-                   decided=None):
+                   decided=None, unit=1.0):
     """Spectral centerline: the mesh is decided once (`decide_mesh`, kept in the dict `decided`), then
     theta and x are integrated on it with nothing re-decided.
 
-    `breaks`: initial panel edges where the rate spikes (see features.breakpoints).
+    `breaks`: initial panel edges where the rate spikes (see features.breakpoints); `unit`: the scene's
+    length unit, in which the first panels are set (families.length_unit).
     """
     samples = numpy.array([0.0, length]) if samples is None else samples
     decision, spent = None if decided is None else decided.get("curve"), 0
     if decision is None:
-        decision = decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples)
+        decision = decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples, unit)
         spent = decision.evaluations
         if decided is not None:
             decided["curve"] = dataclasses.replace(decision, measured=None)  # later calls integrate again
@@ -244,15 +245,15 @@ def spectral_curve(turning_rate, alpha, x0, length, tolerance, max_nodes=MAX_NOD
     return _sampled_curve(decision.grid, values, offsets, alpha, decision.method, decision, samples, spent)
 
 
-def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples):
+def decide_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples, unit=1.0):
     """The mesh, with the error of the float64 centerline on it: equal panels where B has no
     feature (`equal_mesh`), else adaptive for theta (to tolerance / (2 L)), then for x (to
     tolerance / 2), joined and graded where B dips or bumps (`adaptive_mesh`)."""
     if not len(breaks) and LONG_EPS <= EPS / 100:
-        found = equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples)
+        found = equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples, unit)
         if found is not None:
             return found
-    return adaptive_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples)
+    return adaptive_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples, unit)
 
 
 def axial_rounding(alpha, samples):
@@ -292,12 +293,12 @@ EQUAL_TRIES = 3  # equal meshes measured (each twice as fine as the last) before
 FEW_FRACTIONS = 64  # up to this many panels times panels, the mesh search compares by fractions alone
 
 
-def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples):
+def equal_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, samples, unit=1.0):
     """The fewest equal panels whose x differs from x on a finer equal mesh by well within the
     tolerance (float64 comparisons, no extended precision), rounded up to a count that divides the
     samples evenly where one is near (shared sample maps, see spectral.aligned); then its error
     measured once (`extended_error`). None when no such mesh is found within the node budget."""
-    first = max(1, math.ceil(length / FIRST_PANEL))
+    first = max(1, math.ceil(length / (FIRST_PANEL * unit)))
     found, spent = {}, [0]
 
     def x_on(panels, points):
@@ -379,15 +380,15 @@ def _spread(samples):
     return samples[numpy.unique(numpy.linspace(0, samples.size - 1, MEASURED_SAMPLES).round().astype(int))]
 
 
-def adaptive_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples):
+def adaptive_mesh(turning_rate, alpha, x0, length, tolerance, max_nodes, breaks, samples, unit=1.0):
     """The adaptive mesh: theta (to tolerance / (2 L)), then x (to tolerance / 2), joined; with the
     error of the float64 centerline on it (`extended_error` and `conditioning_floor`, else the
     coefficient tails and `propagated`). Panels graded at a dip or bump are kept."""
     theta = antiderivative(lambda s: turning_rate(s)[None, :], length, tolerance / (2 * length), max_nodes=max_nodes,
-                           panel_length=FIRST_PANEL, breakpoints=breaks)
+                           panel_length=FIRST_PANEL * unit, breakpoints=breaks)
     # the tangent turns fastest where theta' peaks: start x on theta's mesh
     x = antiderivative(_position_integrand(reduced_angle(theta.edges, turning_rate), alpha), length, tolerance / 2,
-                       start=(x0, 0.0, 0.0), max_nodes=max_nodes, panel_length=FIRST_PANEL, breakpoints=theta.edges[1:-1])
+                       start=(x0, 0.0, 0.0), max_nodes=max_nodes, panel_length=FIRST_PANEL * unit, breakpoints=theta.edges[1:-1])
     finest = numpy.union1d(theta.edges, x.edges)
     # where x's integrand is at its noise, its bisections buy nothing: theta's coarser mesh is kept
     # when its measured error already meets the tolerance

@@ -19,6 +19,7 @@ except ImportError:  # then products run as BLAS is set up
     ThreadpoolController = None
 
 DEGREE = 32  # Chebyshev points per panel
+PANEL_LENGTH = 8.0  # the adaptive integrals' first mesh: one panel per 8 length units (a scene's unit u, see families.length_unit)
 TAIL = 3  # trailing coefficients whose size estimates the truncation error
 EPS = numpy.finfo(float).eps
 ROUNDING_FLOOR = 64 * EPS  # a tail below this, relative to the panel's values, is rounding noise
@@ -200,7 +201,7 @@ def fixed(integrand, length, panels, degree=DEGREE, start=None):
     return _assemble(coefficients, lo, hi, tails, relative <= ROUNDING_FLOOR, start, coefficients.shape[1] * coefficients.shape[2], True)
 
 
-def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES, panel_length=8.0, degree=DEGREE,
+def antiderivative(integrand, length, tolerance, start=None, max_nodes=MAX_NODES, panel_length=PANEL_LENGTH, degree=DEGREE,
                    breakpoints=()):
     """Adaptive antiderivative on [0, length] of a vectorised integrand returning (components, n).
 
