@@ -2,16 +2,16 @@
 
 A change of units (lengths times `length`, forces times `force`; tests/simulate/units.py) leaves every
 verdict (equilibrium, tolerance met, warnings) as it was and scales every number as its dimension
-says. M3 -> -M3 gives the mirror image: the same curvature, the opposite torsion, a congruent curve
+says; by a power of two it leaves every mesh as it was (the scene's length unit, families.length_unit). M3 -> -M3 gives the mirror image: the same curvature, the opposite torsion, a congruent curve
 of the other hand. k_F(0) -> 0 meets the straight rod.
 """
 import numpy
 import pytest
-from hypothesis import given, settings
+from hypothesis import given, settings, strategies as st
 
 import rods
 from simulate.compute import validate
-from tests.simulate.units import COLUMNS, CONSTANTS, SUMMARY, as_text, change_units, factor, mirrored, shipped
+from tests.simulate.units import COLUMNS, CONSTANTS, ERRORS, SUMMARY, as_text, change_units, factor, mirrored, shipped
 from tests.strategies import unit_factors
 
 # one shipped scene per family (two where a family has two kinds), without figures and stability
@@ -23,9 +23,9 @@ FAMILIES = {"ring": "twisted_ring", "planar": "fig1", "planar, closed": "dna_rin
 ROUNDING = {"equilibrium_residual_max", "equilibrium_rounding_bound", "force_magnitude_spread", "residual_max",
             "closure_gap", "moment_balance_residual"}
 AGREE = 1e-8  # relative, against the largest value of a table: the runs differ only in rounding
-# lengths above 1e3 times are refused by the first mesh of the spectral integrals (panels of fixed length;
-# reported, not tested here); forces and stiffnesses over the whole range
-LENGTHS, FORCES = unit_factors(-30, 3), unit_factors()
+# lengths, forces and stiffnesses over the whole range (the first meshes are set in the scene's length unit)
+LENGTHS, FORCES = unit_factors(), unit_factors()
+POWERS = st.integers(-100, 100)  # exponents of two: 2^-100 ~ 1e-30 to 2^100 ~ 1e30
 
 
 def _document(name):
@@ -69,9 +69,9 @@ def _assert_scaled(base, other, length, force):
             scaled = b / factor(dimension, length, force)
             # of the table, or of its natural size where the whole table is rounding (F = 0 on k_F = c/B)
             allowance = AGREE * max(numpy.max(numpy.abs(ours)), base.natural.get(name, 0.0))
-            if name == "centerline":  # within both estimates, each in its own units
-                estimate = base.summary["computed"]["centerline"]["error_estimate"]
-                allowance = max(allowance, estimate + other.summary["computed"]["centerline"]["error_estimate"] / length)
+            estimates = [run.summary["computed"].get(name, {}).get("error_estimate") for run in (base, other)]
+            if name in ERRORS and None not in estimates:  # within both estimates, each in its own units
+                allowance = max(allowance, estimates[0] + estimates[1] / factor(ERRORS[name], length, force))
             assert numpy.max(numpy.abs(scaled - a)) <= allowance, (name, row)
     for key, dimension in SUMMARY.items():
         if key in base.summary and key not in ROUNDING:
@@ -96,6 +96,29 @@ def test_a_change_of_units_changes_no_verdict_and_scales_every_number_by_its_dim
     @given(length=LENGTHS, force=FORCES)
     def check(length, force):
         other = _run(change_units(_document(name), length, force), name)
+        _assert_scaled(base, other, length, force)
+
+    check()
+
+
+def _meshes(result):
+    """What each quantity was computed on: its method (which names the panels) and its evaluations."""
+    return {name: (entry["method"], entry["evaluations"]) for name, entry in result.summary["computed"].items()}
+
+
+@pytest.mark.parametrize("family", FAMILIES)
+def test_a_change_of_units_by_a_power_of_two_keeps_every_mesh(family):
+    """Lengths times 2^k (and forces times 2^j): the length unit is 2^k times as long, so every first mesh,
+    feature scan and refinement is the same, panel for panel; the numbers scale as their dimensions say."""
+    name = FAMILIES[family]
+    base = _run(_document(name), name)
+
+    @settings(max_examples=4)
+    @given(k=POWERS, j=POWERS)
+    def check(k, j):
+        length, force = 2.0 ** k, 2.0 ** j
+        other = _run(change_units(_document(name), length, force), name)
+        assert _meshes(other) == _meshes(base)
         _assert_scaled(base, other, length, force)
 
     check()

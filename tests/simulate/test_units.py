@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -362,3 +363,25 @@ def test_the_plan_names_the_scenes_units():
     assert "L = 42.84 nm" in lines[0] and "tolerance 1e-10 nm" in lines[0]
     assert lines[1] == "  units: lengths in nm, energies in kT (B and C in kT nm, M3 in kT)"
     assert "units" not in describe(rods.load(SCENES / "michell.toml"))
+
+
+@pytest.mark.parametrize("length_unit", ["pm", "fm"])
+def test_the_dna_ring_in_picometres_or_femtometres_has_the_same_critical_excess_twist_and_material_frame(length_unit):
+    """The first meshes are set in the scene's own length unit (families.length_unit): 126 bp written as
+    42840 pm or 4.284e7 fm is integrated as in nm (in fm the twist angle's first mesh was above the node
+    budget when panels had a fixed length in scene units)."""
+    text = (SCENES / "dna-126bp.toml").read_text().replace('want = ["stability"]', 'want = ["stability", "material-frame"]')
+    assert 'length = "nm"' in text and "material-frame" in text
+    ours, theirs = (rods.compute(rods.loads(text.replace('length = "nm"', f'length = "{unit}"'), "dna-126bp.toml"))
+                    for unit in ("nm", length_unit))
+    scale = {"pm": 1e3, "fm": 1e6}[length_unit]
+    assert theirs.summary["length"] == pytest.approx(scale * ours.summary["length"], rel=1e-14)
+    assert theirs.summary["closed_stable"] is True and theirs.summary["warnings"] == ours.summary["warnings"] == []
+    twist = [run.summary["critical_excess_twist_turns"] for run in (ours, theirs)]
+    assert abs(twist[0] - twist[1]) <= sum(run.summary["critical_excess_twist_turns_error"] for run in (ours, theirs))
+    # the directors are dimensionless; xi is exactly 0 here (M3 = 0), so they differ by the Frenet frames'
+    # errors and by the turning angle K s (up to one turn), which the conversion of K and s moves by a few roundings
+    frame_error = sum(run.summary["computed"]["frenet-frame"]["error_estimate"] for run in (ours, theirs))
+    converted = 8 * numpy.finfo(float).eps * 2 * math.pi
+    assert numpy.max(numpy.abs(ours["material-frame"] - theirs["material-frame"])) <= frame_error + converted
+    assert theirs.summary["computed"]["twist-angle"]["evaluations"] == ours.summary["computed"]["twist-angle"]["evaluations"]
