@@ -261,3 +261,43 @@ def test_equal_panels_that_divide_uniform_samples_share_one_map_whatever_their_n
         assert numpy.max(numpy.abs(found[:, ::997] - antiderivative_at(grid, values, offsets, some))) < 1e-13
     uneven = mesh(numpy.linspace(0.0, length, 4), numpy.linspace(0.0, length, MESH_SAMPLES + 1))  # 2^16 over 3 panels
     assert uneven.layout is None and uneven.weights is None  # built a chunk at a time
+
+
+def _scaled_scene(name, length):
+    from tests.simulate.units import as_text, change_units, shipped
+    import rods
+    return rods.loads(as_text(change_units(shipped(name), length, 1.0)), f"{name}.toml")
+
+
+@pytest.mark.parametrize("name", ["fig2c", "straight_twisted", "inverse-nucleosome", "dna_ring", "lancret-untwisted"])
+def test_the_length_unit_is_a_power_of_two_that_scales_with_the_lengths(name):
+    """u (families.length_unit) is 2^k times as long when the lengths are, exactly; for any other factor
+    it is within a factor sqrt(2) of it (the nearest power of two, on the log scale)."""
+    import math
+    from simulate.families import length_unit
+    unit = length_unit(_scaled_scene(name, 1.0))
+    assert math.frexp(unit)[0] == 0.5  # a power of two
+    for k in (-97, -3, 1, 40, 99):
+        assert length_unit(_scaled_scene(name, 2.0 ** k)) == math.ldexp(unit, k)
+    for factor in (1e-30, 3e-7, 1e3, 7.7e29):
+        ratio = length_unit(_scaled_scene(name, factor)) / (factor * unit)
+        assert 2 ** -1.5 <= ratio <= 2 ** 1.5  # u rounds factor / kappa: within sqrt(2) of its own, and so of ours
+
+
+def test_a_straight_rod_and_a_narrow_spike_do_not_set_the_unit_from_a_vanishing_or_a_local_rate():
+    """A straight rod (theta' = 0) takes the unit of a rod that turns once over its length; a spike of the
+    turning rate at a single probe point (a narrow dip of B, graded by the feature scan) does not make the
+    unit of the whole rod tiny."""
+    import math
+    from simulate.families import REFERENCE_CURVATURE, TURN, length_unit
+    straight = _scaled_scene("straight_twisted", 1.0)
+    expected = REFERENCE_CURVATURE * straight.length / TURN
+    assert expected / math.sqrt(2) <= length_unit(straight) <= expected * math.sqrt(2)
+    import rods
+    from tests.simulate.units import as_text, shipped
+    document = shipped("fig1")
+    # k_F = c / B: B dips to about 1e-6 over a width 1e-3 at s = 15, which is a probe point (15 = 128 L / 256)
+    document["rod"]["bending"] = "1 + 0.4*sin(2*pi_over_10*s) - 0.999999*exp(-((s - 15)/0.001)**2)"
+    spiky = rods.loads(as_text(document), "fig1.toml")
+    assert spiky.bending(15.0) < 1e-5
+    assert length_unit(spiky) == length_unit(_scaled_scene("fig1", 1.0))
