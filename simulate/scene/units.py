@@ -34,7 +34,8 @@ DEFINITIONS = (
 LENGTH, STIFFNESS, MOMENT, CURVATURE, FORCE = (1, 0), (1, 1), (0, 1), (-1, 0), (-1, 1)
 ROD_FIELDS = {"length": LENGTH, "bending": STIFFNESS, "twisting": STIFFNESS, "torsional_moment": MOMENT}
 SOLUTION_FIELDS = {"curvature": CURVATURE, "initial_curvature": CURVATURE, "torsion": CURVATURE,
-                   "a0": FORCE, "b0": FORCE, "c0": FORCE,  # (ring): B K^2, an energy per length
+                   "a0": STIFFNESS, "b0": STIFFNESS,  # (ring): B = a0 cos Ks + b0 sin Ks + c0 / K^2
+                   "c0": FORCE,  # B K^2: an energy per length
                    "moment_constant": MOMENT, "tension": FORCE}
 OUTPUT_FIELDS = {"tolerance": LENGTH}  # the centerline's absolute error: a length
 DIMENSION_NAMES = {LENGTH: "a length (e.g. nm, bp)",
@@ -249,7 +250,7 @@ NORMALISED = "1 (normalised: see eigenvalue_normalisation)"
 REPORTED = {
     "length": LENGTH, "initial_radius": LENGTH, "closure_gap": LENGTH, "critical_length": LENGTH,
     "critical_length_error": LENGTH, "conjugate_points": LENGTH, "tolerance": LENGTH,
-    "constants.ring_curvature": CURVATURE, "constants.ring_a0": FORCE, "constants.ring_b0": FORCE,
+    "constants.ring_curvature": CURVATURE, "constants.ring_a0": STIFFNESS, "constants.ring_b0": STIFFNESS,
     "constants.ring_c0": FORCE, "constants.torsional_moment": MOMENT, "constants.moment_constant": MOMENT,
     "constants.tension": FORCE, "constants.helix_curvature": CURVATURE, "constants.helix_torsion": CURVATURE,
     "critical_torsional_moment": MOMENT, "critical_torsional_moment_error": MOMENT,

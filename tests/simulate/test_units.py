@@ -385,3 +385,25 @@ def test_the_dna_ring_in_picometres_or_femtometres_has_the_same_critical_excess_
     converted = 8 * numpy.finfo(float).eps * 2 * math.pi
     assert numpy.max(numpy.abs(ours["material-frame"] - theirs["material-frame"])) <= frame_error + converted
     assert theirs.summary["computed"]["twist-angle"]["evaluations"] == ours.summary["computed"]["twist-angle"]["evaluations"]
+
+
+def test_an_inhomogeneous_ring_gives_one_critical_moment_in_nm_bp_and_pm():
+    """(ring): B = a0 cos Ks + b0 sin Ks + c0 / K^2, so a0 and b0 are stiffnesses (energy x length) and
+    c0 = B K^2 an energy per length; each converted by its own dimension, the rod is one rod in any units."""
+    def critical(length_unit, a0, b0, c0):
+        text = (f'[units]\nlength = "{length_unit}"\nenergy = "kT"\n[rod]\nlength = "126 bp"\ntwisting = "86 kT nm"\n'
+                f'torsional_moment = "10 kT"\n[solution]\nfamily = "ring"\ncurvature = "1/126 turn/bp"\n'
+                f'a0 = "{a0}"\nb0 = "{b0}"\nc0 = "{c0}"\n[output]\nwant = ["stability"]\nsamples = 51\n')
+        summary = rods.compute(rods.loads(text, "ring.toml")).summary
+        return summary["critical_torsional_moment"], summary["critical_torsional_moment_error"], summary["lowest_eigenvalues"]
+    radius = 126 * 0.34 / (2 * math.pi)
+    c0 = 50 / radius ** 2  # the homogeneous part, B = 50 kT nm
+    base = critical("nm", "9 kT nm", "2 kT nm", f"{c0!r} kT/nm")
+    homogeneous = critical("nm", "0 kT nm", "0 kT nm", f"{c0!r} kT/nm")[0]
+    assert base[0] < homogeneous - 1e-6  # the a0, b0 part moves it
+    for unit in ("bp", "pm"):
+        found = critical(unit, "9 kT nm", "2 kT nm", f"{c0!r} kT/nm")
+        assert abs(found[0] - base[0]) <= found[1] + base[1], unit
+        assert found[2] == pytest.approx(base[2], rel=1e-9), unit
+    with pytest.raises(SceneError, match=r"a0: '9 kT/nm' is an energy / length; expected an energy x length"):
+        critical("nm", "9 kT/nm", "2 kT nm", f"{c0!r} kT/nm")
