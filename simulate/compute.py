@@ -341,6 +341,10 @@ def closed_rod_stability(state):
     values = {"closed": found, "closure_gap_relative": gap_closure, "force_spread_relative": spread,
               "monodromy_count": count, "lower_bound": low, "monodromy_gap": gap}
     K = ring_curvature(scene, fields)
+    if K is None and scene.family == "planar":
+        state.warnings.append("stability: no critical_torsional_moment: it is reported for a closed planar rod whose "
+                              "bending is written as a constant (k_F = c/B is an equilibrium at every M3 only where "
+                              "B' = 0; a constant written as an expression in s is not recognised as one)")
     if K is not None:
         mean_b = float(numpy.mean(fields.bending(numpy.linspace(0, scene.length, 1024, endpoint=False))))
         bound = CRITICAL_BOUND * mean_b * K
@@ -558,7 +562,12 @@ def compute(scene, want=None):
     state = State(scene, prepared)
     for quantity in quantities:
         tick = time.perf_counter()
-        method, error, evaluations = QUANTITIES[quantity](state)
+        try:
+            method, error, evaluations = QUANTITIES[quantity](state)
+        except numpy.linalg.LinAlgError as failed:  # LAPACK on numbers at float64's edge (B or C near 1e-320, M3 near 1e308)
+            raise SceneError(f"scene {scene.name}: {quantity}",
+                             f"the linear algebra failed ({failed}): B, C or M3 are too far from one another or from 1 "
+                             "for float64; write the scene in units nearer the rod's own scale") from None
         state.record(quantity, method, tick, error, evaluations)
         if state.verdict == NOT_EQUILIBRIUM:
             break

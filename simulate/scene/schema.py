@@ -229,7 +229,7 @@ def check(scene):
     length = float(_number(f"{label}: [rod] length", rod["length"], positive=True))
     bending = _stiffness(f"{label}: [rod] bending", rod["bending"], parameters, units)
     if family == "ring" and bending.text != "1" and _homogeneous_ring(family, bending, settings):
-        settings["c0"] = float(bending(0.0)) * settings["curvature"] ** 2  # (ring) with a0 = b0 = 0: B = c0 / K^2
+        settings["c0"] = _ring_c0(label, float(bending(0.0)), settings["curvature"])
         bending = _profile(f"{label}: [rod] bending", "1", parameters)
     if family in BRINGS_ITS_OWN_B and bending.text != "1":
         raise SceneError(f"{label}: [rod] bending", f"the {family} family takes B(s) from {BRINGS_ITS_OWN_B[family]}")
@@ -305,6 +305,19 @@ def _position(where, value, units):
     if not isinstance(value, (list, tuple)) or len(value) != 3:
         raise SceneError(where, f"expected a list of three numbers, got {value!r}")
     return _vector(where, [_in_units(where, x, units, scene_units.LENGTH) for x in value])
+
+
+def _ring_c0(label, bending, curvature):
+    """c0 = B K^2 of (ring) with a0 = b0 = 0 (B = c0 / K^2), refused where float64 cannot hold it."""
+    try:
+        c0 = bending * curvature ** 2
+    except OverflowError:
+        c0 = math.inf
+    if not math.isfinite(c0) or c0 == 0:
+        what = "overflows" if c0 else "underflows to 0"
+        raise SceneError(f"{label}: [solution] curvature", f"the ring's c0 = B K^2 = {bending:g} x ({curvature:g})^2 "
+                                                             f"{what} in float64: choose units nearer the rod's scale")
+    return c0
 
 
 def _homogeneous_ring(family, bending, solution):

@@ -331,3 +331,17 @@ def test_constants_such_as_e_are_enclosed_like_numbers(bending, verdict):
     else:
         with pytest.raises(SceneError, match=r"first at s = 0\.36787944"):
             profile.check_positive(3)
+
+
+@pytest.mark.parametrize("rod, solution, named", [
+    ('length = 6.283185307179586e-200\nbending = "1e300"', "curvature = 1e200", r"\[solution\] curvature: .*c0 = B K\^2 .* overflows"),
+    ('length = 6.283185307179586e300\nbending = "1e-300"', "curvature = 1e-300", r"\[solution\] curvature: .*underflows to 0"),
+    ('length = 6.283185307179586\nbending = "1"\ntwisting = "1e-320"', "curvature = 1", r"stability: the linear algebra failed"),
+])
+def test_a_ring_at_the_edge_of_float64_is_refused_naming_what_fails(tmp_path, capsys, rod, solution, named):
+    path = tmp_path / "edge.toml"
+    path.write_text(f"[rod]\n{rod}\ntorsional_moment = 0\n[solution]\nfamily = \"ring\"\n{solution}\n"
+                    "[output]\nwant = [\"stability\"]\nsamples = 51\n")
+    assert main(["scene", str(path), "--out", str(tmp_path / "out")]) == 3
+    assert re.search(named, capsys.readouterr().err)
+    assert not (tmp_path / "out" / "edge").exists()

@@ -123,6 +123,8 @@ def test_a_closed_planar_rod_of_constant_stiffness_is_a_ring_and_reports_michell
     assert abs(summary["critical_torsional_moment"] - expected) <= summary["critical_torsional_moment_error"] + 1e-12 * expected
     assert summary["critical_torsional_moment"] == pytest.approx(as_ring["critical_torsional_moment"], rel=1e-12)
     assert summary["closed_stable"] is True and summary["excess_twist_turns"] == pytest.approx(0.5 * 3 / 1.4)
+    written = rods.compute(rods.loads(text.replace('bending = "2"', 'bending = "2*(sin(s)**2 + cos(s)**2)"'), "p.toml")).summary
+    assert "critical_torsional_moment" not in written and any("no critical_torsional_moment" in w for w in written["warnings"])
     untwisted = text.replace('bending = "2"', 'bending = "2 + 0.1*cos(s/3)"').replace("torsional_moment = 0.5", "torsional_moment = 0")
     with pytest.raises(rods.SceneError, match="needs a closed equilibrium"):  # k_F = c/B closes its angle, not its curve
         rods.compute(rods.loads(untwisted, "planar.toml"))
