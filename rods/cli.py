@@ -199,7 +199,9 @@ def _scene_line(summary, code, out):
         extra += (", clamped stable" if summary["clamped_stable"] else
                   f", critical length {summary['critical_length']:.12g} (+- {_number(summary['critical_length_error'])})")
     if summary.get("closed_stable") is not None:
-        extra += f", closed {'stable' if summary['closed_stable'] else 'unstable'} (index {summary['constrained_index']})"
+        index = summary["constrained_index"]
+        index = f"index {index}" if index is not None else f"index at least {summary['constrained_index_at_least']}"
+        extra += f", closed {'stable' if summary['closed_stable'] else 'unstable'} ({index})"
     elif "closed_stable" in summary:
         extra += ", closed stability undecided"
     if summary.get("critical_torsional_moment") is not None:

@@ -586,7 +586,8 @@ def _closed_summary(values, moment):
     found = values["closed"]
     out = {
         "closed_stable": found.stable,
-        "constrained_index": found.index,
+        "constrained_index": found.index if found.index_settled else None,
+        "constrained_index_at_least": found.index,
         "constrained_index_by_monodromy": values["monodromy_count"],
         "monodromy_counts_below": -values["monodromy_gap"],
         "lowest_eigenvalues": found.eigenvalues,

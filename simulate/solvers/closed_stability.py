@@ -68,6 +68,7 @@ class ClosedStability:
     note: str = ""
     spectra: dict = field(default_factory=dict)  # modes -> lowest normalised eigenvalues
     spectrum: list = field(default_factory=list, repr=False)  # every eigenvalue at the last mode count
+    index_settled: bool = True  # False: the count moved with the last doubling of the modes (index is a lower bound)
 
 
 def turning_angle(curvature, length, points):
@@ -281,12 +282,14 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
         if previous is not None:
             change = float(numpy.max(numpy.abs(values[:EIGENVALUES_REPORTED] - previous[:EIGENVALUES_REPORTED])))
             error = max(change, floor)
-            if error <= wanted or 2 * modes > limit or 4 * floor > wanted:
+            settled = int(numpy.sum(values < -error)) == int(numpy.sum(previous < -error))  # the index, not only the lowest
+            if error <= wanted and settled or 2 * modes > limit or 4 * floor > wanted:
                 break
         previous, modes = values, 2 * modes
     residual = zero_mode_residual(sampled, modes, forms)
     lowest = values[:EIGENVALUES_REPORTED]
     index = int(numpy.sum(values < -error))
+    half = index if previous is None else int(numpy.sum(previous < -error))
     # an eigenvalue within its error of 0 leaves the verdict open only when none is clearly negative:
     # one below -error already makes the rod unstable (its count, the index, is then a lower bound)
     undecided = index == 0 and bool(numpy.any(numpy.abs(values) <= error))
@@ -302,13 +305,17 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
         note = (note + "; " if note else "") + (f"unstable: {index} eigenvalues below -{error:.3g}; {near_zero} more within "
                                                 f"the error of 0 (e.g. {nearest:.3g}: a mode at its threshold), so the index "
                                                 f"{index} may be up to {index + near_zero}")
+    if index != half:  # Ritz values bound the true eigenvalues from above: their count below 0 bounds the index from below
+        note = (note + "; " if note else "") + (f"the index is not settled on the modes kept: {index} eigenvalues below "
+                                                f"-{error:.3g} on {modes} modes, {half} on {modes // 2}; the rod is unstable "
+                                                f"and its index is at least {index}")
     if undecided:
         nearest = float(values[numpy.argmin(numpy.abs(values))])
         note = (note + "; " if note else "") + (f"the eigenvalue {nearest:.3g} lies within its error estimate {error:.3g} "
                                                 f"of 0 (a threshold to this accuracy): stability undecided")
     return ClosedStability(None if undecided else index == 0, index, [float(v) for v in lowest], error, modes,
                            residual, sampled.scale, note, {k: [float(x) for x in v] for k, v in spectra.items()},
-                           [float(v) for v in values])
+                           [float(v) for v in values], index == half)
 
 
 def critical_torsional_moment(rod_at, bound, modes=START_MODES, pencil=None, unit=1.0):

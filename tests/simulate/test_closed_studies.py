@@ -128,3 +128,17 @@ def test_a_closed_planar_rod_of_constant_stiffness_is_a_ring_and_reports_michell
     untwisted = text.replace('bending = "2"', 'bending = "2 + 0.1*cos(s/3)"').replace("torsional_moment = 0.5", "torsional_moment = 0")
     with pytest.raises(rods.SceneError, match="needs a closed equilibrium"):  # k_F = c/B closes its angle, not its curve
         rods.compute(rods.loads(untwisted, "planar.toml"))
+
+
+@pytest.mark.parametrize("moment", [30.0, 400.0])
+def test_a_strongly_twisted_ring_never_reports_an_index_it_has_not_settled(moment):
+    """Michell: mode k of the homogeneous ring (B = 1, R = 1) is lost at M3 = sqrt(k^2 - 1), a pair each, so the
+    index is 2 #{k >= 2: sqrt(k^2 - 1) < M3}. Ritz values bound the eigenvalues from above: on too few modes the
+    count below 0 is a lower bound, reported as such (constrained_index null), never as the index."""
+    summary = rods.compute(_michell(moment), want=["stability"]).summary
+    true = 2 * sum(1 for k in range(2, 10 * int(moment)) if math.sqrt(k * k - 1) < moment)
+    assert summary["closed_stable"] is False and summary["constrained_index_at_least"] <= true
+    if summary["constrained_index"] is None:
+        assert summary["constrained_index_at_least"] < true and any("not settled" in w for w in summary["warnings"])
+    else:
+        assert summary["constrained_index"] == true

@@ -323,7 +323,7 @@ def test_the_readme_units_example_loads_verbatim():
         assert scene.length == pytest.approx(42.84) and scene.want == ("stability",)
 
 
-COUNTS = {"samples", "constrained_index", "constrained_index_by_monodromy", "fourier_modes"}  # numbers without a unit
+COUNTS = {"samples", "constrained_index", "constrained_index_at_least", "constrained_index_by_monodromy", "fourier_modes"}  # numbers without a unit
 
 
 @pytest.mark.parametrize("text", [
