@@ -5,7 +5,10 @@ arithmetic and says whether it is linear, and takes its derivatives B', B'', ...
 (simulate.scene.formula.derivative), all without SymPy. `parse` and `S` give the SymPy view of a
 scene expression for those who want it (the checks, the tests).
 """
+import functools
+
 import numpy
+from mpmath import iv
 
 from . import formula
 from .errors import SceneError
@@ -13,6 +16,30 @@ from .formula import FUNCTIONS  # noqa: F401  (the parser's vocabulary, re-expor
 from .intervals import NotEnclosable, compile_interval, pieces_for, prove
 
 MAX_OPERATIONS = 5000  # size of a derivative's tree (formula.size: nodes, the work of one evaluation)
+KEPT = 1024  # trees whose derivatives and evaluators are kept: they depend on the formula alone
+
+
+# What depends on a tree alone (its derivative, its numpy, mpmath and interval evaluators) is kept by the
+# tree, so that every scene writing the same formula shares it; what a scene decides (where B is proved
+# positive, on which [0, L]) stays with the scene's Profile.
+_derivative_of = functools.lru_cache(maxsize=KEPT)(formula.derivative)
+_numpy_of = functools.lru_cache(maxsize=KEPT)(formula.numpy_function)
+_mpmath_of = functools.lru_cache(maxsize=KEPT)(formula.mpmath_function)
+_size_of = functools.lru_cache(maxsize=KEPT)(formula.size)
+
+
+@functools.lru_cache(maxsize=KEPT)
+def _bounded_of(tree):
+    """simulate.scene.rounding.bounded_function of the tree."""
+    from .rounding import bounded_function
+
+    return bounded_function(tree)
+
+
+@functools.lru_cache(maxsize=KEPT)
+def _interval_of(tree, precision):
+    """compile_interval of the tree at this iv precision (its constants are enclosed at it)."""
+    return compile_interval(tree)
 
 
 def __getattr__(name):
@@ -55,8 +82,8 @@ class Profile:
         if order not in self._trees:
             if order > self.orders:
                 raise ValueError(f"{self.symbol} has derivatives up to order {self.orders} only")
-            value = formula.derivative(self._tree(order - 1))
-            if formula.size(value) > MAX_OPERATIONS:
+            value = _derivative_of(self._tree(order - 1))
+            if _size_of(value) > MAX_OPERATIONS:
                 raise SceneError(self.where, f"{self.text!r}: {self.derivative_name(order)} grows to more than "
                                              f"{MAX_OPERATIONS} operations; write the profile more simply")
             self._trees[order] = value
@@ -64,7 +91,7 @@ class Profile:
 
     def _numeric(self, order):
         if order not in self._functions:
-            self._functions[order] = formula.numpy_function(self._tree(order))
+            self._functions[order] = _numpy_of(self._tree(order))
         return self._functions[order]
 
     def __call__(self, points, order=0):
@@ -79,10 +106,8 @@ class Profile:
 
     def rounding_bound(self, points, order=0):
         """A bound on the rounding error of the float64 values at `points` (simulate.scene.rounding)."""
-        from .rounding import bounded_function
-
         if ("bound", order) not in self._functions:
-            self._functions["bound", order] = bounded_function(self._tree(order))
+            self._functions["bound", order] = _bounded_of(self._tree(order))
         points = numpy.asarray(points, dtype=float)
         with numpy.errstate(all="ignore"):
             return numpy.broadcast_to(self._functions["bound", order](points)[1], points.shape).copy()
@@ -90,7 +115,7 @@ class Profile:
     def high_precision(self, point, order=0):
         """Value at one point in the current mpmath precision."""
         if order not in self._mpmath:
-            self._mpmath[order] = formula.mpmath_function(self._tree(order))
+            self._mpmath[order] = _mpmath_of(self._tree(order))
         import mpmath
 
         return self._mpmath[order](mpmath.mpmathify(point))
@@ -101,7 +126,7 @@ class Profile:
     def _enclosure(self, order):
         if order not in self._enclosures:
             try:
-                self._enclosures[order] = compile_interval(self._tree(order))
+                self._enclosures[order] = _interval_of(self._tree(order), iv.prec)
             except (NotEnclosable, formula.NotATree) as error:
                 raise SceneError(self.where, f"{self.text!r}: {self.derivative_name(order)} holds {error}, "
                                              "which cannot be bounded on [0, L]") from None
@@ -119,7 +144,7 @@ class Profile:
         key = (order, float(length), positive)
         if key in self._proved:
             return
-        outcome = prove(self._enclosure(order), length, positive, pieces_for(formula.size(self._tree(order))))
+        outcome = prove(self._enclosure(order), length, positive, pieces_for(_size_of(self._tree(order))))
         if not outcome.proved:
             name = self.derivative_name(order)
             claim = "positive" if positive else "finite"

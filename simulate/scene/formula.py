@@ -11,6 +11,7 @@ Allowed text: numbers, `s`, `pi`, declared parameters, + - * / **, unary minus a
 of FUNCTIONS. Anything else raises the scene error; the text is never executed.
 """
 import ast
+import functools
 import math
 import unicodedata
 from fractions import Fraction
@@ -179,12 +180,38 @@ def _depth(tree):
     return deepest
 
 
+class _Refused(Exception):
+    """A text the parser refuses, before the scene's `where` is known (parse adds it)."""
+
+
 def parse(text, parameters, where):
-    """The node of `text` in s; `parameters` maps names to constant nodes."""
+    """The node of `text` in s; `parameters` maps names to constant nodes.
+
+    The node depends on the text and the parameters' values only, so it is kept by them (`_parsed`):
+    every scene that writes the same formula shares its tree, and so its derivatives and compiled
+    evaluators (Profile), never what a scene decides with them."""
     if not isinstance(text, (str, int, float)) or isinstance(text, bool):
         raise SceneError(where, f"expected an expression in s (a string or a number), got {type(text).__name__}")
     if not isinstance(text, str):
         return exact_number(text, where)
+    try:
+        return _parsed(text, tuple(sorted(parameters.items())))
+    except _Refused as refused:
+        raise SceneError(where, str(refused)) from None
+    except TypeError:  # a parameter value that is not a hashable node: parse it unkept
+        return _parse_text(text, parameters, where)
+
+
+@functools.lru_cache(maxsize=1024)
+def _parsed(text, parameters):
+    """The node of a formula's text with these (name, node) parameters; a refusal raises _Refused."""
+    try:
+        return _parse_text(text, dict(parameters), "")
+    except SceneError as error:
+        raise _Refused(error.problem) from None
+
+
+def _parse_text(text, parameters, where):
     if len(text) > MAX_LENGTH:
         raise SceneError(where, f"expression longer than {MAX_LENGTH} characters")
     if not text.isascii():  # Python folds names (NFKC): a full-width s would read as s, the ligature fi as fi

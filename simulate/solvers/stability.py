@@ -114,8 +114,15 @@ def balanced(matrix, length):
     # of unknowns, is sum over blocks b of (sum_{j in b} |A_ij|) d_b / d_i
     magnitudes = numpy.abs(probe)
     summed = numpy.stack([magnitudes[:, :, blocks == b].sum(axis=-1) for b in range(per_block.shape[1])], axis=-1)
-    rows = (summed @ per_block.T) / scales.T[None, :, :]  # (points, unknowns, units)
-    worst = [float(value) for value in rows.max(axis=(0, 1))]
+    # d_i is one value per block of rows too, and dividing by it commutes with the max (correctly rounded
+    # division is monotone): the largest row sum of each block of rows, then divided by that block's d
+    widest = max(int(numpy.sum(blocks == b)) for b in range(per_block.shape[1]))
+    grouped = numpy.zeros((per_block.shape[1], summed.shape[0] * widest, per_block.shape[1]))  # zero rows: sums >= 0
+    for b in range(per_block.shape[1]):
+        of_block = summed[:, blocks == b].reshape(-1, per_block.shape[1])
+        grouped[b, :of_block.shape[0]] = of_block
+    rows = per_block @ grouped.transpose(0, 2, 1)  # (blocks of rows, units, points x rows of the block)
+    worst = [float(value) for value in (rows.max(axis=2) / per_block.T).max(axis=0)]
     # ||A|| is often flat towards long units (no force: only 1/l terms fall off); the shortest unit within
     # BALANCE of the least norm keeps the scaled unknowns of comparable size, and Phi well conditioned
     best = int(numpy.argmax(numpy.array(worst) <= BALANCE * min(worst)))
@@ -174,7 +181,7 @@ def _march(matrix, length, steps, stop_after_first, budget=None):
         done = first + count
         nodes = numpy.arange(done + 1) * h
         fresh = slice(max(first - 1, 0), None)  # the block's nodes and the one before it
-        found = _roots(matrix, nodes, bases[:done + 1], h, half, length + h / 2, fresh)
+        found = _roots(matrix, nodes, bases[:done + 1], h, half, length + h / 2, fresh, stop_after_first)
         roots += [r for r in found if all(abs(r[0] - q[0]) > 1e-9 * r[0] for q in roots)]
         if stop_after_first and roots:
             break
@@ -272,13 +279,23 @@ def _refine(matrix, nodes, bases, h, guess, half):
     return None
 
 
-def _roots(matrix, nodes, bases, h, half, limit, where=slice(None)):
+def _roots(matrix, nodes, bases, h, half, limit, where=slice(None), first_only=False):
+    """The roots refined from the candidates, up to `limit`; `first_only`: only those that may be the first.
+
+    With first_only, once a root r is found a candidate at or beyond r is not refined: the pencil's
+    nearest step from there points to the nearest root, r or one past it (near a pair of roots a hair
+    apart det J is locally a quadratic, and Newton from beyond both goes monotonically to the larger),
+    so it cannot give a root before r. Neighbouring nodes predict the same root: this spares the repeats.
+    """
     found = []
     for guess in _candidates(matrix, nodes, bases, h, half, where):
+        if first_only and found and guess >= found[0][0]:
+            continue
         root = _refine(matrix, nodes, bases, h, guess, half)
         if root is not None and root[0] <= limit and all(abs(root[0] - r[0]) > 1e-9 * root[0] for r in found):
             found.append(root)
-    return sorted(found)
+            found.sort()
+    return found
 
 
 def _first(run, limit):
