@@ -61,3 +61,8 @@ oscillation_amplitudes = _rationals(0.1, 0.5).map(float)
 # a change of units: a factor m 10^e with 1 <= m < 10, from 10^-30 to 10^30 (tests/simulate/units.py)
 def unit_factors(low=-30, high=30):
     return st.tuples(st.integers(low, high - 1), st.floats(1, 10, exclude_max=True)).map(lambda em: em[1] * 10.0 ** em[0])
+
+# an isolated Gaussian bump or dip that is not deep, B = 1 + a exp(-((s - c) / w)^2) on a rod of length L, as
+# (L, c / L, u, a): the test takes w between one fine spacing of the feature scan and min(1, L / 100), log-uniform in u
+narrow_gaussians = st.tuples(st.sampled_from([10.0, 130.0, 1e3, 1e4]), st.floats(0.05, 0.95), st.floats(0.0, 1.0),
+                             st.floats(-0.45, 2.0).filter(lambda a: abs(a) >= 1e-3))

@@ -1,10 +1,12 @@
 """The spectral antiderivative, the stiffness-dip finder and their error reports."""
 import numpy
 import pytest
+from hypothesis import given, settings
 
 from simulate.scene.expressions import Profile, parse
 from simulate.scene.features import breakpoints, dips
 from simulate.solvers.spectral import antiderivative, fixed
+from tests.strategies import narrow_gaussians
 
 
 def _profile(text):
@@ -301,3 +303,45 @@ def test_a_straight_rod_and_a_narrow_spike_do_not_set_the_unit_from_a_vanishing_
     spiky = rods.loads(as_text(document), "fig1.toml")
     assert spiky.bending(15.0) < 1e-5
     assert length_unit(spiky) == length_unit(_scaled_scene("fig1", 1.0))
+
+
+def _fine_spacing(length):
+    from simulate.scene import features
+
+    cells = -(-(features._fine_count(length) - 1) // features.COARSENING)
+    return length / (cells * features.COARSENING)
+
+
+@settings(max_examples=60, deadline=None)
+@given(narrow_gaussians)
+def test_a_gaussian_bump_or_dip_of_a_drawn_width_is_found_where_it_is_as_the_dense_scan_finds_it(drawn):
+    """The scan samples B finely only where its coarse differences say it is not smooth: a bump or a dip
+    of any width down to the fine spacing, anywhere, is still found, with its width, and the dense scan
+    (fine samples everywhere) finds the same."""
+    from simulate.scene import features
+
+    length, where, u, amplitude = drawn
+    fine = _fine_spacing(length)
+    width = fine * (min(1.0, length / 100) / fine) ** u
+    centre = where * length
+    profile = _profile(f"1 + {amplitude!r}*exp(-((s - {centre!r})/{width!r})**2)")
+    found = features.features(profile, length)
+    assert len(found) == 1
+    (x, w), = found
+    assert x == pytest.approx(centre, abs=1e-12 * length) and w == pytest.approx(width, rel=1e-9)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(features, "COARSENING", 1)
+        dense = features.features(profile, length)
+    assert len(dense) == 1 and dense[0][0] == pytest.approx(x, abs=1e-12 * length) and dense[0][1] == pytest.approx(w, rel=1e-12)
+
+
+def test_the_scan_samples_finely_only_where_b_is_not_smooth():
+    from simulate.scene import features
+
+    gentle = features._samples(_profile("1 + 0.1*sin(0.04*s + 2)"), 1e4)[0]
+    assert gentle.size == -(-(features._fine_count(1e4) - 1) // features.COARSENING) + 1  # the coarse samples only
+    s = features._samples(_profile("1 + 0.5*exp(-((s - 6543.21)/0.05)**2)"), 1e4)[0]
+    spacing = numpy.diff(s)
+    assert numpy.all(spacing > 0) and spacing.min() == pytest.approx(_fine_spacing(1e4), rel=1e-9)
+    finely = s[1:][spacing < 2 * _fine_spacing(1e4)]
+    assert finely.min() > 6543.21 - 2.0 and finely.max() < 6543.21 + 2.0  # around the bump only, not elsewhere
