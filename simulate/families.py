@@ -45,12 +45,14 @@ def _zeros(points):  # float64, or extended precision kept
 
 def generalized_helix(scene):
     B, M3 = scene.bending, scene.torsional_moment
+    at_0 = float(B(0.0))
     if "lancret_ratio" in scene.settings:
         ratio = scene.settings["lancret_ratio"]
     else:
-        ratio = float(kernels.lancret_ratio_of(scene.settings["initial_curvature"], kernels.generalized_helix_torsion(B(0.0), M3)))
+        ratio = float(kernels.lancret_ratio_of(scene.settings["initial_curvature"], kernels.generalized_helix_torsion(at_0, M3)))
     curvature = lambda x: kernels.generalized_helix_curvature(B(x), M3, ratio)
-    if float(curvature(0.0)) <= 0:
+    curvature_0 = float(kernels.generalized_helix_curvature(at_0, M3, ratio))
+    if curvature_0 <= 0:
         raise SceneError(f"scene {scene.path.name}: [solution]", f"k_F = beta M3 / B must be positive (beta = {ratio:g}, M3 = {M3:g})")
     return Fields(
         curvature=curvature,
@@ -61,7 +63,7 @@ def generalized_helix(scene):
         tension=_zeros, tension_d1=_zeros, bending=B,
         turning_rate=lambda x: kernels.generalized_helix_turning_rate(B(x), M3, ratio),
         axis_angle=float(kernels.axis_angle(ratio)),
-        initial_radius=float(kernels.initial_radius(B(0.0), curvature(0.0), M3)),
+        initial_radius=float(kernels.initial_radius(at_0, curvature_0, M3)),
         constants={"lancret_ratio": ratio, "torsional_moment": M3},
     )
 

@@ -16,6 +16,7 @@ from .formula import FUNCTIONS  # noqa: F401  (the parser's vocabulary, re-expor
 from .intervals import NotEnclosable, compile_interval, pieces_for, prove
 
 MAX_OPERATIONS = 5000  # size of a derivative's tree (formula.size: nodes, the work of one evaluation)
+REMEMBERED = 4096  # a profile keeps its values at the last points asked for when they are at most this many
 KEPT = 1024  # trees whose derivatives and evaluators are kept: they depend on the formula alone
 
 
@@ -64,7 +65,7 @@ class Profile:
         self.tree = tree if isinstance(tree, tuple) else formula.from_sympy(tree)
         self.text, self.where, self.symbol, self.orders = text, where, symbol, orders
         self._trees, self._derivatives, self._functions, self._mpmath = {0: self.tree}, {}, {}, {}
-        self._enclosures, self._proved = {}, set()
+        self._enclosures, self._proved, self._last = {}, set(), {}
 
     @property
     def expr(self):
@@ -95,14 +96,24 @@ class Profile:
         return self._functions[order]
 
     def __call__(self, points, order=0):
-        """Values at `points` (float64; extended precision kept when the points are numpy.longdouble)."""
+        """Values at `points` (float64; extended precision kept when the points are numpy.longdouble).
+
+        The values at the last (at most REMEMBERED) points asked for are kept, per order: the fields of a
+        family ask for B at the same points several times (k_F, tau, their derivatives, A of the Jacobi
+        equations), and each gets a copy."""
         dtype = numpy.longdouble if getattr(points, "dtype", None) == numpy.longdouble else float
         points = numpy.asarray(points, dtype=dtype)
+        key = (points.dtype, points.shape, points.tobytes()) if points.size <= REMEMBERED else None
+        last = self._last.get(order)
+        if key is not None and last is not None and last[0] == key:
+            return last[1].copy()
         with numpy.errstate(all="ignore"):
             values = numpy.asarray(self._numeric(order)(points), dtype=dtype)
-        if values.shape == points.shape and values is not points:
-            return values
-        return numpy.broadcast_to(values, points.shape).copy()
+        if not (values.shape == points.shape and values is not points):
+            values = numpy.broadcast_to(values, points.shape).copy()
+        if key is not None:
+            self._last[order] = key, values.copy()
+        return values
 
     def rounding_bound(self, points, order=0):
         """A bound on the rounding error of the float64 values at `points` (simulate.scene.rounding)."""
