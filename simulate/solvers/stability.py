@@ -159,16 +159,21 @@ def _march(matrix, length, steps, stop_after_first, budget=None):
     first root is confirmed; it ends at the budget, or at a step that does not resolve A.
     """
     h = length / steps
-    size = matrix(numpy.zeros(1)).shape[-1]
-    half = size // 2
     marched = min(steps, MAX_STEPS if budget is None else budget)
-    bases = numpy.empty((marched + 1, size, half))
-    phi = bases[0] = numpy.vstack([numpy.zeros((half, half)), numpy.eye(half)])
+    bases = phi = before = None
     roots, done, unresolved = [], 0, None
     for first in range(0, marched, BLOCK):
         count = min(BLOCK, marched - first)
         starts = (first + numpy.arange(count)) * h
-        values = matrix((starts[:, None] + h * GAUSS3).reshape(-1)).reshape(count, 3, size, size)
+        # A at the three Gauss points of each step and at the block's nodes (for the pencil), in one call
+        points = numpy.concatenate([(starts[:, None] + h * GAUSS3).reshape(-1), numpy.arange(first, first + count + 1) * h])
+        evaluated = matrix(points)
+        size = evaluated.shape[-1]
+        values, at_nodes = evaluated[:3 * count].reshape(count, 3, size, size), evaluated[3 * count:]
+        if bases is None:
+            half = size // 2
+            bases = numpy.empty((marched + 1, size, half))
+            phi = bases[0] = numpy.vstack([numpy.zeros((half, half)), numpy.eye(half)])
         variation = h * (_norms(values[:, 2] - values[:, 0]) + _norms(values[:, 2] - 2 * values[:, 1] + values[:, 0]))
         if not numpy.all(variation <= RESOLVED):
             unresolved = float(starts[numpy.argmax(~(variation <= RESOLVED))])
@@ -181,10 +186,12 @@ def _march(matrix, length, steps, stop_after_first, budget=None):
         done = first + count
         nodes = numpy.arange(done + 1) * h
         fresh = slice(max(first - 1, 0), None)  # the block's nodes and the one before it
-        found = _roots(matrix, nodes, bases[:done + 1], h, half, length + h / 2, fresh, stop_after_first)
+        at_fresh = at_nodes if before is None else numpy.concatenate([before[None], at_nodes])
+        found = _roots(matrix, nodes, bases[:done + 1], h, half, length + h / 2, fresh, stop_after_first, at_fresh)
         roots += [r for r in found if all(abs(r[0] - q[0]) > 1e-9 * r[0] for q in roots)]
         if stop_after_first and roots:
             break
+        before = at_nodes[-2]  # A at the node before the next block's first
     nodes = numpy.arange(done + 1) * h
     return _Run(nodes, bases[:done + 1], sorted(roots), h, unresolved is None and done == steps, unresolved)
 
@@ -209,20 +216,20 @@ def _pencil(kinematic, rate, at):
     return steps
 
 
-def _pencil_steps(matrix, at, phi, half):
-    """The pencil's t at each node: (n, half)."""
-    a = matrix(at)
+def _pencil_steps(matrix, at, phi, half, a=None):
+    """The pencil's t at each node: (n, half); `a`: A at the nodes, when it is known."""
+    a = matrix(at) if a is None else a
     return _pencil(phi[:, :half, :], (a @ phi)[:, :half, :], at)
 
 
-def _candidates(matrix, nodes, bases, h, half, where=slice(None)):
+def _candidates(matrix, nodes, bases, h, half, where=slice(None), at_nodes=None):
     """Points (s > 0) where the pencil of a node puts a root within one step of it.
 
     Near a double root (a symmetric equilibrium) the pencil's pair is complex, with an imaginary
     part of the order of the distance squared, so near-real pairs count too. A conjugate point
     needs s ||A|| of order one, several first-mesh steps (h ||A|| <= STEP_NORM).
     """
-    steps = _pencil_steps(matrix, nodes[where], bases[where], half)
+    steps = _pencil_steps(matrix, nodes[where], bases[where], half, at_nodes)
     near = (numpy.abs(steps.real) <= h) & (numpy.abs(steps.imag) <= 0.3 * numpy.abs(steps))
     roots = sorted(float(r) for r in (nodes[where][:, None] + steps.real)[near] if r > 2 * h)
     # the clamped end is a zero of high order: candidates within two steps of it are that zero;
@@ -230,32 +237,46 @@ def _candidates(matrix, nodes, bases, h, half, where=slice(None)):
     return [r for i, r in enumerate(roots) if i == 0 or r - roots[i - 1] > 1e-3 * h]
 
 
-def _basis_and_pencil(matrix, nodes, bases, h, point, half):
-    """The pencil steps at any point, Phi there taken by one Magnus step from the node below it (one call of A)."""
-    k = min(max(int(numpy.floor(point / h)), 0), nodes.size - 1)
-    step = point - nodes[k]
-    values = matrix(numpy.concatenate([nodes[k] + step * GAUSS3, [point]]))
-    phi = bases[k] if step == 0 else expm(magnus6(values[None, :3], step))[0] @ bases[k]
-    return _pencil(phi[None, :half], (values[3] @ phi)[None, :half], numpy.array([point]))[0]
+def _basis_and_pencil(matrix, nodes, bases, h, points, half):
+    """The pencil steps at any points, (n, half): Phi at each taken by one Magnus step from the node below it
+    (one call of A for all of them)."""
+    points = numpy.asarray(points, dtype=float)
+    k = numpy.clip(numpy.floor(points / h).astype(int), 0, nodes.size - 1)
+    steps = points - nodes[k]
+    values = matrix(numpy.concatenate([nodes[k][:, None] + steps[:, None] * GAUSS3, points[:, None]], axis=1).reshape(-1))
+    values = values.reshape(points.size, 4, *values.shape[1:])
+    phi = bases[k]
+    moved = steps != 0
+    if moved.any():
+        phi[moved] = expm(magnus6(values[moved, :3], steps[moved][:, None, None])) @ phi[moved]
+    return _pencil(phi[:, :half], (values[:, 3] @ phi)[:, :half], points)
 
 
-def _nearest_step(matrix, nodes, bases, h, point, half):
-    """The pencil's nearest predicted step from `point` (complex), or None."""
-    steps = _basis_and_pencil(matrix, nodes, bases, h, point, half)
+def _nearest(steps):
+    """The pencil's nearest predicted step among `steps` (complex), or None."""
     steps = steps[numpy.isfinite(steps)]
     return steps[numpy.argmin(numpy.abs(steps))] if steps.size else None
 
 
-def _refine(matrix, nodes, bases, h, guess, half):
+def _nearest_step(matrix, nodes, bases, h, point, half):
+    """The pencil's nearest predicted step from `point` (complex), or None."""
+    return _nearest(_basis_and_pencil(matrix, nodes, bases, h, [point], half)[0])
+
+
+def _refine(matrix, nodes, bases, h, guess, half, first_step=None):
     """(root, uncertainty) from `guess` by Newton steps on the pencil, or None when they leave its neighbourhood or
     settle where the pencil's nearest pair stays complex (the measure comes close to zero but misses it).
 
     The sign of the predicted step says on which side the root is; once Newton has been on both sides
     and stops halving its step (two roots a hair apart pull it to and fro), the bracket is bisected.
+    `first_step`: the nearest step at the guess, when it is known (a list of one: None there is no step).
     """
     point, below, above, last = guess, None, None, math.inf
-    for _ in range(NEWTON_ITERATIONS):
-        step = _nearest_step(matrix, nodes, bases, h, point, half)
+    for iteration in range(NEWTON_ITERATIONS):
+        if iteration == 0 and first_step is not None:
+            step = first_step[0]
+        else:
+            step = _nearest_step(matrix, nodes, bases, h, point, half)
         if step is None:
             return None
         if abs(step) <= 1e-13 * point:  # a pair that rounding leaves complex counts here
@@ -279,19 +300,22 @@ def _refine(matrix, nodes, bases, h, guess, half):
     return None
 
 
-def _roots(matrix, nodes, bases, h, half, limit, where=slice(None), first_only=False):
+def _roots(matrix, nodes, bases, h, half, limit, where=slice(None), first_only=False, at_nodes=None):
     """The roots refined from the candidates, up to `limit`; `first_only`: only those that may be the first.
 
     With first_only, once a root r is found a candidate at or beyond r is not refined: the pencil's
     nearest step from there points to the nearest root, r or one past it (near a pair of roots a hair
     apart det J is locally a quadratic, and Newton from beyond both goes monotonically to the larger),
     so it cannot give a root before r. Neighbouring nodes predict the same root: this spares the repeats.
+    The first Newton step of every candidate is taken together (one call of A). `at_nodes`: A at nodes[where].
     """
     found = []
-    for guess in _candidates(matrix, nodes, bases, h, half, where):
+    guesses = _candidates(matrix, nodes, bases, h, half, where, at_nodes)
+    firsts = [_nearest(steps) for steps in _basis_and_pencil(matrix, nodes, bases, h, guesses, half)] if guesses else []
+    for guess, first_step in zip(guesses, firsts):
         if first_only and found and guess >= found[0][0]:
             continue
-        root = _refine(matrix, nodes, bases, h, guess, half)
+        root = _refine(matrix, nodes, bases, h, guess, half, [first_step])
         if root is not None and root[0] <= limit and all(abs(root[0] - r[0]) > 1e-9 * root[0] for r in found):
             found.append(root)
             found.sort()
