@@ -150,20 +150,24 @@ class _Run:
     unresolved_at: float = None  # where a step did not resolve A (the march ended there)
 
 
-def _march(matrix, length, steps, stop_after_first, budget=None):
+def _march(matrix, length, steps, stop_after_first, budget=None, expected=None):
     """Bases of the clamped solutions at the nodes, and the conjugate points found (those up to L + h/2).
 
     Propagators come BLOCK steps at a time; within a block Phi is carried by prefix products over
     SUBCHUNK steps and re-orthonormalised at the end of each (singularity and the pencil depend
     only on the column space). With stop_after_first the march ends with the block in which the
     first root is confirmed; it ends at the budget, or at a step that does not resolve A.
+    `expected`: where the first root is expected (a coarser mesh's), so that the first block ends a
+    SUBCHUNK past it, not a whole BLOCK (the blocks start at multiples of SUBCHUNK all the same: the
+    re-orthonormalisations, and so the bases, are those of BLOCK-sized blocks).
     """
     h = length / steps
     marched = min(steps, MAX_STEPS if budget is None else budget)
     bases = phi = before = None
     roots, done, unresolved = [], 0, None
-    for first in range(0, marched, BLOCK):
-        count = min(BLOCK, marched - first)
+    first_block = BLOCK if expected is None else min(BLOCK, SUBCHUNK * (math.ceil(expected / h / SUBCHUNK) + 1))
+    for first in [0, *range(first_block, marched, BLOCK)]:
+        count = min(first_block if first == 0 else BLOCK, marched - first)
         starts = (first + numpy.arange(count)) * h
         # A at the three Gauss points of each step and at the block's nodes (for the pencil), in one call
         points = numpy.concatenate([(starts[:, None] + h * GAUSS3).reshape(-1), numpy.arange(first, first + count + 1) * h])
@@ -342,7 +346,8 @@ def critical_length(matrix, length, whole_rod=False, target=RELATIVE_TARGET, ref
     steps = max(16, math.ceil(refinement * length * norm / STEP_NORM))
     previous, note, evaluations = None, "", 0
     while True:
-        run = _march(scaled, length, steps, stop_after_first=True)
+        expected = None if previous is None else _first(previous, length + previous.h / 2)
+        run = _march(scaled, length, steps, stop_after_first=True, expected=None if expected is None else expected[0])
         evaluations += 3 * (run.nodes.size - 1)
         if run.unresolved_at is not None:
             if 2 * run.unresolved_at / run.h > MAX_STEPS:
