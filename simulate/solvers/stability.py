@@ -101,6 +101,64 @@ def _norms(matrices):
     return numpy.max(numpy.sum(numpy.abs(matrices), axis=-1), axis=-1)  # row-sum norm of each
 
 
+def _grouped_row_sums(probe, blocks, kinds=4):
+    """The row sums of |A| over each block of columns, grouped by the block of their row: (blocks of rows,
+    points x rows of the block, blocks of columns), rows of zeros where a block has fewer rows."""
+    magnitudes = numpy.abs(probe)
+    summed = numpy.stack([magnitudes[:, :, blocks == b].sum(axis=-1) for b in range(kinds)], axis=-1)
+    widest = max(int(numpy.sum(blocks == b)) for b in range(kinds))
+    grouped = numpy.zeros((kinds, summed.shape[0] * widest, kinds))  # zero rows: the sums are >= 0
+    for b in range(kinds):
+        of_block = summed[:, blocks == b].reshape(-1, kinds)
+        grouped[b, :of_block.shape[0]] = of_block
+    return grouped
+
+
+def _worst_norms(grouped, per_block):
+    """||D^-1 A D|| (row sums, the largest over the probe) for each unit of `per_block` (units, 4).
+
+    The row sums of |D^-1 A D| are sum_j |A_ij| d_j / d_i, with d_j one value per block of unknowns:
+    sum over blocks b of (sum_{j in b} |A_ij|) d_b / d_i (`grouped`). d_i is one value per block of rows
+    too, and dividing by it commutes with the max (correctly rounded division is monotone): the largest
+    row sum of each block of rows, then divided by that block's d.
+    """
+    rows = per_block @ grouped.transpose(0, 2, 1)  # (blocks of rows, units, points x rows of the block)
+    return (rows.max(axis=2) / per_block.T).max(axis=0)
+
+
+def _chosen_unit(norm_of, count, stride=8):
+    """(index, norm) of the unit chosen among `count` candidates, norm_of(indices) giving their norms: the
+    first whose norm is within BALANCE of the least.
+
+    Each row sum is a sum of powers of the unit with positive coefficients, convex in its logarithm, and
+    so is their largest: on the grid of logarithms the norm does not increase up to its least and does
+    not decrease after it. The least is then within a stride of the least of every stride-th, and the first
+    within BALANCE of it within a stride after the last of those before it that is not: only these
+    windows are evaluated in full.
+    """
+    known = {}
+
+    def at(indices):
+        fresh = [i for i in indices if i not in known]
+        if fresh:
+            known.update(zip(fresh, (float(v) for v in norm_of(numpy.array(fresh)))))
+        return [known[i] for i in indices]
+
+    coarse = sorted(set(range(0, count, stride)) | {count - 1})
+    j = int(numpy.argmin(at(coarse)))
+    window = list(range(coarse[max(j - 1, 0)], coarse[min(j + 1, len(coarse) - 1)] + 1))
+    lowest = window[int(numpy.argmin(at(window)))]
+    least = known[lowest]
+    failing = [c for c in coarse if c < lowest and known[c] > BALANCE * least]
+    if not failing:
+        start, end = 0, 0 if known[0] <= BALANCE * least else lowest
+    else:
+        start, end = failing[-1] + 1, min([c for c in coarse if c > failing[-1]] + [lowest])
+    window = list(range(start, end + 1))
+    index = window[int(numpy.argmax(numpy.array(at(window)) <= BALANCE * least))]
+    return index, known[index]
+
+
 def balanced(matrix, length):
     """(A in dimensionless unknowns, max ||A|| over [0, L]): Y scaled by (1, l, beta / l^2, beta / l) per block."""
     probe = matrix(numpy.linspace(0.0, length, PROBE))
@@ -110,24 +168,12 @@ def balanced(matrix, length):
     units = length * 2.0 ** LENGTH_GRID
     per_block = numpy.stack([numpy.ones_like(units), units, stiffness / units ** 2, stiffness / units], axis=1)  # (units, 4)
     scales = per_block[:, blocks]
-    # the row sums of |D^-1 A D| for every unit at once: sum_j |A_ij| d_j / d_i, with d_j one value per block
-    # of unknowns, is sum over blocks b of (sum_{j in b} |A_ij|) d_b / d_i
-    magnitudes = numpy.abs(probe)
-    summed = numpy.stack([magnitudes[:, :, blocks == b].sum(axis=-1) for b in range(per_block.shape[1])], axis=-1)
-    # d_i is one value per block of rows too, and dividing by it commutes with the max (correctly rounded
-    # division is monotone): the largest row sum of each block of rows, then divided by that block's d
-    widest = max(int(numpy.sum(blocks == b)) for b in range(per_block.shape[1]))
-    grouped = numpy.zeros((per_block.shape[1], summed.shape[0] * widest, per_block.shape[1]))  # zero rows: sums >= 0
-    for b in range(per_block.shape[1]):
-        of_block = summed[:, blocks == b].reshape(-1, per_block.shape[1])
-        grouped[b, :of_block.shape[0]] = of_block
-    rows = per_block @ grouped.transpose(0, 2, 1)  # (blocks of rows, units, points x rows of the block)
-    worst = [float(value) for value in (rows.max(axis=2) / per_block.T).max(axis=0)]
+    grouped = _grouped_row_sums(probe, blocks, per_block.shape[1])
     # ||A|| is often flat towards long units (no force: only 1/l terms fall off); the shortest unit within
     # BALANCE of the least norm keeps the scaled unknowns of comparable size, and Phi well conditioned
-    best = int(numpy.argmax(numpy.array(worst) <= BALANCE * min(worst)))
+    best, norm = _chosen_unit(lambda indices: _worst_norms(grouped, per_block[indices]), units.size)
     ratio = scales[best][None, :] / scales[best][:, None]  # (D^-1 A D)_ij = A_ij d_j / d_i
-    return (lambda points: matrix(points) * ratio), worst[best]
+    return (lambda points: matrix(points) * ratio), norm
 
 
 def _orthonormal(phi):

@@ -231,3 +231,38 @@ want = ["stability"]
     assert helix["critical_length"] is not None and helix["critical_length_error"] <= 1e-10 * helix["critical_length"]
     same = stability.critical_length(_helix_matrix(1.3), 80.0).critical_length  # tau_F = M3 / B: the free-standing helix
     assert abs(helix["critical_length"] - same) <= 1e-10 * same
+
+
+def _unit_problem(name, scale):
+    """(grouped row sums, per-block scales of every candidate unit) of a scene's A, its length times `scale`."""
+    import dataclasses
+
+    from simulate.families import fields
+    from simulate.scene.schema import check
+
+    scene = rods.load(SCENES / f"{name}.toml")
+    scene = check(dataclasses.replace(scene, length=scene.length * scale))
+    probe = stability.jacobi_matrix(scene, fields(scene))(numpy.linspace(0.0, scene.length, stability.PROBE))
+    blocks = stability._blocks(probe.shape[-1])
+    stiffness = 1 / numpy.max(numpy.abs(probe[:, blocks == 0][:, :, blocks == 3]))
+    units = scene.length * 2.0 ** stability.LENGTH_GRID
+    per_block = numpy.stack([numpy.ones_like(units), units, stiffness / units ** 2, stiffness / units], axis=1)
+    return stability._grouped_row_sums(probe, blocks), per_block
+
+
+@pytest.mark.parametrize("name", ["fig2b", "fig2c", "greenhill", "straight_twisted", "twisted_helix", "michell"])
+@pytest.mark.parametrize("scale", [1e-3, 1.0, 1e3])
+def test_the_unit_chosen_from_windows_of_the_grid_is_the_one_the_whole_grid_gives(name, scale):
+    """The norm is convex in the logarithm of the unit: evaluating it on every 8th unit and two windows finds
+    the first unit within BALANCE of the least, as evaluating it on every unit does."""
+    grouped, per_block = _unit_problem(name, scale)
+    every = stability._worst_norms(grouped, per_block)
+    first = int(numpy.argmax(every <= stability.BALANCE * every.min()))
+    evaluated = []
+
+    def norm_of(indices):
+        evaluated.extend(indices)
+        return stability._worst_norms(grouped, per_block[indices])
+
+    assert stability._chosen_unit(norm_of, per_block.shape[0]) == (first, float(every[first]))
+    assert len(set(evaluated)) < per_block.shape[0] / 2
