@@ -263,9 +263,11 @@ def points_for(modes):
 
 
 def rounding_floor(values):
-    """eps |A|_2 on the normalised eigenvalues (|A|_2 the largest |eigenvalue|): the first-order bound on
-    what rounding the matrix moves them by (Weyl). A stiff C / B makes it large; it grows like modes^2."""
-    return float(numpy.finfo(float).eps * numpy.max(numpy.abs(values)))
+    """2 eps |A|_2 on the normalised eigenvalues (|A|_2 the largest |eigenvalue|): what rounding moves them
+    by, to first order, twice: once the eigensolver (LAPACK's own error bound, eps |A|_2) and once the
+    rounding of A's entries as they are formed (Weyl). One alone was exceeded, by 15 %, by a mode at its
+    threshold (M3 = sqrt(8) on one BLAS thread). A stiff C / B makes it large; it grows like modes^2."""
+    return float(2 * numpy.finfo(float).eps * numpy.max(numpy.abs(values)))
 
 
 def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):

@@ -83,13 +83,16 @@ def test_the_count_contour_keeps_off_the_spectrum():
 
 
 def test_a_very_stiff_twist_is_decided_within_its_rounding_floor():
-    """C = 1e12 B: rounding of the second variation (eps |A|, |A| ~ C modes^2) bounds the accuracy; the
-    modes stop doubling there (more made a spurious negative eigenvalue), and the error includes it."""
-    summary = rods.compute(_michell(1.5, **{'twisting = "1.4"': 'twisting = "1e12"'}), want=["stability"]).summary
+    """C = 1e11 B: rounding of the second variation (2 eps |A|, |A| ~ C modes^2) bounds the accuracy; the
+    modes stop doubling there (more made a spurious negative eigenvalue), and the error includes it. At
+    C = 1e12 B the floor (0.46) passes the lowest eigenvalue (0.40): undecided, not a guess."""
+    summary = rods.compute(_michell(1.5, **{'twisting = "1.4"': 'twisting = "1e11"'}), want=["stability"]).summary
     soft = rods.compute(_michell(1.5, **{'twisting = "1.4"': 'twisting = "1e6"'}), want=["stability"]).summary
     assert summary["closed_stable"] is True and summary["constrained_index"] == 0
     lowest, error = summary["lowest_eigenvalues"][0], summary["lowest_eigenvalues_error"]
     assert 0 < error < lowest and abs(lowest - soft["lowest_eigenvalues"][0]) <= error
+    stiffer = rods.compute(_michell(1.5, **{'twisting = "1.4"': 'twisting = "1e12"'}), want=["stability"]).summary
+    assert stiffer["closed_stable"] in (True, None) and stiffer["lowest_eigenvalues_error"] > error
     assert any("rounding floor" in warning for warning in summary["warnings"])
 
 
