@@ -47,6 +47,8 @@ CLOSED_DERIVE = "tests/derive/test_closed.py"
 CLOSED_CHECK = "tests/checks/test_closed_check.py"
 CLOSED_KERNELS = "tests/generated/test_closed_kernels.py"
 CLOSED_SOLVER = "tests/simulate/test_closed_stability.py"
+CLOSED_STUDIES = "tests/simulate/test_closed_studies.py"
+UNITS = "tests/simulate/test_units.py"
 REPRODUCE = "tests/test_reproduce.py"  # one `rods reproduce` run: only where nothing cheaper judges
 
 FAULTS = (
@@ -337,4 +339,10 @@ FAULTS = (
     Fault("closed-solver-multiplier-sign", "the multiplier's binormal component F . b taken with -M3",
           "simulate/solvers/closed_stability.py", "binormal = kernels.force_binormal(B, kF, zero, M3)",
           "binormal = kernels.force_binormal(B, kF, zero, -M3)", (CLOSED_SOLVER,)),
+    Fault("closed-index-unsettled-trusted", "a Ritz count that moved with the last doubling of the modes reported as the index",
+          "simulate/solvers/closed_stability.py", "[float(v) for v in values], index == half)",
+          "[float(v) for v in values], True)", (CLOSED_STUDIES,)),
+    # units
+    Fault("ring-a0-dimension", "a0 and b0 of the (ring) family converted as energies per length", "simulate/scene/units.py",
+          '"a0": STIFFNESS, "b0": STIFFNESS,', '"a0": FORCE, "b0": FORCE,', (UNITS,)),
 )
