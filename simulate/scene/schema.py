@@ -1,6 +1,7 @@
 """Scene files (TOML): schema, validation and the errors a user can act on."""
 import difflib
 import math
+import re
 import tomllib
 import unicodedata
 import weakref
@@ -84,9 +85,23 @@ def _check_keys(where, table, allowed):
             raise SceneError(where, f"unknown key {key!r}{nearest(key, allowed)}; allowed: {', '.join(sorted(allowed))}")
 
 
+def _number_hint(value):
+    """What a string given for a number most likely meant: a quoted number, or a unit glued to its number."""
+    if not isinstance(value, str):
+        return ""
+    try:
+        float(value)
+        return " (write the number without quotes)"
+    except ValueError:
+        pass
+    if re.fullmatch(r"\s*[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?[A-Za-z\u00b5\u03bc\u00c5].*", value):
+        return " (a number with a unit takes a space before the unit, \"42.84 nm\", and a [units] table)"
+    return ""
+
+
 def _number(where, value, positive=False, integer=False, nonnegative=False):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SceneError(where, f"expected a number, got {value!r}")
+        raise SceneError(where, f"expected a number, got {value!r}{_number_hint(value)}")
     if not math.isfinite(value):
         raise SceneError(where, f"{value!r} is not a finite number")
     if integer and not isinstance(value, int):

@@ -345,3 +345,14 @@ def test_a_ring_at_the_edge_of_float64_is_refused_naming_what_fails(tmp_path, ca
     assert main(["scene", str(path), "--out", str(tmp_path / "out")]) == 3
     assert re.search(named, capsys.readouterr().err)
     assert not (tmp_path / "out" / "edge").exists()
+
+
+@pytest.mark.parametrize("given, hint", [('"42.84nm"', r"takes a space before the unit"), ('"1e3"', r"without quotes"),
+                                         ('"long"', r"got 'long'$")])
+def test_a_string_given_for_a_number_says_what_it_most_likely_meant(tmp_path, capsys, given, hint):
+    path = tmp_path / "typo.toml"
+    path.write_text(f'[rod]\nlength = {given}\nbending = "1"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
+                    '[output]\nwant = ["curvature"]\n')
+    assert main(["scene", str(path), "--out", str(tmp_path / "out")]) == 3
+    message = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "[rod] length: expected a number" in message and re.search(hint, message), message
