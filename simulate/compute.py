@@ -261,6 +261,13 @@ NEARLY_CLOSED = 1e-2  # a ring within 1 % of whole turns that is not closed to 1
 CRITICAL_BOUND = 100.0  # critical_torsional_moment is looked for in (0, 100 <B> K]
 
 
+def _constant_to_rounding(profile, length):
+    """B equal to B(0) within their rounding bounds at 1024 points: a constant written as an expression in s."""
+    x = numpy.linspace(0.0, length, 1024)
+    values, bounds = profile(x), profile.rounding_bound(x)
+    return bool(numpy.all(numpy.abs(values - values[0]) <= bounds + bounds[0]))
+
+
 def ring_curvature(scene, fields):
     """K of a closed rod that stays an equilibrium at every M3 (a ring): the (ring) family, or a closed
     planar rod of constant B (k_F = c/B solves (dif_1) for M3 != 0 only when B' = 0); else None."""
@@ -341,7 +348,7 @@ def closed_rod_stability(state):
     values = {"closed": found, "closure_gap_relative": gap_closure, "force_spread_relative": spread,
               "monodromy_count": count, "lower_bound": low, "monodromy_gap": gap}
     K = ring_curvature(scene, fields)
-    if K is None and scene.family == "planar":
+    if K is None and scene.family == "planar" and _constant_to_rounding(scene.bending, scene.length):
         state.warnings.append("stability: no critical_torsional_moment: it is reported for a closed planar rod whose "
                               "bending is written as a constant (k_F = c/B is an equilibrium at every M3 only where "
                               "B' = 0; a constant written as an expression in s is not recognised as one)")
