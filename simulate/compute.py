@@ -17,7 +17,7 @@ from .solvers.centerline import canonical_frame, curve, placement, rate_kind
 from .scene.errors import SceneError
 from .scene.expressions import Profile
 from .scene.formula import degree, parse
-from .families import fields as family_fields, length_unit
+from .families import fields as family_fields, length_unit, scale_from_scene
 from .scene.features import breakpoints
 from .plan import GRAPH, plan
 from .scene.schema import WANTS, Scene, check, check_wants, nearest
@@ -452,18 +452,19 @@ def validate(scene):
                 scene.twisting.check_positive(scene.length)
             elif item != "B" and bending is not None:
                 bending.check_finite(scene.length, item.count("'"), purpose=quantity)
-    check_first_mesh(scene, quantities, label)
-    return quantities, family_fields(scene)
+    found = None if scale_from_scene(scene) else family_fields(scene)  # cheap fields carry the unit: build them once
+    check_first_mesh(scene, quantities, label, None if found is None else found.unit)
+    return quantities, found if found is not None else family_fields(scene)
 
 
-def check_first_mesh(scene, quantities, label):
+def check_first_mesh(scene, quantities, label, unit=None):
     """Refuse a scene whose integrals' first mesh (one panel per PANEL_LENGTH length units u) is above
     the node budget: a curve that turns too often for it, in any units."""
     integrates = ("twist-angle" in quantities or scene.settings.get("closed") is True
                   or ("turning-angle" in quantities and rate_kind(scene)[0] == "general"))
     if not integrates:
         return
-    panel = PANEL_LENGTH * length_unit(scene)
+    panel = PANEL_LENGTH * (length_unit(scene) if unit is None else unit)
     first_mesh = math.ceil(scene.length / panel) * DEGREE
     if first_mesh > scene.max_nodes:
         raise SceneError(f"{label}: [rod] length", f"{scene.length:g} needs {first_mesh} nodes for the first mesh of its "

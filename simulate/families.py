@@ -454,6 +454,12 @@ def length_unit(scene, found=None):
     return math.ldexp(1.0, exponent - (mantissa < SQRT_HALF))
 
 
+def scale_from_scene(scene):
+    """The families whose fields cost an integral (design, closed planar, elastica): their curvature
+    scale comes from the scene alone, so that the node budget is checked before that integral."""
+    return scene.family in ("design", "elastica") or scene.family == "planar" and scene.settings.get("closed") is True
+
+
 def curvature_scale(scene, found=None):
     """The largest |theta'| of the family's curve on a probe of [0, L] (of its running medians, so that
     a narrow spike does not set the unit of the whole rod; 0 where it is not finite), from
