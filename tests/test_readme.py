@@ -16,8 +16,14 @@ def test_readme_opens_with_the_main_job_and_the_test_command():
     assert "pytest" in tests and "pip install" in tests
 
 
-def test_ci_runs_the_readme_test_command_verbatim():
-    assert _commands()[1] in (ROOT / ".ci" / "run").read_text().splitlines()
+def test_ci_runs_both_readme_lines_verbatim_first_each_on_a_fresh_environment():
+    steps = [line for line in (ROOT / ".ci" / "run").read_text().splitlines() if line and not line.startswith("#")]
+    main_job, tests = _commands()[:2]
+    first_python = next(i for i, line in enumerate(steps) if "python" in line or "pip " in line or "rods " in line)
+    assert steps[first_python] == main_job, "CI's first step is not the README's first line"
+    assert steps.index(tests) > first_python
+    for line in (main_job, tests):
+        assert steps[steps.index(line) - 1] in ("rm -rf .venv", "deactivate") and "rm -rf .venv" in steps[:steps.index(line)]
 
 
 def test_readme_counts_match_what_the_code_holds():

@@ -1,4 +1,4 @@
-"""Physical units in scene files (pint, the `units` extra).
+"""Physical units in scene files (pint, a core dependency, imported only by a scene with units).
 
 A `[units]` table picks the scene's length and energy units (`length = "nm"`, `energy = "kT"`); a
 field may then be a string "<magnitude> <unit>" ("126 bp", "50 kT nm", "3 kT", "1/126 turn/bp") or
@@ -23,7 +23,7 @@ from functools import lru_cache
 
 from .errors import SceneError
 
-INSTALL = "pip install -e '.[units]'"
+INSTALL = "pip install -e ."  # pint is a core dependency: an environment without it was installed by hand
 TEMPERATURE = 298.15  # kelvin: kT = k_B * 298.15 K (25 C) is the thermal energy unit
 DEFINITIONS = (
     "base_pair = 0.34 * nanometer = bp",  # the rise of B-DNA per base pair (not pint's basis point)
@@ -94,7 +94,7 @@ def is_quantity(value):
 
 @lru_cache(maxsize=1)
 def _pint_registry():
-    import pint  # the `units` extra; ImportError when it is not installed
+    import pint  # a core dependency; ImportError only where it was removed by hand
 
     registry = pint.UnitRegistry()
     quiet = logging.getLogger("pint.util")  # bp is pint's basis point: redefined here, on purpose
@@ -113,7 +113,7 @@ def registry(where):
     try:
         return _pint_registry()
     except ImportError:
-        raise SceneError(where, f"physical units need pint, which is not installed: {INSTALL}") from None
+        raise SceneError(where, f"physical units need pint (a core dependency), which is not installed here: {INSTALL}") from None
 
 
 def unit_of(where, text, shown=None):

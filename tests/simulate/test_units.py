@@ -1,4 +1,4 @@
-"""Physical units in scenes (simulate/scene/units.py, the `units` extra): parsing, dimensions, refusals,
+"""Physical units in scenes (simulate/scene/units.py; pint is a core dependency): parsing, dimensions, refusals,
 the DNA rings in nm/kT, bp and m/J, and the excess twist at the loss of stability (Michell)."""
 import dataclasses
 import math
@@ -18,7 +18,7 @@ from simulate.scene.errors import SceneError
 from simulate.scene.schema import check
 from tests.strategies import unit_factors
 
-pint = pytest.importorskip("pint")  # the `units` extra (in the `test` extra too)
+import pint  # a core dependency: every install has it
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 KT = 298.15 * 1.380649e-23  # J: k_B (exact in SI) times the toolkit's temperature
 BP = 0.34e-9  # m
@@ -109,7 +109,7 @@ def test_a_unit_without_a_units_table_is_refused_and_numbers_stay_as_they_were()
     assert scene.units is None and scene.torsional_moment == 1.5
 
 
-def test_without_pint_a_scene_with_units_is_refused_naming_the_field_and_the_extra(monkeypatch):
+def test_without_pint_a_scene_with_units_is_refused_naming_the_field_and_the_install(monkeypatch):
     monkeypatch.setitem(sys.modules, "pint", None)  # `import pint` raises ImportError
     units._pint_registry.cache_clear()
     try:
@@ -117,7 +117,7 @@ def test_without_pint_a_scene_with_units_is_refused_naming_the_field_and_the_ext
             rods.load(SCENES / "dna-126bp.toml")
     finally:
         units._pint_registry.cache_clear()
-    assert "[units] length" in str(raised.value) and "pip install -e '.[units]'" in str(raised.value)
+    assert "[units] length" in str(raised.value) and "pip install -e ." in str(raised.value)
 
 
 def test_a_scene_without_units_never_imports_pint():
@@ -315,7 +315,7 @@ def test_an_unknown_vary_lists_the_fields_written_with_a_unit():
 
 def test_the_readme_units_example_loads_verbatim():
     readme = (SCENES.parent / "README.md").read_text()
-    section = readme.partition("## Physical units (the `units` extra)")[2].partition("\n## ")[0]
+    section = readme.partition("## Physical units\n")[2].partition("\n## ")[0]
     blocks = re.findall(r"```toml\n(.*?)```", section, re.S)
     assert blocks
     for block in blocks:
