@@ -260,6 +260,18 @@ def _positive_int(text):
     return value
 
 
+def _positive_seconds(text):
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, got {text!r}")
+    return value
+
+
 def _progress(stream=None):
     stream = stream or sys.stdout
     terminal = stream.isatty()
@@ -291,7 +303,8 @@ def _sweep(args):
             the_study = study(args.file, args.vary, getattr(args, "allow_files", None) or ())
             if not quiet:
                 print(f"sweep {the_study.name}: " + ", ".join(f"{a.name} ({len(a.values)})" for a in the_study.axes))
-            table, resumed = run_sweep(the_study, args.out, args.workers, args.scheduler, args.keep_points, progress)
+            table, resumed = run_sweep(the_study, args.out, args.workers, args.scheduler, args.keep_points, progress,
+                                       getattr(args, "worker_wait", None), None if quiet else print)
     except SceneError as error:
         print(f"error: {error}", file=sys.stderr)
         return 101
@@ -389,9 +402,14 @@ def parser():
     sweep.add_argument("file", metavar="FILE", help="scene file (TOML); its [sweep] table is used when no --vary is given")
     sweep.add_argument("--vary", action="append", default=[], metavar="NAME=START:STOP:COUNT",
                        help="a [parameters] name or a dotted key (rod.length, solution.initial_curvature) over COUNT evenly "
-                            "spaced values, or NAME=v1,v2,...; several --vary make a grid")
+                            "spaced values, START and STOP included (COUNT is how many values, not a step: 1:2:1 is refused, "
+                            "1:2:2 is 1, 2), or NAME=v1,v2,...; several --vary make a grid")
     sweep.add_argument("--workers", type=_positive_int, default=None, metavar="N", help="worker processes (default: one per core)")
-    sweep.add_argument("--scheduler", metavar="ADDRESS", help="run the points on a dask.distributed cluster (tcp://HOST:PORT)")
+    sweep.add_argument("--scheduler", metavar="ADDRESS", help="run the points on a dask.distributed cluster (tcp://HOST:PORT); "
+                                                              "refused in one line unless it answers Dask's handshake "
+                                                              "within 5 s and has a worker within --worker-wait")
+    sweep.add_argument("--worker-wait", type=_positive_seconds, default=None, metavar="SECONDS",
+                       help="how long --scheduler's cluster gets to have a worker (default: 60)")
     sweep.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
     sweep.add_argument("--keep-points", action="store_true", help="also write each point's tables under DIR/<stem>/point-tables/")
     _allow_files(sweep)

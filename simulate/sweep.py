@@ -49,8 +49,12 @@ def _range(where, start, stop, count):
     if not isinstance(count, int) or isinstance(count, bool) or not 1 <= count <= MAX_POINTS:
         raise SceneError(where, f"COUNT must be a whole number from 1 to {MAX_POINTS}, got {count!r}")
     if count == 1:
+        if start != stop:  # START:STOP:1 read as a step of 1 would run START and drop STOP without a word
+            raise SceneError(where, f"COUNT = 1 gives START ({start:g}) alone and drops STOP ({stop:g}); COUNT is how "
+                                    f"many values, ends included ({start:g}:{stop:g}:2 gives {start:g}, {stop:g})")
         return (float(start),)
-    return tuple(float(start) + (float(stop) - float(start)) * k / (count - 1) for k in range(count))
+    inner = tuple(float(start) + (float(stop) - float(start)) * k / (count - 1) for k in range(count - 1))
+    return inner + (float(stop),)  # STOP itself, not START + (STOP - START) rounded
 
 
 def parse_vary(text):
@@ -78,8 +82,9 @@ def axes_of_table(table, label):
         if isinstance(value, str):
             try:
                 axes.append(parse_vary(f"{name}={value}"))
-            except SceneError:
-                raise SceneError(where, f"expected a list of numbers or \"START:STOP:COUNT\", got {value!r}") from None
+            except SceneError as error:
+                raise SceneError(where, f"expected a list of numbers or \"START:STOP:COUNT\", got {value!r} "
+                                        f"({error.problem})") from None
         elif isinstance(value, list) and value and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
             axes.append(Axis(name, tuple(float(v) for v in value)))
         else:
@@ -267,22 +272,10 @@ class Interrupted(KeyboardInterrupt):
         self.stored, self.total, self.folder = stored, total, folder
 
 
-SCHEDULER_SECONDS = 5  # how long a --scheduler gets to answer
+def _dask_rows(client, todo, arguments):
+    """(key, row) of every point as the cluster finishes it; whatever is queued is cancelled however this ends."""
+    from distributed import as_completed as dask_completed
 
-
-def _dask_rows(todo, scheduler, arguments):
-    """(key, row) of every point as the cluster finishes it; the client is closed however this ends."""
-    try:
-        from distributed import Client, as_completed as dask_completed
-    except ImportError:
-        raise SceneError("rods sweep --scheduler", "needs dask.distributed: pip install -e '.[cluster]'") from None
-    try:
-        client = Client(scheduler, timeout=SCHEDULER_SECONDS)
-    except (OSError, ValueError, TypeError) as error:  # dead or unreachable (OSError), or not an address
-        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
-        problem = (f"no scheduler answered within {SCHEDULER_SECONDS} s" if isinstance(error, OSError)
-                   else "is not a scheduler address")
-        raise SceneError(f"rods sweep --scheduler {scheduler}", f"{problem} ({reason})") from None
     futures = {}
     try:
         futures = {client.submit(run_point, document, *arguments, pure=False): key for key, document in todo}
@@ -290,7 +283,6 @@ def _dask_rows(todo, scheduler, arguments):
             yield futures[future], future.result()
     finally:
         client.cancel(list(futures))  # nothing queued goes on running for nobody
-        client.close()
 
 
 def _local_rows(todo, workers, arguments):
@@ -343,33 +335,40 @@ def _watch_parent(parent, seconds=0.5):
     os._exit(1)
 
 
-def run_sweep(the_study, out, workers=None, scheduler=None, keep_points=False, progress=None):
+TABLED = ("ok", "warning", "not-an-equilibrium")  # the statuses whose point has tables to keep
+
+
+def run_sweep(the_study, out, workers=None, scheduler=None, keep_points=False, progress=None,
+              worker_seconds=None, notice=None):
     """Run every point not already in out/<name>/points, then write sweep.csv, sweep.json (and a figure).
-    Each point's row is stored as it finishes, so an interrupted sweep (KeyboardInterrupt) keeps them all."""
+    Each point's row is stored as it finishes, so an interrupted sweep (KeyboardInterrupt) keeps them all.
+    With keep_points, a stored point whose tables are missing is run again to write them (`notice` says so)."""
+    from . import cluster
+
+    if scheduler is not None:
+        cluster.check_address(scheduler)  # an empty or malformed address, before any work
     folder = Path(out).absolute() / the_study.name  # absolute here, on the client: workers may run elsewhere
     stored = folder / "points"
     points = grid(the_study.document, the_study.axes, f"scene {the_study.name}.toml")
     keys = [key_of(document) for _, document in points]
-    rows = {}
-    for key in keys:
-        row = stored_row(stored / f"{key}.json")
-        if row is not None:
-            rows[key] = row  # a damaged row is not: it is run again
+    keep = str(folder / "point-tables") if keep_points else None
+    rows = _stored_rows(stored, keys, keep, notice)
     todo = [(key, document) for key, (_, document) in zip(keys, points) if key not in rows]
     resumed = len(rows)
-    keep = str(folder / "point-tables") if keep_points else None
     path = str(the_study.path or f"{the_study.name}.toml")
     arguments = (path, keep, the_study.allowed_folders)
-    done = resumed
-    if progress:
-        progress(done, len(points))
-    if todo and (workers == 1 and not scheduler):
-        finished = ((key, run_point(document, *arguments)) for key, document in todo)
-    elif todo and scheduler:
-        finished = _dask_rows(todo, scheduler, arguments)
-    else:
-        finished = _local_rows(todo, workers or os.cpu_count() or 1, arguments) if todo else ()
+    done, finished, client = resumed, (), None
     try:
+        if todo and scheduler is not None:  # the scheduler is probed and has a worker before the first point
+            client = cluster.client_of(scheduler, worker_seconds or cluster.WORKER_SECONDS)
+        if progress:
+            progress(done, len(points))
+        if todo and workers == 1 and client is None:
+            finished = ((key, run_point(document, *arguments)) for key, document in todo)
+        elif client is not None:
+            finished = _dask_rows(client, todo, arguments)
+        elif todo:
+            finished = _local_rows(todo, workers or os.cpu_count() or 1, arguments)
         for key, row in finished:
             rows[key] = _store(stored, key, row)
             done += 1
@@ -380,7 +379,9 @@ def run_sweep(the_study, out, workers=None, scheduler=None, keep_points=False, p
         raise Interrupted(kept, len(points), stored) from None
     finally:
         if hasattr(finished, "close"):
-            finished.close()  # ends the workers (or the client) now, not when the generator is collected
+            finished.close()  # ends the workers (or cancels the cluster's queue) now, not when collected
+        if client is not None:
+            client.close()
     table = []
     for (values, _), key in zip(points, keys):
         row = {axis.name: value for axis, value in zip(the_study.axes, values)}
@@ -389,6 +390,25 @@ def run_sweep(the_study, out, workers=None, scheduler=None, keep_points=False, p
         table.append(row)
     _write(folder, the_study, table, resumed)
     return table, resumed
+
+
+def _stored_rows(stored, keys, keep, notice):
+    """The rows already stored, by key; a damaged one is left out (run again), and so is, when tables are
+    kept, a point that has none although its status gives it tables (a sweep first run without --keep-points)."""
+    rows, untabled = {}, 0
+    for key in keys:
+        row = stored_row(stored / f"{key}.json")
+        if row is not None and keep is not None and row["status"] in TABLED and \
+                not (Path(keep) / key / "summary.json").is_file():
+            untabled += 1
+            continue
+        if row is not None:
+            rows[key] = row
+    if untabled and notice:
+        many = untabled > 1
+        notice(f"--keep-points: {untabled} stored point{'s' if many else ''} {'have' if many else 'has'} no tables under "
+               f"{keep}; {'they are' if many else 'it is'} run again to write them")
+    return rows
 
 
 def _store(stored, key, row):

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-ORCHESTRATION = {"plan", "families", "compute", "run", "sweep"}
+ORCHESTRATION = {"plan", "families", "compute", "run", "sweep", "cluster"}
 # a stage and the parts of simulate it must not import
 FORBIDDEN = {
     "scene": {"solvers", "output"} | ORCHESTRATION,

@@ -43,8 +43,10 @@ def _comparable(table):
 def test_vary_reads_ranges_and_lists_and_names_what_is_wrong():
     assert sweep.parse_vary("eps=0:0.5:3").values == (0.0, 0.25, 0.5)
     assert sweep.parse_vary("rod.length = 1,2.5").values == (1.0, 2.5)
-    assert sweep.parse_vary("x=2:9:1").values == (2.0,)
+    assert sweep.parse_vary("x=2:2:1").values == (2.0,)
+    assert sweep.parse_vary("x=0.1:0.4:13").values[-1] == 0.4  # STOP itself, not 0.1 + 0.3 rounded
     for bad, message in (("eps", "NAME=START"), ("eps=0:1", "START:STOP:COUNT"), ("eps=0:1:2.5", "whole number"),
+                         ("x=1:2:1", r"^--vary x=1:2:1: COUNT = 1 gives START \(1\) alone and drops STOP \(2\)"),
                          ("eps=0:1:0", "whole number"), ("eps=a,b", "expected a number"),
                          ("eps=inf:1:2", "finite number"), ("eps=0,nan", "finite number")):
         with pytest.raises(SceneError, match=message):
@@ -126,6 +128,8 @@ def test_a_scene_file_carries_its_own_sweep_table_and_runs_as_a_scene(tmp_path):
     assert main(["scene", str(path), "--out", str(tmp_path / "scene")]) == 0  # the base point; [sweep] is not a scene key
     with pytest.raises(SceneError, match="expected a list of numbers"):
         sweep.study(_study(tmp_path, STUDY + '\n[sweep]\namp = "fast"\n', "bad"))
+    with pytest.raises(SceneError, match=r"\[sweep\] amp: .*'0:1:1' \(COUNT = 1 gives START \(0\) alone and drops STOP"):
+        sweep.study(_study(tmp_path, STUDY + '\n[sweep]\namp = "0:1:1"\n', "stepped"))
 
 
 def test_nothing_to_vary_is_refused(tmp_path, capsys):
@@ -137,7 +141,7 @@ def test_the_shipped_study_varies_the_amplitude_and_the_initial_curvature():
     the_study = sweep.study(SCENES / "critical_length_sweep.toml")
     names = {a.name: a.values for a in the_study.axes}
     assert names["eps"][0] == 0 and names["eps"][-1] == 0.5
-    assert names["solution.initial_curvature"][0] == 0.1 and names["solution.initial_curvature"][-1] == pytest.approx(0.4)
+    assert names["solution.initial_curvature"][0] == 0.1 and names["solution.initial_curvature"][-1] == 0.4
     assert "stability" in the_study.want
 
 
@@ -148,6 +152,25 @@ def test_keep_points_writes_each_points_folder_under_its_hash(tmp_path):
         assert (tmp_path / "kept" / "twisted" / "point-tables" / row["point"] / "summary.json").is_file()
     plain, _ = sweep.run_sweep(the_study, tmp_path / "plain", workers=1)
     assert not (tmp_path / "plain" / "twisted" / "point-tables").exists()
+
+
+def test_keep_points_on_a_resumed_sweep_runs_the_points_that_have_no_tables(tmp_path, capsys):
+    command = ["sweep", str(_study(tmp_path)), "--vary", "amp=0,0.2,1.5", "--workers", "1", "--out", str(tmp_path / "o")]
+    assert main(command) == 1  # amp = 1.5 makes B reach zero: refused, a point without tables
+    first = list(csv.DictReader((tmp_path / "o" / "twisted" / "sweep.csv").open()))
+    capsys.readouterr()
+    assert main(command + ["--keep-points"]) == 1
+    tables = tmp_path / "o" / "twisted" / "point-tables"
+    out = capsys.readouterr().out
+    assert f"--keep-points: 2 stored points have no tables under {tables}; they are run again to write them" in out
+    assert "3 points (1 from an earlier run)" in out  # the refused row is resumed: it has no tables to write
+    assert sorted(p.name for p in tables.iterdir()) == sorted(r["point"] for r in first if r["status"] == "ok")
+    again = list(csv.DictReader((tmp_path / "o" / "twisted" / "sweep.csv").open()))
+    assert [{k: v for k, v in r.items() if k != "seconds"} for r in again] == \
+        [{k: v for k, v in r.items() if k != "seconds"} for r in first]
+    assert main(command + ["--keep-points"]) == 1
+    out = capsys.readouterr().out
+    assert "--keep-points" not in out and "3 points (3 from an earlier run)" in out
 
 
 # --- resuming after every kind of change and damage (issue 26) ------------------------------------
