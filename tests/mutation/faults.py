@@ -40,6 +40,7 @@ BEYOND = "tests/checks/test_beyond.py"
 FINGERPRINTS = "tests/checks/test_baseline.py"
 SWEEP = "tests/simulate/test_sweep.py"
 SWEEP_SIGNALS = "tests/simulate/test_sweep_signals.py"
+SWEEP_SCHEDULER = "tests/simulate/test_sweep_scheduler.py"
 API = "tests/test_api.py"
 NAMES_AND_FILES = "tests/simulate/test_names_and_files.py"
 VERDICTS = "tests/simulate/test_verdicts.py"
@@ -318,6 +319,10 @@ FAULTS = (
           "folder = Path(out).absolute() / the_study.name", "folder = Path(out) / the_study.name", (SWEEP,)),
     Fault("sweep-worker-keeps-sigterm", "the workers keep the parent's SIGTERM handler", "simulate/sweep.py",
           "    signal.signal(signal.SIGTERM, signal.SIG_DFL)", "    pass", (SWEEP_SIGNALS,)),
+    Fault("sweep-probe-unbounded-handshake", "the --scheduler probe trusts Dask's connect timeout, which does not bound "
+          "the handshake (a port that never answers hangs)", "simulate/cluster.py",
+          "comm = await asyncio.wait_for(connect(address, timeout=seconds), seconds)",
+          "comm = await connect(address, timeout=seconds)", (SWEEP_SCHEDULER,)),
     # the API and the files a scene reads
     Fault("api-skips-check", "compute trusts a Scene made by dataclasses.replace", "simulate/compute.py",
           "asked = check(scene)  # however", "asked = scene  # however", (API,)),
