@@ -68,16 +68,20 @@ async def _identity(address, seconds):
     Dask's handshake and its `identity` reply. Raises SceneError for every way that fails."""
     from distributed.comm import connect
     from distributed.comm.registry import get_backend
+    from distributed.security import Security
 
     scheme, location = check_address(address)
+    arguments = Security().get_connection_args("client")  # TLS as dask's configuration sets it, as Client does
     try:
-        comm = await asyncio.wait_for(get_backend(scheme).get_connector().connect(location), seconds)
+        comm = await asyncio.wait_for(get_backend(scheme).get_connector().connect(location, **arguments), seconds)
     except (OSError, asyncio.TimeoutError) as error:  # refused, unreachable, or no host
         reason = "no answer" if isinstance(error, asyncio.TimeoutError) else _root_cause(error)
         raise _refusal(address, f"no scheduler answered within {seconds:g} s ({reason})") from None
+    except (TypeError, ValueError) as error:  # tls:// without a TLS configuration
+        raise _refusal(address, f"cannot be reached as given ({_first_line(error)})") from None
     comm.abort()  # it listens; now speak Dask to it
     try:
-        comm = await asyncio.wait_for(connect(address, timeout=seconds), seconds)
+        comm = await asyncio.wait_for(connect(address, timeout=seconds, **arguments), seconds)
         try:
             await asyncio.wait_for(comm.write({"op": "identity", "reply": True}), seconds)
             info = await asyncio.wait_for(comm.read(), seconds)
@@ -105,9 +109,11 @@ async def _identity(address, seconds):
 def client_of(address, worker_seconds=WORKER_SECONDS, answer_seconds=ANSWER_SECONDS):
     """A distributed.Client on the scheduler at `address` that has at least one worker, or a SceneError."""
     distributed = _distributed()
+    check_address(address)
+    address = address.strip()
     asyncio.run(_identity(address, answer_seconds))
     try:
-        client = distributed.Client(address.strip(), timeout=answer_seconds)
+        client = distributed.Client(address, timeout=answer_seconds)
     except (OSError, ValueError, TypeError, asyncio.TimeoutError) as error:  # it answered the probe a moment ago
         raise _refusal(address, f"no scheduler answered within {answer_seconds:g} s ({_first_line(error)})") from None
     try:
@@ -115,7 +121,7 @@ def client_of(address, worker_seconds=WORKER_SECONDS, answer_seconds=ANSWER_SECO
     except TimeoutError:
         client.close()
         raise _refusal(address, f"the scheduler has no worker after {worker_seconds:g} s: start one (dask worker "
-                                f"{address.strip()}) or wait longer (--worker-wait SECONDS)") from None
+                                f"{address}) or wait longer (--worker-wait SECONDS)") from None
     except BaseException:  # Ctrl-C while waiting: no client left behind
         client.close()
         raise
