@@ -106,12 +106,16 @@ async def _identity(address, seconds):
     return info
 
 
-def client_of(address, worker_seconds=WORKER_SECONDS, answer_seconds=ANSWER_SECONDS):
-    """A distributed.Client on the scheduler at `address` that has at least one worker, or a SceneError."""
+def client_of(address, worker_seconds=WORKER_SECONDS, answer_seconds=ANSWER_SECONDS, notice=None):
+    """A distributed.Client on the scheduler at `address` that has at least one worker, or a SceneError;
+    `notice` is told when the wait for a worker begins."""
     distributed = _distributed()
     check_address(address)
     address = address.strip()
-    asyncio.run(_identity(address, answer_seconds))
+    info = asyncio.run(_identity(address, answer_seconds))
+    if not info.get("workers") and notice:
+        notice(f"rods sweep --scheduler {address}: no worker yet; waiting up to {worker_seconds:g} s for one "
+               "(--worker-wait SECONDS)")
     try:
         client = distributed.Client(address, timeout=answer_seconds)
     except (OSError, ValueError, TypeError, asyncio.TimeoutError) as error:  # it answered the probe a moment ago

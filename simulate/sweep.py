@@ -342,7 +342,8 @@ def run_sweep(the_study, out, workers=None, scheduler=None, keep_points=False, p
               worker_seconds=None, notice=None):
     """Run every point not already in out/<name>/points, then write sweep.csv, sweep.json (and a figure).
     Each point's row is stored as it finishes, so an interrupted sweep (KeyboardInterrupt) keeps them all.
-    With keep_points, a stored point whose tables are missing is run again to write them (`notice` says so)."""
+    With keep_points, a stored point whose tables are missing is run again to write them; `notice` is told
+    so, and when a scheduler has no worker yet."""
     from . import cluster
 
     if scheduler is not None:
@@ -360,7 +361,7 @@ def run_sweep(the_study, out, workers=None, scheduler=None, keep_points=False, p
     done, finished, client = resumed, (), None
     try:
         if todo and scheduler is not None:  # the scheduler is probed and has a worker before the first point
-            client = cluster.client_of(scheduler, worker_seconds or cluster.WORKER_SECONDS)
+            client = cluster.client_of(scheduler, worker_seconds or cluster.WORKER_SECONDS, notice=notice)
         if progress:
             progress(done, len(points))
         if todo and workers == 1 and client is None:

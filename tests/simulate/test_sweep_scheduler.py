@@ -83,21 +83,22 @@ def _refused(tmp_path, capsys, address, *extra):
     assert not run.is_alive(), f"--scheduler {address}: no answer after {BOUND} s"
     status = ended[0]
     assert not isinstance(status, BaseException), f"--scheduler {address}: {type(status).__name__}: {status}"
-    err = capsys.readouterr().err.strip()
+    out, err = capsys.readouterr()
+    err = err.strip()
     assert status == 101 and len(err.splitlines()) == 1 and "Traceback" not in err
     assert not (tmp_path / "o" / "twisted" / "points").exists()  # no point was run
-    return err, seconds
+    return err, seconds, out
 
 
 def test_a_web_server_is_refused_for_not_speaking_dasks_protocol(tmp_path, capsys):
     with _web_server() as address:
-        err, seconds = _refused(tmp_path, capsys, address)
+        err, seconds, _ = _refused(tmp_path, capsys, address)
     assert err.startswith(f"error: rods sweep --scheduler {address}: does not speak Dask's protocol") and seconds < 5
 
 
 def test_a_port_that_never_answers_is_refused_after_five_seconds(tmp_path, capsys):
     with _silent_port() as address:
-        err, seconds = _refused(tmp_path, capsys, address)
+        err, seconds, _ = _refused(tmp_path, capsys, address)
     assert err == (f"error: rods sweep --scheduler {address}: accepted the connection but gave no Dask handshake "
                    f"within {cluster.ANSWER_SECONDS} s (not a Dask scheduler?)")
     assert cluster.ANSWER_SECONDS - 0.5 < seconds < cluster.ANSWER_SECONDS + 5
@@ -106,23 +107,25 @@ def test_a_port_that_never_answers_is_refused_after_five_seconds(tmp_path, capsy
 def test_a_scheduler_without_workers_is_refused_after_the_stated_wait(tmp_path, capsys):
     with _cluster(0) as local:
         address = local.scheduler_address
-        err, seconds = _refused(tmp_path, capsys, address, "--worker-wait", "1.5")
+        err, seconds, out = _refused(tmp_path, capsys, address, "--worker-wait", "1.5")
     assert err == (f"error: rods sweep --scheduler {address}: the scheduler has no worker after 1.5 s: start one "
                    f"(dask worker {address}) or wait longer (--worker-wait SECONDS)")
     assert 1.4 < seconds < 10
+    assert (f"rods sweep --scheduler {address}: no worker yet; waiting up to 1.5 s for one (--worker-wait SECONDS)"
+            in out.splitlines())
 
 
 def test_a_workers_address_is_refused_as_not_a_scheduler(tmp_path, capsys):
     with _cluster(1) as local:
         address = next(iter(local.workers.values())).address
-        err, _ = _refused(tmp_path, capsys, address)
+        err, _, _ = _refused(tmp_path, capsys, address)
     assert err.startswith(f"error: rods sweep --scheduler {address}: speaks Dask's protocol but is a Worker")
 
 
 @pytest.mark.parametrize("address", ["", "  "])
 def test_an_empty_address_is_refused_before_any_work(tmp_path, capsys, monkeypatch, address):
     monkeypatch.setattr(sweep, "grid", lambda *a: pytest.fail("work began"))
-    err, _ = _refused(tmp_path, capsys, address)
+    err, _, _ = _refused(tmp_path, capsys, address)
     assert err.startswith(f"error: rods sweep --scheduler {address!r}: an empty address (an unset shell variable?)")
 
 
