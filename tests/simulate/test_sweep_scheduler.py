@@ -141,3 +141,30 @@ def test_a_scheduler_with_a_worker_runs_the_sweep(tmp_path):
 def test_the_help_states_the_waits():
     text = " ".join(parser()._subparsers._group_actions[0].choices["sweep"].format_help().split())
     assert f"within {cluster.ANSWER_SECONDS} s" in text and f"(default: {cluster.WORKER_SECONDS})" in text
+
+
+def test_ctrl_c_while_waiting_for_a_worker_is_one_line_and_exit_130(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    from tests.simulate.test_sweep_signals import ROOT, _as_from_a_terminal
+
+    with _cluster(0) as local:
+        child = subprocess.Popen([sys.executable, "-m", "rods", "sweep", str(_study(tmp_path)), "--vary", "amp=0,0.1",
+                                  "--scheduler", local.scheduler_address, "--worker-wait", "60", "--out", str(tmp_path / "o")],
+                                 cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                 env={**os.environ, "PYTHONUNBUFFERED": "1"}, preexec_fn=_as_from_a_terminal)
+        try:
+            waiting = ""
+            while "no worker yet" not in waiting:  # the child is waiting for a worker
+                waiting = child.stdout.readline()
+                assert waiting or child.poll() is None, "the sweep ended before it waited"
+            child.send_signal(signal.SIGINT)
+            _, err = child.communicate(timeout=BOUND)
+        finally:
+            child.kill()
+    assert child.returncode == 130
+    assert err == (f"rods sweep: stopped by Ctrl-C: 0 of 2 points are stored under {tmp_path / 'o' / 'twisted' / 'points'}; "
+                   "the same command resumes from them\n")
