@@ -321,8 +321,8 @@ FAULTS = (
           "    signal.signal(signal.SIGTERM, signal.SIG_DFL)", "    pass", (SWEEP_SIGNALS,)),
     Fault("sweep-probe-unbounded-handshake", "the --scheduler probe trusts Dask's connect timeout, which does not bound "
           "the handshake (a port that never answers hangs)", "simulate/cluster.py",
-          "comm = await asyncio.wait_for(connect(address, timeout=seconds), seconds)",
-          "comm = await connect(address, timeout=seconds)", (SWEEP_SCHEDULER,)),
+          "comm = await asyncio.wait_for(connect(address, timeout=seconds, **arguments), seconds)",
+          "comm = await connect(address, timeout=seconds, **arguments)", (SWEEP_SCHEDULER,)),
     # the API and the files a scene reads
     Fault("api-skips-check", "compute trusts a Scene made by dataclasses.replace", "simulate/compute.py",
           "asked = check(scene)  # however", "asked = scene  # however", (API,)),
