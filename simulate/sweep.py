@@ -50,8 +50,8 @@ def _range(where, start, stop, count):
         raise SceneError(where, f"COUNT must be a whole number from 1 to {MAX_POINTS}, got {count!r}")
     if count == 1:
         if start != stop:  # START:STOP:1 read as a step of 1 would run START and drop STOP without a word
-            raise SceneError(where, f"COUNT = 1 gives START ({start:g}) alone and drops STOP ({stop:g}); COUNT is how "
-                                    f"many values, ends included ({start:g}:{stop:g}:2 gives {start:g}, {stop:g})")
+            raise SceneError(where, f"COUNT = 1 gives START ({start:.15g}) alone and drops STOP ({stop:.15g}); COUNT is how "
+                                    f"many values, ends included ({start:.15g}:{stop:.15g}:2 gives {start:.15g}, {stop:.15g})")
         return (float(start),)
     inner = tuple(float(start) + (float(stop) - float(start)) * k / (count - 1) for k in range(count - 1))
     return inner + (float(stop),)  # STOP itself, not START + (STOP - START) rounded
