@@ -15,11 +15,17 @@ def status_of(summary, strict_tolerance=False):
     return EXIT_OK
 
 
-def files_of(result):
-    """name -> content of every file of the scene's folder."""
+def summary_of(result):
+    """The summary as summary.json holds it: strict JSON, a non-finite number written as null and named."""
     summary, replaced = strict_json(result.summary)
     if replaced:
         summary["warnings"].append(f"not finite, written as null: {', '.join(replaced)}")
+    return summary
+
+
+def files_of(result):
+    """(name -> content of every file of the scene's folder, the summary)."""
+    summary = summary_of(result)
     files = {f"{name}.csv": csv_text(header, columns) for name, (header, columns) in result.tables.items()}
     if result.figure is not None:
         files["figure.png"] = result.figure

@@ -172,7 +172,7 @@ def run_point(document, name, keep=None, allowed_folders=()):
     """Run one point in this process; its row (never raises for a point that fails). `name` is the
     scene file's path (absolute, so that files it names are found from any worker)."""
     from .compute import compute
-    from .run import files_of, status_of
+    from .run import files_of, status_of, summary_of
     from .scene.schema import from_document
     from .output.files import write_folder
 
@@ -182,8 +182,10 @@ def run_point(document, name, keep=None, allowed_folders=()):
         if keep is None:
             scene = _without_figure(scene)
         result = compute(scene)
-        files, summary = files_of(result)
-        if keep is not None:
+        if keep is None:  # the tables are formatted only when they are kept (a 1301-row table costs about 14 ms)
+            summary = summary_of(result)
+        else:
+            files, summary = files_of(result)
             write_folder(Path(keep) / key_of(document), files)
     except SceneError as error:
         return {"status": "refused", "message": str(error), "verdict": None, "warnings": 0,
