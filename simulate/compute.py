@@ -283,10 +283,38 @@ def closed_rod(scene, fields, moment=None):
                                       fields.tension, scene.torsional_moment if moment is None else moment)
 
 
+def _field_label(scene, field):
+    """Where the scene gives a closed rod's field, and its value (for a refusal)."""
+    if field == "torsional_moment":
+        return f"[rod] torsional_moment = {scene.torsional_moment:g}"
+    if field == "twisting":
+        return f"[rod] twisting = {scene.twisting.text!r}"
+    if scene.family == "ring":
+        settings = scene.settings
+        if field == "curvature":
+            return f"[solution] curvature = {settings['curvature']:g}"
+        source = getattr(scene.bending, "source", None)  # a constant [rod] bending turned into c0
+        return (f"[rod] bending = {source!r}" if source is not None else
+                "[solution] " + ", ".join(f"{k} = {settings[k]:g}" for k in ("a0", "b0", "c0") if k in settings))
+    return f"[rod] bending = {scene.bending.text!r}"
+
+
+def natural_closed_rod(scene, fields):
+    """The closed rod in natural units (closed_stability.in_natural_units) and those units, refused naming its
+    fields where float64 cannot decide its stability (closed_stability.representable): quickly, before the solve."""
+    try:
+        rod, units = closed_stability.in_natural_units(closed_rod(scene, fields))
+        closed_stability.representable(rod)
+    except closed_stability.NotRepresentable as refused:
+        raise SceneError(f"scene {scene.name}: " + "; ".join(_field_label(scene, f) for f in refused.fields),
+                         f"stability: {refused.reason}") from None
+    return rod, units
+
+
 def closed_equilibrium(scene, rod):
     """Refuse a closed scene that is not a closed equilibrium: its tangents must close and F be constant in space."""
     sampled = closed_stability.sample(rod, 4096)
-    gap = float(numpy.linalg.norm(numpy.sum(sampled.frame[:, :, 2], axis=0) * sampled.weight)) / scene.length
+    gap = float(numpy.linalg.norm(numpy.sum(sampled.frame[:, :, 2], axis=0) * sampled.weight)) / rod.length
     spread = float(numpy.max(numpy.linalg.norm(sampled.force - sampled.force.mean(axis=0), axis=1)))
     # relative to the larger of the force itself and the bending scale: a large M3 makes F large, and
     # its rounding with it
@@ -341,9 +369,13 @@ def twist_per_moment(scene, unit=1.0):
 
 def closed_rod_stability(state):
     scene, fields = state.scene, state.fields
-    rod = closed_rod(scene, fields)
+    rod, units = natural_closed_rod(scene, fields)
     gap_closure, spread = closed_equilibrium(scene, rod)
-    found = closed_stability.spectral(rod)
+    try:
+        found = closed_stability.spectral(rod)
+    except closed_stability.NotRepresentable as refused:
+        raise SceneError(f"scene {scene.name}: " + "; ".join(_field_label(scene, f) for f in refused.fields),
+                         f"stability: {refused.reason}") from None
     count, low, distance, gap = monodromy_check(rod, found)
     values = {"closed": found, "closure_gap_relative": gap_closure, "force_spread_relative": spread,
               "monodromy_count": count, "lower_bound": low, "monodromy_gap": gap}
@@ -355,12 +387,19 @@ def closed_rod_stability(state):
     if K is not None:
         mean_b = float(numpy.mean(fields.bending(numpy.linspace(0, scene.length, 1024, endpoint=False))))
         bound = CRITICAL_BOUND * mean_b * K
-        pencil = {}
-        critical, error, _ = closed_stability.critical_torsional_moment(lambda m: closed_rod(scene, fields, m), bound,
-                                                                        pencil=pencil, unit=mean_b * K)
+        pencil = {"units": units}
+        at = lambda m: dataclasses.replace(rod, torsional_moment=m)  # M3 in natural units
+        natural = lambda moment: moment / units.stiffness * units.length
+        critical, error, _ = closed_stability.critical_torsional_moment(at, natural(bound), pencil=pencil,
+                                                                        unit=natural(mean_b * K))
+        if critical is not None and not (numpy.isfinite(critical) and numpy.isfinite(error)):
+            raise SceneError(f"scene {scene.name}: {_field_label(scene, 'torsional_moment')}",
+                             f"stability: the critical torsional moment is {critical:g} +- {error:g} in float64")
+        critical = critical if critical is None else units.moment(critical)
+        error = error if critical is None else units.moment(error)
         if critical == 0:  # unstable (or neutral) at M3 = 0 already: there is no threshold to lose
             critical, error = None, None
-            state.warnings.append("stability: the ring is unstable (or neutral) already at M3 = 0 (e.g. more than one turn): "
+            state.warnings.append("stability: the ring is unstable (or neutral) already at M3 = 0 (e.g. more than one turn, or C / B near 0, neutral to rounding): "
                                   "critical_torsional_moment is null, there is no threshold")
         values.update(critical=critical, critical_error=error, critical_bound=bound, pencil=pencil)
         values.update(twist_per_moment=twist_per_moment(scene, fields.unit))
@@ -386,9 +425,12 @@ def closed_ring_figure(state):
     critical = values["critical"]
     reference = critical if critical else michell
     moments = numpy.linspace(0.0, RING_FIGURE_REACH * reference, RING_FIGURE_POINTS)
-    curves = closed_stability.eigenvalue_curves(values["pencil"], moments)
+    units = values["pencil"]["units"]
+    curves = closed_stability.eigenvalue_curves(values["pencil"], moments / units.stiffness * units.length)
     shown = scene.torsional_moment if scene.torsional_moment > reference else RING_FIGURE_PAST * reference
-    _, points, displacement = closed_stability.lowest_mode(closed_rod(scene, fields, shown), values["pencil"]["modes"])
+    rod, _ = closed_stability.in_natural_units(closed_rod(scene, fields, shown))
+    _, points, displacement = closed_stability.lowest_mode(rod, values["pencil"]["modes"])
+    points = points * units.length
     return closed_ring_png(scene, moments, curves, michell, critical, shown, points, displacement)
 
 

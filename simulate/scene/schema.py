@@ -212,7 +212,7 @@ def from_document(data, path="scene.toml", allowed_folders=()):
         if set(frame) != {"tangent", "normal"}:
             raise SceneError(where, "needs both tangent and normal")
         frame = (frame["tangent"], frame["normal"])
-    scene = Scene(path, rod["length"], rod.get("bending", "1"), rod.get("twisting"), rod.get("torsional_moment", 0.0),
+    scene = Scene(path, rod["length"], rod.get("bending"), rod.get("twisting"), rod.get("torsional_moment", 0.0),
                   family, settings, tuple(want), output.get("samples", 1001), output.get("tolerance", 1e-10),
                   solution.get("expect", "equilibrium"), frame, solution.get("initial_position"),
                   data.get("parameters", {}), output.get("max_nodes", MAX_NODES), allowed_folders, data.get("units"))
@@ -242,12 +242,7 @@ def check(scene):
                           formula=key in ("bending", "twisting"))
            for key, dimension in scene_units.ROD_FIELDS.items()}
     length = float(_number(f"{label}: [rod] length", rod["length"], positive=True))
-    bending = _stiffness(f"{label}: [rod] bending", rod["bending"], parameters, units)
-    if family == "ring" and bending.text != "1" and _homogeneous_ring(family, bending, settings):
-        settings["c0"] = _ring_c0(label, float(bending(0.0)), settings["curvature"])
-        bending = _profile(f"{label}: [rod] bending", "1", parameters)
-    if family in BRINGS_ITS_OWN_B and bending.text != "1":
-        raise SceneError(f"{label}: [rod] bending", f"the {family} family takes B(s) from {BRINGS_ITS_OWN_B[family]}")
+    bending = _bending(label, family, rod["bending"], parameters, units, settings)
     twisting = None if rod["twisting"] is None else _stiffness(f"{label}: [rod] twisting", rod["twisting"], parameters,
                                                                 units, orders=2, symbol="C")
     moment = float(_number(f"{label}: [rod] torsional_moment", rod["torsional_moment"]))
@@ -322,8 +317,45 @@ def _position(where, value, units):
     return _vector(where, [_in_units(where, x, units, scene_units.LENGTH) for x in value])
 
 
-def _ring_c0(label, bending, curvature):
-    """c0 = B K^2 of (ring) with a0 = b0 = 0 (B = c0 / K^2), refused where float64 cannot hold it."""
+class FamilyBending(Profile):
+    """The [rod] bending of a family that brings its own B (ring, lancret, design) when none is given: B = 1
+    stands in for it, and is told apart from a bending = "1" that the scene does give. `source`: the constant
+    [rod] bending a homogeneous ring was given (its c0 = B K^2), or None."""
+
+    def __init__(self, where, source=None):
+        super().__init__(parse("1", {}, where), "1", where)
+        self.source = source
+
+
+def _bending(label, family, given, parameters, units, settings):
+    """[rod] bending as a Profile. A family that brings its own B takes none (FamilyBending), except that a
+    ring takes a constant B with its curvature alone: the homogeneous ring, c0 = B K^2 (settings gains c0)."""
+    where = f"{label}: [rod] bending"
+    if given is None or isinstance(given, FamilyBending):
+        if family not in BRINGS_ITS_OWN_B:
+            raise SceneError(f"{label}: [rod]", "missing key 'bending'")
+        return given if isinstance(given, FamilyBending) else FamilyBending(where)
+    bending = _stiffness(where, given, parameters, units)
+    if family not in BRINGS_ITS_OWN_B:
+        return bending
+    stiffness_keys = sorted({"a0", "b0", "c0"} & set(settings))
+    if family == "ring" and stiffness_keys:  # whatever its spelling ("1", "1.0", "2/2"): B is given twice
+        raise SceneError(where, f"{bending.text!r} and [solution] {', '.join(stiffness_keys)} both give the ring's B: give "
+                                "either a constant bending with curvature alone (the homogeneous ring, c0 = B K^2) or "
+                                "a0, b0, c0 without bending ((ring): B = a0 cos Ks + b0 sin Ks + c0 / K^2)")
+    if _homogeneous_ring(family, bending, settings):
+        settings["c0"] = _ring_c0(label, bending, settings["curvature"])
+        return FamilyBending(where, source=bending.text)
+    raise SceneError(where, f"the {family} family takes B(s) from {BRINGS_ITS_OWN_B[family]}")
+
+
+def _ring_c0(label, profile, curvature):
+    """c0 = B K^2 of (ring) with a0 = b0 = 0 (B = c0 / K^2), refused where B is not positive or float64
+    cannot hold c0."""
+    bending = float(profile(0.0))
+    if not bending > 0:
+        raise SceneError(f"{label}: [rod] bending", f"{profile.text!r} is not positive (B = {bending:g}): a ring's "
+                                                    "stiffness B = c0 / K^2 must be > 0")
     try:
         c0 = bending * curvature ** 2
     except OverflowError:

@@ -71,6 +71,86 @@ class ClosedStability:
     index_settled: bool = True  # False: the count moved with the last doubling of the modes (index is a lower bound)
 
 
+class NotRepresentable(Exception):
+    """The closed rod's numbers are beyond what float64 can decide; `fields` names the inputs ("bending",
+    "twisting", "curvature", "torsional_moment") that make it so, the message says what fails."""
+
+    def __init__(self, fields, reason):
+        super().__init__(reason)
+        self.fields, self.reason = tuple(fields), reason
+
+
+@dataclass
+class NaturalUnits:
+    """The units of in_natural_units: length L / 2 pi (the radius of a one-turn ring) and stiffness <B>."""
+    length: float
+    stiffness: float
+
+    def moment(self, natural):
+        """A torsional moment in natural units (M3 L / (2 pi <B>)) back in the rod's own."""
+        return natural * self.stiffness / self.length
+
+
+def in_natural_units(rod):
+    """The rod in units of length l = L / 2 pi and of stiffness <B> (x -> x / l, B, C -> B / <B>, C / <B>,
+    k_F -> k_F l, F -> F l^2 / <B>, M3 -> M3 l / <B>): a change of units, under which the normalised
+    eigenvalues do not move, that keeps a B or C near float64's edges (1e300, 1e-300) from overflowing
+    the second variation; only the ratios (C / B, M3 l / B) stay. Returns (the rod, NaturalUnits)."""
+    ell = rod.length / (2 * numpy.pi)
+    with numpy.errstate(all="ignore"):
+        values = numpy.asarray(rod.bending(numpy.arange(1024) * (rod.length / 1024)), dtype=float)
+        top = float(numpy.max(values))
+        stiffness = top * float(numpy.mean(values / top))  # the mean without overflowing its sum
+    if not (numpy.isfinite(stiffness) and stiffness > 0):
+        raise NotRepresentable(("bending",), f"the mean bending stiffness <B> = {stiffness:g} is not a positive float64")
+
+    def bending(x, order=0):
+        return rod.bending(ell * x) / stiffness if order == 0 else rod.bending(ell * x, 1) / stiffness * ell
+
+    return ClosedRod(2 * numpy.pi, bending, lambda x: rod.twisting(ell * x) / stiffness,
+                     lambda x: rod.curvature(ell * x) * ell, lambda x: rod.curvature_d1(ell * x) * ell * ell,
+                     lambda x: rod.tension(ell * x) * ell / stiffness * ell,
+                     rod.torsional_moment / stiffness * ell), NaturalUnits(ell, stiffness)
+
+
+def representable(rod):
+    """NotRepresentable unless the rod (in natural units) can be decided in float64: its fields and the second
+    variation finite where they are sampled, and its rounding floor on the first START_MODES modes below
+    some eigenvalue that could decide the verdict (the floor only grows with the modes, so otherwise no
+    mode count could decide it: a stiffness ratio C / B near 1e13 or beyond)."""
+    points = numpy.arange(points_for(START_MODES)) * (rod.length / points_for(START_MODES))
+    with numpy.errstate(all="ignore"):
+        for field, values in (("bending", rod.bending(points)), ("bending", rod.bending(points, 1)),
+                              ("twisting", rod.twisting(points)), ("curvature", rod.curvature(points)),
+                              ("curvature", rod.curvature_d1(points)), ("bending", rod.tension(points)),
+                              ("torsional_moment", numpy.array([rod.torsional_moment]))):
+            if not numpy.all(numpy.isfinite(values)):
+                raise NotRepresentable((field,), f"its {field} is not finite in float64 on the ring's natural scale "
+                                                 "(lengths in L / 2 pi, stiffnesses in <B>)")
+        sampled = sample(rod, points_for(START_MODES))
+        if not (numpy.all(numpy.isfinite(sampled.density)) and numpy.all(numpy.isfinite(sampled.force))):
+            raise NotRepresentable(("twisting", "torsional_moment", "curvature"),
+                                   "the second variation's entries overflow float64 (C / B, M3 L / (2 pi B) or K L / 2 pi "
+                                   "beyond 1e150)")
+        ratio = float(numpy.max(rod.twisting(points)) / numpy.min(rod.bending(points)))
+        try:
+            values, _ = constrained_spectrum(sampled, START_MODES)
+            low = lower_bound(sampled)
+        except numpy.linalg.LinAlgError as failed:
+            raise NotRepresentable(("twisting", "bending"), f"C / B up to {ratio:.3g}: the eigensolver fails on the second "
+                                                            f"variation in float64 ({failed}; are B and C in the same "
+                                                            "units?)") from None
+    if not numpy.all(numpy.isfinite(values)):
+        raise NotRepresentable(("twisting", "torsional_moment"), "the second variation's eigenvalues are not finite in float64")
+    floor = rounding_floor(values)
+    if values[0] <= floor and low >= -floor:  # every eigenvalue that could decide lies within rounding of 0
+        raise NotRepresentable(("twisting", "bending"), (
+            f"C / B up to {ratio:.3g}: the rounding of the second variation on its first {START_MODES} Fourier modes, "
+            f"2 eps |A| = {floor:.3g} times the scale (2 pi / L)^2 <B>, covers every eigenvalue that could decide "
+            f"stability (the lowest lies in [{low:.3g}, {values[0]:.3g}]) and grows with the modes: float64 cannot "
+            "decide it (are B and C in the same units?)"))
+
+
 def turning_angle(curvature, length, points):
     """theta(s) = int_0^s k_F on a uniform periodic grid: mean rate times s plus the FFT antiderivative of the rest."""
     values = curvature(points)
@@ -278,6 +358,9 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
         sampled = sample(rod, points_for(modes))
         forms = real_forms(sampled, modes)
         values, _ = constrained_spectrum(sampled, modes, forms=forms)
+        if not numpy.all(numpy.isfinite(values)):
+            raise NotRepresentable(("twisting", "torsional_moment"), f"the second variation's eigenvalues on {modes} "
+                                                                     "Fourier modes are not finite in float64")
         spectra[modes] = values[:EIGENVALUES_REPORTED]
         floor = rounding_floor(values)
         wanted = target * max(1.0, abs(values[0]))
@@ -304,9 +387,11 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
         note = f"the lowest eigenvalues moved by {error:.3g} from {modes // 2} to {modes} modes (limit {limit})"
     if index and near_zero:
         nearest = float(values[numpy.argmin(numpy.abs(values))])
+        # an upper bound only where the count is settled: modes not kept may add eigenvalues below 0 otherwise
+        reach = (f"so the index {index} may be up to {index + near_zero}" if index == half else
+                 "their sign is undecided, and the count is not settled (below), so no upper bound on the index is known")
         note = (note + "; " if note else "") + (f"unstable: {index} eigenvalues below -{error:.3g}; {near_zero} more within "
-                                                f"the error of 0 (e.g. {nearest:.3g}: a mode at its threshold), so the index "
-                                                f"{index} may be up to {index + near_zero}")
+                                                f"the error of 0 (e.g. {nearest:.3g}: a mode at its threshold); {reach}")
     if index != half:  # Ritz values bound the true eigenvalues from above: their count below 0 bounds the index from below
         note = (note + "; " if note else "") + (f"the index is not settled on the modes kept: {index} eigenvalues below "
                                                 f"-{error:.3g} on {modes} modes, {half} on {modes // 2}; the rod is unstable "
@@ -372,6 +457,14 @@ class CountBudget(Exception):
     """The monodromy count would need more than COUNT_WORK steps times points."""
 
 
+def count_budget_message(steps, points):
+    """Why the count stops: `points` contour points (those evaluated and the batch it was about to evaluate),
+    each shot with `steps` RK4 steps, exceed COUNT_WORK."""
+    shown = lambda n: f"{n}" if n < 10 ** 12 else f"{float(n):.3g}"  # a step count can have hundreds of digits
+    return (f"the monodromy count needs {shown(steps)} RK4 steps on each of at least {points} contour points, "
+            f"{shown(steps * points)} steps x points, over its budget of {COUNT_WORK}")
+
+
 def jacobi_system(sampled):
     """The lambda-free part of X' = (A0 - lambda E) X, X = (u, p, c, mu), at the sample points: (Q, 12, 12).
 
@@ -432,8 +525,12 @@ def shooting_matrix(rod, eigenvalues, steps):
 def shooting_steps(rod, lowest, norm=STEP_NORM):
     sampled = sample(rod, 512)
     system, factor = jacobi_system(sampled)
-    size = float(numpy.max(numpy.linalg.norm(system, 2, axis=(1, 2)))) + abs(lowest) * sampled.scale * factor
-    return max(256, int(numpy.ceil(rod.length * size / norm)))
+    with numpy.errstate(all="ignore"):
+        size = float(numpy.max(numpy.linalg.norm(system, 2, axis=(1, 2)))) + abs(lowest) * sampled.scale * factor
+        steps = rod.length * size / norm
+    if not numpy.isfinite(steps):
+        raise CountBudget(f"the Jacobi system's norm is {size:g} in float64: no step count can shoot it")
+    return max(256, int(numpy.ceil(steps)))
 
 
 COUNT_RESOLUTION = 1e-6  # the count's contour crosses the real axis no closer to 0 than this (normalised)
@@ -460,6 +557,8 @@ def count_below(rod, gap=COUNT_RESOLUTION, steps=None):
     contour points).
     """
     low = lower_bound(sample(rod, 512)) * 1.05 - gap
+    if not numpy.isfinite(low):
+        raise CountBudget(f"the monodromy count's lower bound on the eigenvalues is {low:g} in float64 (a C / B near 0?)")
     if low >= -gap:
         return 0, low, 0.0, 0
     steps = steps or shooting_steps(rod, low, COUNT_STEP_NORM)
@@ -469,10 +568,14 @@ def count_below(rod, gap=COUNT_RESOLUTION, steps=None):
     def values_at(angles):
         evaluated["points"] += angles.size
         if steps * evaluated["points"] > COUNT_WORK:  # a soft C or a large M3 makes the Jacobi system stiff
-            raise CountBudget(f"the monodromy count needs {steps} steps on more than {evaluated['points'] - angles.size} "
-                              f"contour points, over its budget of {COUNT_WORK} steps times points")
+            raise CountBudget(count_budget_message(steps, evaluated["points"]))
         circle = centre + radius * numpy.exp(1j * angles)
-        return numpy.linalg.det(shooting_matrix(rod, circle, steps)) / circle ** len(ZERO_MODES)
+        with numpy.errstate(all="ignore"):
+            determinants = numpy.linalg.det(shooting_matrix(rod, circle, steps)) / circle ** len(ZERO_MODES)
+        if not numpy.all(numpy.isfinite(determinants)) or not numpy.all(determinants != 0):
+            raise CountBudget(f"the monodromy determinant D(lambda) / lambda^4 is not a finite nonzero float64 on the "
+                              f"count's contour (radius {radius:.3g}): its phase cannot be followed")
+        return determinants
 
     def refined(angles, values, everywhere):
         increments = numpy.abs(numpy.angle(values[1:] / values[:-1]))

@@ -1,5 +1,6 @@
 """`want = ["stability"]` on closed scenes: Michell's ring, an inhomogeneous ring, dna_ring, and bad input."""
 import math
+import re
 from pathlib import Path
 
 import numpy
@@ -72,14 +73,19 @@ def test_an_open_rod_keeps_the_clamped_test():
     assert "closed_stable" not in summary and "clamped_stable" in summary
 
 
-def test_a_soft_twisting_stiffness_ends_the_monodromy_count_at_its_budget_with_a_warning():
-    """C = 1e-6 makes the Jacobi system stiff: the second method stops at its budget (named), the
-    Rayleigh-Ritz verdict stands (Michell's threshold does not depend on C), no MemoryError."""
-    text = (SCENES / "michell.toml").read_text().replace('twisting = "1.4"', 'twisting = "1e-6"')
-    summary = rods.compute(rods.loads(text, "soft.toml")).summary
+@pytest.mark.parametrize("twisting", ["1e-3", "1e-6"])
+def test_a_soft_twisting_stiffness_ends_the_monodromy_count_at_its_budget_with_a_warning(twisting):
+    """C = 1e-3, 1e-6 make the Jacobi system stiff: the second method stops at its budget (named, with numbers
+    that add up: steps x points, above the budget), the Rayleigh-Ritz verdict stands (Michell's threshold does
+    not depend on C), no MemoryError. The message read "47502 steps on more than 0 contour points"."""
+    text = (SCENES / "michell.toml").read_text().replace('twisting = "1.4"', f'twisting = "{twisting}"')
+    summary = rods.compute(rods.loads(text, "soft.toml"), want=["stability"]).summary
     assert summary["closed_stable"] is True and summary["constrained_index"] == 0
     assert summary["constrained_index_by_monodromy"] is None
-    assert any("over its budget of 4194304 steps times points" in warning for warning in summary["warnings"])
+    found = [re.search(r"needs (\d+) RK4 steps on each of at least (\d+) contour points, (\d+) steps x points, "
+                       r"over its budget of (\d+)", warning) for warning in summary["warnings"]]
+    steps, points, product, budget = [int(n) for n in next(m for m in found if m).groups()]
+    assert steps * points == product > budget == 4194304 and points >= 128 and steps > budget // points
 
 
 def test_a_closed_rods_stability_is_reachable_from_the_result():
