@@ -336,15 +336,42 @@ def test_constants_such_as_e_are_enclosed_like_numbers(bending, verdict):
 @pytest.mark.parametrize("rod, solution, named", [
     ('length = 6.283185307179586e-200\nbending = "1e300"', "curvature = 1e200", r"\[solution\] curvature: .*c0 = B K\^2 .* overflows"),
     ('length = 6.283185307179586e300\nbending = "1e-300"', "curvature = 1e-300", r"\[solution\] curvature: .*underflows to 0"),
-    ('length = 6.283185307179586\nbending = "1"\ntwisting = "1e-320"', "curvature = 1", r"stability: the linear algebra failed"),
+    ('length = 6.283185307179586\nbending = "1"\ntwisting = "1e-320"', "curvature = 1",
+     r"\[rod\] twisting = '1e-320'; \[rod\] bending = '1': stability: C / B up to 1e-320"),
+    # a minicircle in SI numbers without [units] (B in J m) with C left at 86 (kT nm): NaN in the count
+    ('length = 4.2840000000000005e-08\nbending = "2.0582e-28"\ntwisting = "86"', "curvature = 146666323.69700247",
+     r"\[rod\] twisting = '86'; \[rod\] bending = '2.0582e-28': stability: C / B up to 4.18e\+29: .* float64 cannot decide"),
+    ('length = 6.283185307179586\nbending = "2.0582e-28"\ntwisting = "86"', "curvature = 1.0",
+     r"\[rod\] twisting = '86'; \[rod\] bending = '2.0582e-28': stability: C / B up to 4.18e\+29"),
+    # c0 = 1e-300 with C = 1.4: a raw LAPACK "DLASCL parameter number 4" after 32 s
+    ('length = 6.283185307179586\ntwisting = "1.4"', "curvature = 1.0\nc0 = 1e-300",
+     r"\[rod\] twisting = '1.4'; \[solution\] c0 = 1e-300: stability: C / B up to 1.4e\+300"),
+    ('length = 6.283185307179586\nbending = "0"\ntwisting = "1.4"', "curvature = 1.0",
+     r"\[rod\] bending: '0' is not positive"),
 ])
 def test_a_ring_at_the_edge_of_float64_is_refused_naming_what_fails(tmp_path, capsys, rod, solution, named):
     path = tmp_path / "edge.toml"
     path.write_text(f"[rod]\n{rod}\ntorsional_moment = 0\n[solution]\nfamily = \"ring\"\n{solution}\n"
                     "[output]\nwant = [\"stability\"]\nsamples = 51\n")
+    started = time.perf_counter()
     assert main(["scene", str(path), "--out", str(tmp_path / "out")]) == 3
-    assert re.search(named, capsys.readouterr().err)
+    assert time.perf_counter() - started < 15  # refused before the solve (the LAPACK failure came after 32 s)
+    err = capsys.readouterr().err
+    assert re.search(named, err) and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "out" / "edge").exists()
+
+
+@pytest.mark.parametrize("bending", ['"1"', '"1.0"', '"1e0"', '"2/2"', "1"])
+def test_a_constant_ring_bending_with_a0_b0_c0_is_refused_whatever_its_spelling(bending):
+    """bending = "1" with a0 = 0.3, c0 = 2 ran B = 2 + 0.3 cos s as if no bending were given ("1.0" was refused)."""
+    text = (f'[rod]\nlength = 6.283185307179586\nbending = {bending}\ntwisting = "1.4"\n[solution]\nfamily = "ring"\n'
+            'curvature = 1.0\na0 = 0.3\nc0 = 2\n[output]\nwant = ["stability"]\n')
+    with pytest.raises(SceneError, match=r"\[rod\] bending: .* and \[solution\] a0, c0 both give the ring's B"):
+        loads(text, "twice.toml")
+    alone = loads(text.replace(f"bending = {bending}\n", ""), "once.toml")  # without bending: (ring) as given
+    assert alone.settings["a0"] == 0.3 and alone.settings["c0"] == 2.0
+    homogeneous = loads(text.replace("a0 = 0.3\nc0 = 2\n", ""), "homogeneous.toml")  # alone: c0 = B K^2 = 1
+    assert homogeneous.settings["c0"] == 1.0 and "a0" not in homogeneous.settings
 
 
 @pytest.mark.parametrize("given, hint", [('"42.84nm"', r"takes a space before the unit"), ('"1e3"', r"without quotes"),

@@ -1,6 +1,7 @@
 """`want = ["stability"]` on closed scenes: Michell's ring, an inhomogeneous ring, dna_ring, and bad input."""
 import math
 import re
+import time
 from pathlib import Path
 
 import numpy
@@ -178,3 +179,18 @@ def test_a_summary_number_asked_of_the_result_points_to_the_summary():
     result = rods.compute(rods.load(SCENES / "michell.toml"), want=["stability"])
     with pytest.raises(KeyError, match=r"a number of the summary, not a table: result.summary\['critical_torsional_moment'\]"):
         result["critical_torsional_moment"]
+
+
+def test_a_ring_at_float64s_edges_is_answered_where_it_can_be():
+    """c0 = 1e300 with C = 1.4e300 and M3 = 1.5e300 is Michell's ring in other units: stable, critical M3 =
+    sqrt(3) 1e300 (the second variation overflowed: NaN in the solver). With C left at 1.4 (C / B = 1.4e-300)
+    the twist modes' eigenvalues (about 2 C / B) lie within rounding of 0: undecided, and said so, never NaN."""
+    started = time.perf_counter()
+    big = {"c0 = 1.0": "c0 = 1e300", 'twisting = "1.4"': 'twisting = "1.4e300"', "torsional_moment = 1.5": "torsional_moment = 1.5e300"}
+    summary = rods.compute(_scene("michell", **big), want=["stability"]).summary
+    assert summary["closed_stable"] is True and summary["constrained_index"] == 0
+    assert abs(summary["critical_torsional_moment"] / 1e300 - math.sqrt(3)) <= 1e-10
+    soft = rods.compute(_scene("michell", **{"c0 = 1.0": "c0 = 1e300"}), want=["stability"]).summary
+    assert soft["closed_stable"] is None and all(numpy.isfinite(soft["lowest_eigenvalues"]))
+    assert any("lies within its error estimate" in warning and "stability undecided" in warning for warning in soft["warnings"])
+    assert time.perf_counter() - started < 60

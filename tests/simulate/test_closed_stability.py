@@ -1,6 +1,8 @@
 """The closed-rod stability solver (simulate/solvers/closed_stability.py) against Michell, the mode
 matrices, a discretised closed rod and its own second method."""
+import dataclasses
 import math
+import re
 
 import numpy
 import pytest
@@ -148,3 +150,40 @@ def test_a_discretised_closed_ring_loses_stability_near_sqrt_3():
             lo, flo, hi, fhi = hi, fhi, mid, f(mid)
         errors.append(abs(hi - math.sqrt(3)))
     assert errors[1] < errors[0] / 3 and errors[1] < 2e-3
+
+
+def test_an_unsettled_index_states_no_upper_bound_below_the_true_index():
+    """Michell's ring at M3 R / B = 400 has index 798 (modes k = 2..400 twice: M3 R / B > sqrt(k^2 - 1)); on
+    64 modes the count is not settled. The note said "the index 76 may be up to 298": any upper bound it
+    states must be one, and the lower bound it states must be one too."""
+    found = closed.spectral(ring(400.0, curvature=1.0, c0=1.0, twisting=lambda x: 1.4 + 0 * x), limit=64)
+    true_index = 2 * sum(1 for k in range(2, 1000) if 400.0 > math.sqrt(k * k - 1))
+    assert true_index == 798 and not found.index_settled and found.stable is False
+    assert 0 < found.index <= true_index
+    assert all(int(bound) >= true_index for bound in re.findall(r"may be up to (\d+)", found.note)), found.note
+    assert f"at least {found.index}" in found.note
+
+
+@pytest.mark.parametrize("factor", [1e300, 1e-300])
+def test_natural_units_keep_a_ring_near_float64s_edges_decidable(factor):
+    """B, C and M3 all times 1e300 (or 1e-300) leave C / B and M3 R / B alone: the same verdict and Michell's
+    threshold scaled, where the second variation used to overflow (or underflow) float64."""
+    rod = ring(1.5 * factor, curvature=1.0, c0=factor, twisting=lambda x: 1.4 * factor + 0 * x)
+    natural, units = closed.in_natural_units(rod)
+    closed.representable(natural)
+    found = closed.spectral(natural)
+    plain = closed.spectral(ring(1.5, curvature=1.0, c0=1.0, twisting=lambda x: 1.4 + 0 * x))
+    assert found.stable is True and found.index == 0
+    assert numpy.allclose(found.eigenvalues, plain.eigenvalues, rtol=0, atol=1e-9)
+    critical, error, _ = closed.critical_torsional_moment(lambda m: dataclasses.replace(natural, torsional_moment=m),
+                                                          bound=100.0, unit=1.0)
+    assert abs(units.moment(critical) / factor - math.sqrt(3)) <= 1e-10 and error <= 1e-10 * critical
+
+
+@pytest.mark.parametrize("twisting, named", [(4.2e29, ("twisting", "bending")), (1.4e300, ("twisting", "bending"))])
+def test_a_stiffness_ratio_beyond_float64_is_not_representable(twisting, named):
+    """C / B = 4.2e29 (SI B against C in kT nm) or 1.4e300: rounding covers every eigenvalue that could decide."""
+    natural, _ = closed.in_natural_units(ring(0.0, curvature=1.0, c0=1.0, twisting=lambda x: twisting + 0 * x))
+    with pytest.raises(closed.NotRepresentable) as refused:
+        closed.representable(natural)
+    assert refused.value.fields == named and f"C / B up to {twisting:.3g}" in refused.value.reason

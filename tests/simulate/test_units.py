@@ -220,9 +220,10 @@ def test_a_ring_takes_a_constant_bending_only_without_a0_b0_c0():
     given = rods.loads(text.replace("c0 = 1.0", "").replace('twisting = "1.4"', 'twisting = "1.4"\nbending = 2'),
                        "michell.toml")
     assert given.settings["c0"] == 2.0 and given.bending.text == "1"  # K = 1: c0 = B K^2
-    for bending, where in (('"2"', "c0 = 1.0"), ('"1 + 0.1*s"', "")):
+    for bending, where, named in (('"2"', "c0 = 1.0", r"'2' and \[solution\] c0 both give the ring's B"),
+                                  ('"1 + 0.1*s"', "", r"the ring family takes B\(s\) from \(ring\)")):
         changed = text.replace('twisting = "1.4"', f'twisting = "1.4"\nbending = {bending}')
-        with pytest.raises(SceneError, match=r"\[rod\] bending: the ring family takes B\(s\) from \(ring\)"):
+        with pytest.raises(SceneError, match=r"\[rod\] bending: " + named):
             rods.loads(changed if where else changed.replace("c0 = 1.0", ""), "michell.toml")
 
 
