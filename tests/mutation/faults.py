@@ -342,6 +342,9 @@ FAULTS = (
     Fault("closed-index-unsettled-trusted", "a Ritz count that moved with the last doubling of the modes reported as the index",
           "simulate/solvers/closed_stability.py", "[float(v) for v in values], index == half)",
           "[float(v) for v in values], True)", (CLOSED_STUDIES,)),
+    Fault("closed-ratio-unchecked", "a ring whose C / B puts rounding over every eigenvalue that could decide run on, not refused",
+          "simulate/solvers/closed_stability.py", "if values[0] <= floor and low >= -floor:", "if False:",
+          (BAD_INPUT + "::test_a_ring_at_the_edge_of_float64_is_refused_naming_what_fails",)),
     # units
     Fault("ring-a0-dimension", "a0 and b0 of the (ring) family converted as energies per length", "simulate/scene/units.py",
           '"a0": STIFFNESS, "b0": STIFFNESS,', '"a0": FORCE, "b0": FORCE,', (UNITS,)),
