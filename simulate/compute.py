@@ -319,7 +319,7 @@ def closed_equilibrium(scene, rod):
     # relative to the larger of the force itself and the bending scale: a large M3 makes F large, and
     # its rounding with it
     spread /= max(sampled.scale, float(numpy.max(numpy.linalg.norm(sampled.force, axis=1))))
-    if gap > CLOSED_EQUILIBRIUM or spread > CLOSED_EQUILIBRIUM:
+    if not (gap <= CLOSED_EQUILIBRIUM and spread <= CLOSED_EQUILIBRIUM):  # NaN (a field not finite somewhere) too
         raise SceneError(f"scene {scene.name}: [output] want",
                          f"'stability' of a closed rod needs a closed equilibrium: the closure gap |int t ds| / L is {gap:.3g} "
                          f"and the spread of F in space / max(|F|, <B> (2 pi / L)^2) is {spread:.3g} (both must be <= {CLOSED_EQUILIBRIUM:g})")
@@ -357,14 +357,16 @@ def monodromy_check(rod, found):
 
 
 def twist_per_moment(scene, unit=1.0):
-    """(int_0^L ds / C) / (2 pi) and its error: the ring's twist in turns per unit M3 (k3 = M3 / C on a
-    ring, tau_F = 0; the rod's natural state is untwisted, so this twist is its excess twist)."""
-    inverse = lambda x: 1.0 / scene.twisting(x)[None, :]
+    """(int_0^L c ds / C) / (2 pi), its error, and c (the largest C on a grid): the ring's twist in turns per
+    unit M3 times c (k3 = M3 / C on a ring, tau_F = 0; the rod's natural state is untwisted, so this twist
+    is its excess twist). c keeps a C near float64's edges (1e-310) from overflowing 1 / C."""
+    reference = float(numpy.max(scene.twisting(numpy.linspace(0.0, scene.length, 257))))
+    inverse = lambda x: reference / scene.twisting(x)[None, :]
     size = scene.length * float(numpy.max(inverse(numpy.linspace(0.0, scene.length, 257))))
     integral = antiderivative(inverse, scene.length, 1e-13 * size, max_nodes=scene.max_nodes,
                               panel_length=scene.length / 8, breakpoints=breakpoints(scene.twisting, scene.length, unit=unit))
     value = float(integral(numpy.array([scene.length]))[0][0])
-    return value / (2 * math.pi), (abs(integral.error) + 4 * EPSILON * abs(value)) / (2 * math.pi)
+    return value / (2 * math.pi), (abs(integral.error) + 4 * EPSILON * abs(value)) / (2 * math.pi), reference
 
 
 def closed_rod_stability(state):
@@ -385,24 +387,28 @@ def closed_rod_stability(state):
                               "bending is written as a constant (k_F = c/B is an equilibrium at every M3 only where "
                               "B' = 0; a constant written as an expression in s is not recognised as one)")
     if K is not None:
-        mean_b = float(numpy.mean(fields.bending(numpy.linspace(0, scene.length, 1024, endpoint=False))))
-        bound = CRITICAL_BOUND * mean_b * K
+        # in natural units <B> K is K L / 2 pi (<B> is the stiffness unit: the mean on the same 1024 points)
+        bound = units.moment(CRITICAL_BOUND * K * units.length)
         pencil = {"units": units}
         at = lambda m: dataclasses.replace(rod, torsional_moment=m)  # M3 in natural units
-        natural = lambda moment: moment / units.stiffness * units.length
-        critical, error, _ = closed_stability.critical_torsional_moment(at, natural(bound), pencil=pencil,
-                                                                        unit=natural(mean_b * K))
+        critical, error, _ = closed_stability.critical_torsional_moment(at, CRITICAL_BOUND * K * units.length, pencil=pencil,
+                                                                        unit=K * units.length)
         if critical is not None and not (numpy.isfinite(critical) and numpy.isfinite(error)):
             raise SceneError(f"scene {scene.name}: {_field_label(scene, 'torsional_moment')}",
                              f"stability: the critical torsional moment is {critical:g} +- {error:g} in float64")
-        critical = critical if critical is None else units.moment(critical)
-        error = error if critical is None else units.moment(error)
+        if critical is not None:  # back in the scene's units, with the two roundings of the conversion
+            critical = units.moment(critical)
+            error = units.moment(error) + 2 * float(numpy.spacing(abs(critical)))
         if critical == 0:  # unstable (or neutral) at M3 = 0 already: there is no threshold to lose
             critical, error = None, None
             state.warnings.append("stability: the ring is unstable (or neutral) already at M3 = 0 (e.g. more than one turn, or C / B near 0, neutral to rounding): "
                                   "critical_torsional_moment is null, there is no threshold")
         values.update(critical=critical, critical_error=error, critical_bound=bound, pencil=pencil)
         values.update(twist_per_moment=twist_per_moment(scene, fields.unit))
+        excess = _excess_twist(values, scene.torsional_moment)
+        if not all(numpy.isfinite(v) for v in excess.values() if v is not None):
+            raise SceneError(f"scene {scene.name}: {_field_label(scene, 'torsional_moment')}; {_field_label(scene, 'twisting')}",
+                             f"stability: the excess twist M3 int ds / C / (2 pi) overflows float64 ({excess})")
     state.values["closed_stability"] = values
     if found.note:
         state.warnings.append(f"stability: {found.note}")
@@ -420,8 +426,7 @@ def closed_ring_figure(state):
     from .output.figures import closed_ring_png
 
     scene, fields, values = state.scene, state.fields, state.values["closed_stability"]
-    mean_b = float(numpy.mean(fields.bending(numpy.linspace(0, scene.length, 1024, endpoint=False))))
-    michell = math.sqrt(3) * mean_b * ring_curvature(scene, fields)
+    michell = math.sqrt(3) * values["pencil"]["units"].stiffness * ring_curvature(scene, fields)
     critical = values["critical"]
     reference = critical if critical else michell
     moments = numpy.linspace(0.0, RING_FIGURE_REACH * reference, RING_FIGURE_POINTS)
@@ -661,12 +666,15 @@ def _closed_summary(values, moment):
 
 def _excess_twist(values, moment):
     """The ring's excess twist M3 int ds / C / (2 pi) in turns, now and at critical_torsional_moment."""
-    per_moment, per_moment_error = values["twist_per_moment"]
-    out = {"excess_twist_turns": moment * per_moment}
+    per_moment, per_moment_error, reference = values["twist_per_moment"]  # turns per unit M3, times reference
+    out = {"excess_twist_turns": moment / reference * per_moment}
     critical = values["critical"]
-    out["critical_excess_twist_turns"] = None if critical is None else critical * per_moment
-    out["critical_excess_twist_turns_error"] = None if critical is None else float(
-        values["critical_error"] * per_moment + critical * per_moment_error + EPSILON * critical * per_moment)
+    if critical is None:
+        return dict(out, critical_excess_twist_turns=None, critical_excess_twist_turns_error=None)
+    turns = critical / reference * per_moment
+    out["critical_excess_twist_turns"] = turns
+    out["critical_excess_twist_turns_error"] = float(values["critical_error"] / reference * per_moment
+                                                     + critical / reference * per_moment_error + EPSILON * turns)
     return out
 
 
