@@ -371,9 +371,7 @@ def _homogeneous_ring(family, bending, solution):
     """A ring given by a constant [rod] bending B and curvature K alone: (ring) with c0 = B K^2, a0 = b0 = 0."""
     if family != "ring" or {"a0", "b0", "c0"} & set(solution) or "curvature" not in solution:
         return False
-    if isinstance(bending, Profile):
-        return not _mentions_s(bending.tree)
-    return isinstance(bending, (int, float)) and not isinstance(bending, bool) or scene_units.is_quantity(bending)
+    return not _mentions_s(bending.tree)
 
 
 def _mentions_s(tree):
