@@ -194,3 +194,18 @@ def test_a_ring_at_float64s_edges_is_answered_where_it_can_be():
     assert soft["closed_stable"] is None and all(numpy.isfinite(soft["lowest_eigenvalues"]))
     assert any("lies within its error estimate" in warning and "stability undecided" in warning for warning in soft["warnings"])
     assert time.perf_counter() - started < 60
+
+
+@pytest.mark.parametrize("factor", [1e-310, 1e307])
+def test_michells_ring_in_units_at_float64s_very_edges_keeps_its_numbers(factor):
+    """B, C and M3 times 1e-310 (subnormal) or 1e307 ("the linear algebra failed" before natural units; then
+    the excess twist integrated 1 / C, inf at 1e-308, and <B> summed 1024 B, inf at 1e307); the critical M3 is
+    sqrt(3) B K within its error (which holds the conversion's rounding: subnormal numbers carry fewer digits)."""
+    scaled = {"c0 = 1.0": f"c0 = {factor!r}", 'twisting = "1.4"': f'twisting = "{1.4 * factor!r}"',
+              "torsional_moment = 1.5": f"torsional_moment = {1.5 * factor!r}"}
+    summary = rods.compute(_scene("michell", **scaled), want=["stability"]).summary
+    assert summary["closed_stable"] is True and summary["constrained_index"] == 0 and not summary["warnings"]
+    critical, error = summary["critical_torsional_moment"], summary["critical_torsional_moment_error"]
+    assert abs(critical - math.sqrt(3) * factor) <= error + float(numpy.spacing(critical)) and error <= 1e-10 * critical
+    assert summary["excess_twist_turns"] == pytest.approx(1.5 / 1.4 / 1.0, rel=1e-12)  # M3 L / C / 2 pi, L = 2 pi
+    assert summary["critical_excess_twist_turns"] == pytest.approx(math.sqrt(3) / 1.4, rel=1e-12)
