@@ -1,5 +1,7 @@
 """`want = ["stability"]` on closed scenes: Michell's ring, an inhomogeneous ring, dna_ring, and bad input."""
 import math
+import re
+import time
 from pathlib import Path
 
 import numpy
@@ -72,14 +74,19 @@ def test_an_open_rod_keeps_the_clamped_test():
     assert "closed_stable" not in summary and "clamped_stable" in summary
 
 
-def test_a_soft_twisting_stiffness_ends_the_monodromy_count_at_its_budget_with_a_warning():
-    """C = 1e-6 makes the Jacobi system stiff: the second method stops at its budget (named), the
-    Rayleigh-Ritz verdict stands (Michell's threshold does not depend on C), no MemoryError."""
-    text = (SCENES / "michell.toml").read_text().replace('twisting = "1.4"', 'twisting = "1e-6"')
-    summary = rods.compute(rods.loads(text, "soft.toml")).summary
+@pytest.mark.parametrize("twisting", ["1e-3", "1e-6"])
+def test_a_soft_twisting_stiffness_ends_the_monodromy_count_at_its_budget_with_a_warning(twisting):
+    """C = 1e-3, 1e-6 make the Jacobi system stiff: the second method stops at its budget (named, with numbers
+    that add up: steps x points, above the budget), the Rayleigh-Ritz verdict stands (Michell's threshold does
+    not depend on C), no MemoryError. The message read "47502 steps on more than 0 contour points"."""
+    text = (SCENES / "michell.toml").read_text().replace('twisting = "1.4"', f'twisting = "{twisting}"')
+    summary = rods.compute(rods.loads(text, "soft.toml"), want=["stability"]).summary
     assert summary["closed_stable"] is True and summary["constrained_index"] == 0
     assert summary["constrained_index_by_monodromy"] is None
-    assert any("over its budget of 4194304 steps times points" in warning for warning in summary["warnings"])
+    found = [re.search(r"needs (\d+) RK4 steps on each of at least (\d+) contour points, (\d+) steps x points, "
+                       r"over its budget of (\d+)", warning) for warning in summary["warnings"]]
+    steps, points, product, budget = [int(n) for n in next(m for m in found if m).groups()]
+    assert steps * points == product > budget == 4194304 and points >= 128 and steps > budget // points
 
 
 def test_a_closed_rods_stability_is_reachable_from_the_result():
@@ -172,3 +179,33 @@ def test_a_summary_number_asked_of_the_result_points_to_the_summary():
     result = rods.compute(rods.load(SCENES / "michell.toml"), want=["stability"])
     with pytest.raises(KeyError, match=r"a number of the summary, not a table: result.summary\['critical_torsional_moment'\]"):
         result["critical_torsional_moment"]
+
+
+def test_a_ring_at_float64s_edges_is_answered_where_it_can_be():
+    """c0 = 1e300 with C = 1.4e300 and M3 = 1.5e300 is Michell's ring in other units: stable, critical M3 =
+    sqrt(3) 1e300 (the second variation overflowed: NaN in the solver). With C left at 1.4 (C / B = 1.4e-300)
+    the twist modes' eigenvalues (about 2 C / B) lie within rounding of 0: undecided, and said so, never NaN."""
+    started = time.perf_counter()
+    big = {"c0 = 1.0": "c0 = 1e300", 'twisting = "1.4"': 'twisting = "1.4e300"', "torsional_moment = 1.5": "torsional_moment = 1.5e300"}
+    summary = rods.compute(_scene("michell", **big), want=["stability"]).summary
+    assert summary["closed_stable"] is True and summary["constrained_index"] == 0
+    assert abs(summary["critical_torsional_moment"] / 1e300 - math.sqrt(3)) <= 1e-10
+    soft = rods.compute(_scene("michell", **{"c0 = 1.0": "c0 = 1e300"}), want=["stability"]).summary
+    assert soft["closed_stable"] is None and all(numpy.isfinite(soft["lowest_eigenvalues"]))
+    assert any("lies within its error estimate" in warning and "stability undecided" in warning for warning in soft["warnings"])
+    assert time.perf_counter() - started < 60
+
+
+@pytest.mark.parametrize("factor", [1e-310, 1e307])
+def test_michells_ring_in_units_at_float64s_very_edges_keeps_its_numbers(factor):
+    """B, C and M3 times 1e-310 (subnormal) or 1e307 ("the linear algebra failed" before natural units; then
+    the excess twist integrated 1 / C, inf at 1e-308, and <B> summed 1024 B, inf at 1e307); the critical M3 is
+    sqrt(3) B K within its error (which holds the conversion's rounding: subnormal numbers carry fewer digits)."""
+    scaled = {"c0 = 1.0": f"c0 = {factor!r}", 'twisting = "1.4"': f'twisting = "{1.4 * factor!r}"',
+              "torsional_moment = 1.5": f"torsional_moment = {1.5 * factor!r}"}
+    summary = rods.compute(_scene("michell", **scaled), want=["stability"]).summary
+    assert summary["closed_stable"] is True and summary["constrained_index"] == 0 and not summary["warnings"]
+    critical, error = summary["critical_torsional_moment"], summary["critical_torsional_moment_error"]
+    assert abs(critical - math.sqrt(3) * factor) <= error + float(numpy.spacing(critical)) and error <= 1e-10 * critical
+    assert summary["excess_twist_turns"] == pytest.approx(1.5 / 1.4 / 1.0, rel=1e-12)  # M3 L / C / 2 pi, L = 2 pi
+    assert summary["critical_excess_twist_turns"] == pytest.approx(math.sqrt(3) / 1.4, rel=1e-12)
