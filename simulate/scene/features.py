@@ -21,6 +21,9 @@ Lengths (the fine spacing, NARROW, the coarsest panel) are in the scene's length
 """
 import numpy
 
+from . import variation
+from .errors import SceneError
+
 MAX_SAMPLES = 2 ** 20
 MIN_SAMPLES = 4001
 SAMPLES_PER_UNIT = 64  # per length unit
@@ -32,6 +35,8 @@ NARROW = 4.0  # an isolated extremum narrower than this (half the coarsest grade
 ISOLATED = 0.1  # ... when also narrower than this fraction of the distance to the next extremum
 NOTICEABLE = 1e-6  # ... and when it moves B by more than this fraction of the median
 TYPICAL_SAMPLES = 1 << 16  # the median is taken over at most about this many of the samples
+MAX_GRADINGS = 60  # doublings of a feature's width up to the coarsest panel, at most
+MAX_BREAKPOINTS = 1 << 16  # panel edges from all features
 CHUNK = 1 << 14  # samples per evaluation: temporaries that stay in the cache (and out of fresh pages)
 
 
@@ -140,7 +145,11 @@ def _found(profile, length, unit=1.0):
         x = _refined(profile, s[i], s[i - 1], s[i + 1], unit)
         value, bend = float(profile(x)), float(profile(x, 2))
         depth = abs(value - typical)
+        if not deep and not depth > NOTICEABLE * abs(typical):
+            continue  # Newton left the extremum for where B is its typical value (a flank sampled as an extremum)
         width = numpy.sqrt(2 * (value if deep else depth) / abs(bend)) if abs(bend) > 0 and value > 0 else gap
+        if not (width > 0 and numpy.isfinite(width)):
+            width = gap
         if not deep and not (width < NARROW * unit and width < ISOLATED * distance):
             continue
         found.append((x, float(width), bool(deep)))
@@ -173,14 +182,36 @@ def dips(profile, length, unit=1.0):
     return [(x, width) for x, width, deep in _found(profile, length, unit) if deep]
 
 
+def _fine_spacing(length, unit=1.0):
+    """The scan's fine spacing over [0, length] (as _samples lays it: the coarse cells split COARSENING ways)."""
+    cells = max(7, -(-(_fine_count(length, unit) - 1) // COARSENING))
+    return length / (cells * COARSENING)
+
+
+def _graded(x, width, coarsest):
+    """x, x +- w, x +- 2w, ... up to `coarsest`, from w no smaller than 2^-MAX_GRADINGS of it (closer ones are rounding apart)."""
+    points, h = [x], max(width, coarsest * 2.0 ** -MAX_GRADINGS)
+    for _ in range(MAX_GRADINGS + 1):
+        if not h < coarsest:
+            break
+        points += [x - h, x + h]
+        h *= 2
+    return points
+
+
 def breakpoints(profile, length, coarsest=8.0, unit=1.0):
-    """Panel edges graded around every feature: x, x +- w, x +- 2w, ... up to the coarsest panel length
-    (in length units)."""
+    """Panel edges graded around every feature the scan finds (x, x +- w, x +- 2w, ... up to the coarsest
+    panel length, in length units), and the edges of the pieces where enclosures find B varying faster
+    than the scan's fine spacing (simulate.scene.variation). At most MAX_BREAKPOINTS, else the scene error."""
     points = []
     for x, width in features(profile, length, unit):
-        points.append(x)
-        h = width
-        while h < coarsest * unit:
-            points += [x - h, x + h]
-            h *= 2
-    return sorted({p for p in points if 0.0 < p < length})
+        points += _graded(x, width, coarsest * unit)
+        if len(points) > MAX_BREAKPOINTS:
+            break
+    fine = _fine_spacing(length, unit)
+    points += list(variation.edges(profile, length, unit, fine, COARSENING * fine, coarsest))
+    found = sorted({p for p in points if 0.0 < p < length})
+    if len(found) > MAX_BREAKPOINTS:
+        raise SceneError(profile.where, f"{profile.text!r}: {profile.symbol} has features that ask for more than "
+                                        f"{MAX_BREAKPOINTS} panel edges on [0, {length:g}]")
+    return found

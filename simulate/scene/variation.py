@@ -1,0 +1,140 @@
+"""Where a profile varies on a scale finer than the feature scan's samples: found by enclosures, not samples.
+
+[0, L] is bisected, all pieces of one level enclosed at once (simulate.scene.piece_intervals), until
+on every piece B is nearly linear at the scan's coarse spacing Delta (features.COARSENING fine
+spacings): the enclosure of B' on the piece, times min(width, Delta), is at most SMOOTH times B there
+(or max |B''| Delta, by which B' varies over any stretch Delta wide, times Delta: a gently curved B is
+accepted on long pieces; where B' has no enclosure, at a kink, the enclosure of B, times
+min(1, Delta / width)). A bump or a
+dip of height a and width w makes B' vary by about 1.7 a / w, so it cannot hide in an accepted
+piece unless a < SMOOTH w / (1.7 Delta) (for w = Delta / 8 and below: a below 0.5 %, and below
+3e-5 at w = 1e-4 u); it is bisected down to pieces of about 0.18 w / sqrt(a). A piece accepted narrower than the
+fine spacing is B varying faster than the scan can sample: the accepted pieces around it (graded
+by the bisection itself) become panel edges, so that the adaptive quadrature starts on panels that
+see it.
+
+Bounded work: a stretch longer than STRETCH u of failing pieces no wider than PRUNE u is a fast
+variation all along (an oscillation: every mesh's samples fall in it and see it), not refined
+further; more than MAX_PIECES pieces, or a piece that cannot be halved in float64, refuse the scene
+(SceneError naming the profile and the width it could not resolve).
+"""
+import numpy
+
+from .errors import SceneError
+from .formula import is_constant
+from .piece_intervals import compile_pieces
+
+SMOOTH = 1 / 16  # accepted: B' varies on the piece by at most this times B / min(width, Delta)
+PRUNE = 1.0  # length units: failing pieces this narrow ...
+STRETCH = 4.0  # ... in a stretch longer than this (length units; features.NARROW) are a fast variation, not a feature
+MAX_PIECES = 1 << 15  # pieces enclosed in all
+HALVES = 64  # a piece narrower than this many units in the last place of s cannot be halved usefully
+
+
+def _enclosers(profile):
+    """The enclosures of B, B' and B'' (None where a derivative's tree is too large), each (a, b) -> (low, high)."""
+    found = [compile_pieces(profile.tree)]
+    for order in (1, 2):
+        try:
+            found.append(compile_pieces(profile._tree(order)))
+        except SceneError:
+            found += [None] * (3 - len(found))
+            break
+    return found
+
+
+def _spread(enclose, a, b):
+    """Width of the enclosure on each piece (inf where it is unbounded)."""
+    low, high = (numpy.broadcast_to(end, a.shape) for end in enclose(a, b))
+    with numpy.errstate(invalid="ignore"):
+        spread = high - low
+    return numpy.where(numpy.isfinite(spread), spread, numpy.inf)
+
+
+def _accepted(profile, value, slope, bend, a, b, coarse):
+    """Which pieces have B nearly linear at the coarse spacing (see the module's text)."""
+    h = b - a
+    with numpy.errstate(all="ignore"):
+        scale = numpy.abs(profile(numpy.concatenate([a, (a + b) / 2, b]))).reshape(3, -1).min(axis=0)
+    reach = numpy.minimum(h, coarse)
+    spread = _spread(slope, a, b) if slope is not None else numpy.full(a.size, numpy.inf)
+    ok = spread * reach <= SMOOTH * scale
+    again = ~ok & (h > coarse)
+    if bend is not None and again.any():  # B' varies by at most max |B''| Delta over any stretch Delta wide
+        low, high = (numpy.broadcast_to(end, (int(again.sum()),)) for end in bend(a[again], b[again]))
+        with numpy.errstate(invalid="ignore"):
+            window = numpy.maximum(numpy.abs(low), numpy.abs(high)) * coarse
+        window = numpy.where(numpy.isfinite(window), window, numpy.inf)
+        ok[again] = window * coarse <= SMOOTH * scale[again]
+        spread[again] = numpy.minimum(spread[again], window)
+    kinked = ~numpy.isfinite(spread)
+    if kinked.any():
+        ok[kinked] = _spread(value, a[kinked], b[kinked]) * (reach[kinked] / h[kinked]) <= SMOOTH * scale[kinked]
+    return ok
+
+
+def _in_long_stretches(a, b, stretch):
+    """Which of the sorted, equally wide pieces lie in a run of adjacent ones spanning more than `stretch`."""
+    if a.size == 0:
+        return numpy.zeros(0, dtype=bool)
+    starts = numpy.r_[True, a[1:] != b[:-1]]
+    run = numpy.cumsum(starts) - 1
+    first, last = numpy.flatnonzero(starts), numpy.r_[numpy.flatnonzero(starts)[1:] - 1, a.size - 1]
+    return (b[last] - a[first] > stretch)[run]
+
+
+def _refused(profile, a, b, why):
+    middle, width = (a + b) / 2, b - a
+    raise SceneError(profile.where, f"{profile.text!r}: {profile.symbol} varies on a scale below {width:.3g} near "
+                                    f"s = {middle:.9g}, which its enclosures do not resolve {why}")
+
+
+def resolved_pieces(profile, length, unit, coarse):
+    """(a, b): the accepted pieces of [0, length], sorted (see the module's text)."""
+    value, slope, bend = _enclosers(profile)
+    if slope is not None and is_constant(profile._tree(1)):
+        return numpy.array([0.0]), numpy.array([float(length)])
+    a, b = numpy.array([0.0]), numpy.array([float(length)])
+    kept_a, kept_b, spent = [], [], 0
+    while a.size:
+        spent += a.size
+        if spent > MAX_PIECES:
+            i = int(numpy.argmin(b - a))
+            _refused(profile, a[i], b[i], f"within {MAX_PIECES} pieces")
+        ok = _accepted(profile, value, slope, bend, a, b, coarse)
+        kept_a.append(a[ok])
+        kept_b.append(b[ok])
+        a, b = a[~ok], b[~ok]
+        if a.size and b[0] - a[0] <= PRUNE * unit:
+            fast = _in_long_stretches(a, b, STRETCH * unit)
+            a, b = a[~fast], b[~fast]
+        if not a.size:
+            break
+        middle = (a + b) / 2
+        stuck = ~((a < middle) & (middle < b)) | (b - a <= HALVES * numpy.spacing(numpy.maximum(abs(a), abs(b))))
+        if stuck.any():
+            i = int(numpy.flatnonzero(stuck)[0])
+            _refused(profile, a[i], b[i], "in float64")
+        a, b = numpy.stack([a, middle], axis=1).reshape(-1), numpy.stack([middle, b], axis=1).reshape(-1)
+    a, b = numpy.concatenate(kept_a), numpy.concatenate(kept_b)
+    order = numpy.argsort(a)
+    return a[order], b[order]
+
+
+def edges(profile, length, unit, fine, coarse, coarsest):
+    """Panel edges where B varies faster than the fine spacing: the edges of the accepted pieces narrower than
+    `coarsest` (length units) near a piece accepted narrower than `fine`; none where there is no such piece."""
+    a, b = resolved_pieces(profile, length, unit, coarse)
+    width = b - a
+    narrow = numpy.flatnonzero(width < fine)
+    if narrow.size == 0:
+        return numpy.zeros(0)
+    centres = (a + b) / 2
+    at = numpy.clip(numpy.searchsorted(centres[narrow], centres), 1, narrow.size - 1) if narrow.size > 1 else None
+    if at is None:
+        distance = numpy.abs(centres - centres[narrow[0]])
+    else:
+        distance = numpy.minimum(numpy.abs(centres - centres[narrow[at - 1]]), numpy.abs(centres - centres[narrow[at]]))
+    near = (width < coarsest * unit) & (distance <= 2 * width + fine)
+    found = numpy.unique(numpy.concatenate([a[near], b[near]]))
+    return found[(found > 0) & (found < length)]
