@@ -66,3 +66,9 @@ def unit_factors(low=-30, high=30):
 # (L, c / L, u, a): the test takes w between one fine spacing of the feature scan and min(1, L / 100), log-uniform in u
 narrow_gaussians = st.tuples(st.sampled_from([10.0, 130.0, 1e3, 1e4]), st.floats(0.05, 0.95), st.floats(0.0, 1.0),
                              st.floats(-0.45, 2.0).filter(lambda a: abs(a) >= 1e-3))
+
+# a bump or a dip narrower than any sampling, on the fig2c helix (L = 130): (width, height, sign, place), the width
+# log-uniform from 1e-4 to 0.05 length units, the height from 1 % to 90 % of B, the place a fraction of [60, 70]
+# (the test moves it off every dyadic grid by an irrational fraction of the width)
+sub_sampling_features = st.tuples(st.floats(-4.0, -1.3).map(lambda e: 10.0 ** e), st.floats(0.01, 0.9),
+                                  st.sampled_from([1, -1]), st.floats(0.0, 1.0))

@@ -212,6 +212,7 @@ def breakpoints(profile, length, coarsest=8.0, unit=1.0):
     points += list(variation.edges(profile, length, unit, fine, COARSENING * fine, coarsest))
     found = sorted({p for p in points if 0.0 < p < length})
     if len(found) > MAX_BREAKPOINTS:
-        raise SceneError(profile.where, f"{profile.text!r}: {profile.symbol} has features that ask for more than "
+        where, text, symbol = (getattr(profile, name, "B") for name in ("where", "text", "symbol"))
+        raise SceneError(where, f"{text!r}: {symbol} has features that ask for more than "
                                         f"{MAX_BREAKPOINTS} panel edges on [0, {length:g}]")
     return found

@@ -123,7 +123,10 @@ def resolved_pieces(profile, length, unit, coarse):
 
 def edges(profile, length, unit, fine, coarse, coarsest):
     """Panel edges where B varies faster than the fine spacing: the edges of the accepted pieces narrower than
-    `coarsest` (length units) near a piece accepted narrower than `fine`; none where there is no such piece."""
+    `coarsest` (length units) near a piece accepted narrower than `fine`; none where there is no such piece,
+    or where the profile is a function without a formula (a family's own B: nothing to enclose)."""
+    if not hasattr(profile, "tree"):
+        return numpy.zeros(0)
     a, b = resolved_pieces(profile, length, unit, coarse)
     width = b - a
     narrow = numpy.flatnonzero(width < fine)

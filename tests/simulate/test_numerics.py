@@ -52,8 +52,11 @@ def test_a_narrow_dip_is_found_with_its_width_and_graded_breakpoints():
     assert where == pytest.approx(3.0, abs=1e-12)
     assert width == pytest.approx(numpy.sqrt(2e-6 / (2 * (1 - 1e-6) / 1e-4)), rel=1e-6)
     edges = numpy.array(breakpoints(profile, 10.0))
+    graded = [where] + [where + sign * width * 2.0 ** k for k in range(20) for sign in (-1, 1)
+                        if width * 2.0 ** k < 8.0 and 0 < where + sign * width * 2.0 ** k < 10.0]
+    assert numpy.all(numpy.isin(graded, edges))  # x, x +- w, x +- 2w, ... up to the coarsest panel
     near = numpy.sort(numpy.abs(edges - 3.0))
-    assert near[0] == 0 and near[1] == pytest.approx(width) and numpy.all(numpy.diff(near[1::2]) > 0)
+    assert near[0] == 0 and near[1] < width  # the enclosures' pieces grade finer still, where B ~ 1e-6 doubles
 
 
 def test_a_gentle_profile_has_no_dip_to_seed():
