@@ -34,6 +34,7 @@ STABILITY = "tests/simulate/test_stability.py"
 STABILITY_VERDICTS = "tests/simulate/test_stability_verdicts.py"
 ESTIMATES = "tests/hard/test_estimates.py"
 NUMERICS = "tests/simulate/test_numerics.py"
+VARIATION = "tests/simulate/test_variation.py"
 BENCH_ROWS = "tests/bench/test_rows.py"
 INTERVALS = "tests/simulate/test_intervals.py"
 BEYOND = "tests/checks/test_beyond.py"
@@ -159,6 +160,11 @@ FAULTS = (
     Fault("scan-coarse-only", "the feature scan never samples finely where B is not smooth", "simulate/scene/features.py",
           "    fine = _fine_cells(_rough(values, typical))\n", "    fine = _fine_cells(_rough(values, typical))[:0]\n",
           (NUMERICS + "::test_the_scan_samples_finely_only_where_b_is_not_smooth",)),
+    Fault("variation-split-weak", "the enclosures' split criterion weakened 256-fold: a low narrow bump passes as smooth",
+          "simulate/scene/variation.py", "SMOOTH = 1 / 16  #", "SMOOTH = 16  #", (VARIATION,)),
+    Fault("variation-slope-ignored", "the enclosures of B' and B'' ignored: pieces judged by B's enclosure alone",
+          "simulate/scene/variation.py", "            break\n    return found\n", "            break\n    return found[:1] + [None, None]\n",
+          (VARIATION,)),
     Fault("stability-unit-window", "the unit taken at the end of the window, not the first within BALANCE of the least",
           "simulate/solvers/stability.py", "    window = list(range(start, end + 1))\n", "    window = [end]\n",
           (STABILITY + "::test_the_unit_chosen_from_windows_of_the_grid_is_the_one_the_whole_grid_gives",)),
