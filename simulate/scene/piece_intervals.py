@@ -139,18 +139,21 @@ UNARY = {"sin": lambda x: _periodic(numpy.sin, x, math.pi / 2, -math.pi / 2),
 
 def _integer_power(x, n):
     """x ** n for an integer n, on each piece."""
-    magnitude = numpy.maximum(numpy.abs(x[0]), numpy.abs(x[1]))
-    holds_zero = (x[0] <= 0) & (x[1] >= 0)
-    smallest = numpy.where(holds_zero, 0.0, numpy.minimum(numpy.abs(x[0]), numpy.abs(x[1])))
     m = abs(n)
-    with numpy.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        if m % 2:  # odd: monotone
-            low, high = x[0] ** m, x[1] ** m
-        else:
-            low, high = smallest ** m, magnitude ** m
-        if n < 0:
-            low, high = _out(low, high, 2)
-            return _unbounded_where(holds_zero, _out(1.0 / high, 1.0 / low))
+    if m == 2:  # the common case (a Gaussian's argument), without the general case's work
+        p, q = x[0] * x[0], x[1] * x[1]
+        low, high = numpy.where((x[0] <= 0) & (x[1] >= 0), 0.0, numpy.minimum(p, q)), numpy.maximum(p, q)
+        return _out(low, high) if n > 0 else _unbounded_where(low == 0, _out(1.0 / high, 1.0 / low, 2))
+    holds_zero = (x[0] <= 0) & (x[1] >= 0)
+    if m % 2:  # odd: monotone
+        low, high = x[0] ** m, x[1] ** m
+    else:
+        magnitude = numpy.maximum(numpy.abs(x[0]), numpy.abs(x[1]))
+        smallest = numpy.where(holds_zero, 0.0, numpy.minimum(numpy.abs(x[0]), numpy.abs(x[1])))
+        low, high = smallest ** m, magnitude ** m
+    if n < 0:
+        low, high = _out(low, high, 2)
+        return _unbounded_where(holds_zero, _out(1.0 / high, 1.0 / low))
     return _out(low, high, 2)
 
 
@@ -158,42 +161,63 @@ def _real_power(x, value):
     """x ** value for a non-integer constant: real for x >= 0 (and x > 0 when value < 0)."""
     allowed = x[0] > 0 if value < 0 else x[0] >= 0
     safe = numpy.where(allowed, x[0], 1.0), numpy.where(allowed, x[1], 1.0)
-    with numpy.errstate(over="ignore", divide="ignore"):
-        low, high = safe[0] ** value, safe[1] ** value
+    low, high = safe[0] ** value, safe[1] ** value
     return _unbounded_where(~allowed, _out(low, high, 2) if value > 0 else _out(high, low, 2))
 
 
-@functools.lru_cache(maxsize=1024)
 def compile_pieces(node):
-    """A function (a, b) -> (low, high) enclosing the node on each piece [a_i, b_i] (NaN: UNBOUNDED)."""
+    """A function (a, b) -> (low, high) enclosing the node on each piece [a_i, b_i] (NaN: UNBOUNDED, inf: beyond
+    float64), numpy's floating-point warnings silenced; `memo` (a dict) may be shared by the trees evaluated on the
+    same pieces, so that a subtree common to B, B' and B'' is enclosed once."""
+    compiled = _compiled(node)
+
+    def enclose(a, b, memo=None):
+        with numpy.errstate(all="ignore"):
+            return compiled(a, b, {} if memo is None else memo)
+    return enclose
+
+
+def _kept(function):
+    """The function, its value kept in the evaluation's memo under the function itself (equal subtrees compile to
+    one function: _compiled is kept by the node)."""
+    def kept(a, b, memo):
+        found = memo.get(kept)
+        if found is None:
+            found = memo[kept] = function(a, b, memo)
+        return found
+    return kept
+
+
+@functools.lru_cache(maxsize=4096)
+def _compiled(node):
+    """compile_pieces's function of (a, b, memo), for one node."""
     kind = node[0]
     if kind == "s":
-        return lambda a, b: (a, b)
+        return lambda a, b, memo: (a, b)
     if kind in ("number", "float", "pi", "E"):
         value = _constant(node)
-        return lambda a, b: value
+        return lambda a, b, memo: value
     if kind in ("add", "mul"):
-        parts = [compile_pieces(n) for n in node[1]]
+        parts = [_compiled(n) for n in node[1]]
         combine = _add if kind == "add" else _mul
 
-        def combined(a, b):
-            total = parts[0](a, b)
+        def combined(a, b, memo):
+            total = parts[0](a, b, memo)
             for part in parts[1:]:
-                total = combine(total, part(a, b))
+                total = combine(total, part(a, b, memo))
             return total
-        return combined
+        return _kept(combined)
     if kind == "pow":
-        base, exponent = compile_pieces(node[1]), node[2]
+        base, exponent = _compiled(node[1]), node[2]
         if exponent[0] == "number" and exponent[1].denominator == 1:
             n = int(exponent[1])
-            return lambda a, b: _integer_power(base(a, b), n)
+            return _kept(lambda a, b, memo: _integer_power(base(a, b, memo), n))
         value = numeric_constant(exponent)
-        return lambda a, b: _real_power(base(a, b), value)
+        return _kept(lambda a, b, memo: _real_power(base(a, b, memo), value))
     if kind == "delta":
-        inner = compile_pieces(node[1])
-        return lambda a, b: _step(inner(a, b), 0.0, 0.0)
+        inner = _compiled(node[1])
+        return lambda a, b, memo: _step(inner(a, b, memo), 0.0, 0.0)
     if kind == "apply" and node[1] in UNARY:
-        enclose, inner = UNARY[node[1]], compile_pieces(node[2])
-
-        return lambda a, b: enclose(inner(a, b))
+        enclose, inner = UNARY[node[1]], _compiled(node[2])
+        return _kept(lambda a, b, memo: enclose(inner(a, b, memo)))
     raise NotEnclosable(str(node[1]) if kind == "apply" else kind)

@@ -1,21 +1,20 @@
 """Where a profile varies on a scale finer than the feature scan's samples: found by enclosures, not samples.
 
-[0, L] is bisected, all pieces of one level enclosed at once (simulate.scene.piece_intervals), until
-on every piece B is nearly linear at the scan's coarse spacing Delta (features.COARSENING fine
-spacings): the enclosure of B' on the piece, times min(width, Delta), is at most SMOOTH times B there
-(or max |B''| Delta, by which B' varies over any stretch Delta wide, times Delta: a gently curved B is
-accepted on long pieces; where B' has no enclosure, at a kink, the enclosure of B, times
-min(1, Delta / width)). A bump or a
-dip of height a and width w makes B' vary by about 1.7 a / w, so it cannot hide in an accepted
-piece unless a < SMOOTH w / (1.7 Delta) (for w = Delta / 8 and below: a below 0.5 %, and below
-3e-5 at w = 1e-4 u); it is bisected down to pieces of about 0.18 w / sqrt(a). A piece accepted narrower than the
-fine spacing is B varying faster than the scan can sample: the accepted pieces around it (graded
-by the bisection itself) become panel edges, so that the adaptive quadrature starts on panels that
-see it.
+[0, L] is cut in SPLIT pieces, and each piece that is not accepted again, all pieces of one level
+enclosed at once (simulate.scene.piece_intervals), until on every piece B is nearly linear at the
+scan's coarse spacing Delta (features.COARSENING fine spacings): the enclosure of B' on the piece,
+times min(width, Delta), is at most SMOOTH times B there (or max |B''| Delta, by which B' varies over
+any stretch Delta wide, times Delta: a gently curved B is accepted on long pieces; where B' has no
+enclosure, at a kink, the enclosure of B, times min(1, Delta / width)). A bump or a dip of height a
+and width w makes B' vary by about 1.7 a / w, so it cannot hide in an accepted piece unless
+a < SMOOTH w / (1.7 Delta) (for w = Delta / 8 and below: a below 0.5 %, and below 3e-5 at
+w = 1e-4 u); it is cut down to pieces of about 0.18 w / sqrt(a). A piece accepted narrower than the
+fine spacing is B varying faster than the scan can sample: the accepted pieces around it (graded by
+the cutting itself) become panel edges, so that the adaptive quadrature starts on panels that see it.
 
 Bounded work: a stretch longer than STRETCH u of failing pieces no wider than PRUNE u is a fast
 variation all along (an oscillation: every mesh's samples fall in it and see it), not refined
-further; more than MAX_PIECES pieces, or a piece that cannot be halved in float64, refuse the scene
+further; more than MAX_PIECES pieces, or a piece that cannot be cut in float64, refuse the scene
 (SceneError naming the profile and the width it could not resolve).
 """
 import numpy
@@ -28,7 +27,8 @@ SMOOTH = 1 / 16  # accepted: B' varies on the piece by at most this times B / mi
 PRUNE = 1.0  # length units: failing pieces this narrow ...
 STRETCH = 4.0  # ... in a stretch longer than this (length units; features.NARROW) are a fast variation, not a feature
 MAX_PIECES = 1 << 15  # pieces enclosed in all
-HALVES = 64  # a piece narrower than this many units in the last place of s cannot be halved usefully
+SPLIT = 4  # a piece that is not accepted is cut into this many (fewer levels: each level costs about the same)
+HALVES = 64  # a piece narrower than this many units in the last place of s cannot be cut usefully
 
 
 def _enclosers(profile):
@@ -43,11 +43,11 @@ def _enclosers(profile):
     return found
 
 
-def _spread(enclose, a, b):
+def _spread(enclose, a, b, memo=None):
     """Width of the enclosure on each piece (inf where it is unbounded)."""
-    low, high = (numpy.broadcast_to(end, a.shape) for end in enclose(a, b))
+    low, high = enclose(a, b, memo)
     with numpy.errstate(invalid="ignore"):
-        spread = high - low
+        spread = numpy.broadcast_to(high - low, a.shape)
     return numpy.where(numpy.isfinite(spread), spread, numpy.inf)
 
 
@@ -57,13 +57,15 @@ def _accepted(profile, value, slope, bend, a, b, coarse):
     with numpy.errstate(all="ignore"):
         scale = numpy.abs(profile(numpy.concatenate([a, (a + b) / 2, b]))).reshape(3, -1).min(axis=0)
     reach = numpy.minimum(h, coarse)
-    spread = _spread(slope, a, b) if slope is not None else numpy.full(a.size, numpy.inf)
+    memo = {}  # B' and B'' share subtrees
+    spread = _spread(slope, a, b, memo) if slope is not None else numpy.full(a.size, numpy.inf)
     ok = spread * reach <= SMOOTH * scale
     again = ~ok & (h > coarse)
     if bend is not None and again.any():  # B' varies by at most max |B''| Delta over any stretch Delta wide
-        low, high = (numpy.broadcast_to(end, (int(again.sum()),)) for end in bend(a[again], b[again]))
+        every = again.all()  # then B'' on the same pieces as B', sharing their subtrees
+        low, high = bend(a, b, memo) if every else bend(a[again], b[again])
         with numpy.errstate(invalid="ignore"):
-            window = numpy.maximum(numpy.abs(low), numpy.abs(high)) * coarse
+            window = numpy.broadcast_to(numpy.maximum(numpy.abs(low), numpy.abs(high)) * coarse, (int(again.sum()),))
         window = numpy.where(numpy.isfinite(window), window, numpy.inf)
         ok[again] = window * coarse <= SMOOTH * scale[again]
         spread[again] = numpy.minimum(spread[again], window)
@@ -77,10 +79,18 @@ def _in_long_stretches(a, b, stretch):
     """Which of the sorted, equally wide pieces lie in a run of adjacent ones spanning more than `stretch`."""
     if a.size == 0:
         return numpy.zeros(0, dtype=bool)
-    starts = numpy.r_[True, a[1:] != b[:-1]]
+    starts = numpy.concatenate([[True], a[1:] != b[:-1]])
     run = numpy.cumsum(starts) - 1
-    first, last = numpy.flatnonzero(starts), numpy.r_[numpy.flatnonzero(starts)[1:] - 1, a.size - 1]
+    first = numpy.flatnonzero(starts)
+    last = numpy.append(first[1:] - 1, a.size - 1)
     return (b[last] - a[first] > stretch)[run]
+
+
+def _split(a, b):
+    """Each piece cut into SPLIT equal ones, in order; the outer ends kept exactly (adjacent pieces share ends)."""
+    cuts = a[:, None] + (b - a)[:, None] * (numpy.arange(SPLIT + 1) / SPLIT)
+    cuts[:, 0], cuts[:, -1] = a, b
+    return cuts[:, :-1].reshape(-1), cuts[:, 1:].reshape(-1)
 
 
 def _refused(profile, a, b, why):
@@ -110,12 +120,11 @@ def resolved_pieces(profile, length, unit, coarse):
             a, b = a[~fast], b[~fast]
         if not a.size:
             break
-        middle = (a + b) / 2
-        stuck = ~((a < middle) & (middle < b)) | (b - a <= HALVES * numpy.spacing(numpy.maximum(abs(a), abs(b))))
+        stuck = b - a <= HALVES * numpy.spacing(numpy.maximum(abs(a), abs(b)))
         if stuck.any():
             i = int(numpy.flatnonzero(stuck)[0])
             _refused(profile, a[i], b[i], "in float64")
-        a, b = numpy.stack([a, middle], axis=1).reshape(-1), numpy.stack([middle, b], axis=1).reshape(-1)
+        a, b = _split(a, b)
     a, b = numpy.concatenate(kept_a), numpy.concatenate(kept_b)
     order = numpy.argsort(a)
     return a[order], b[order]
