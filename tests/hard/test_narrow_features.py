@@ -23,6 +23,7 @@ OFF_GRID = math.sqrt(2) - 1  # the place moves by this fraction of the width: on
 
 def _bump_scene(height, width, centre):
     scene = rods.load(SCENES / "fig2c.toml")
+    height, width, centre = float(height), float(width), float(centre)
     return check(dataclasses.replace(scene, want=("centerline",), bending=f"1 + {height!r}*exp(-((s - {centre!r})/{width!r})**2)"))
 
 
@@ -50,8 +51,8 @@ def test_a_bump_or_dip_narrower_than_any_sampling_is_estimated_honestly_or_said(
     try:
         scene = _bump_scene(sign * height, width, centre)
         result = rods.compute(scene)
-    except SceneError as refused:
-        assert "bending" in str(refused)
+    except SceneError as refused:  # by the enclosures, naming B and the width they could not resolve
+        assert "[rod] bending" in str(refused) and "B varies on a scale below" in str(refused), str(refused)
         return
     if result.summary["warnings"]:
         return
