@@ -30,9 +30,12 @@ def _out(low, high, ulps=1):
 
 def _constant(node):
     """A constant's enclosure as two floats: exact where the float is the constant, else one unit wider each way."""
-    if node[0] == "number" and float(node[1]) == node[1]:
-        return float(node[1]), float(node[1])
-    value = float(node[1]) if node[0] in ("number", "float") else math.pi if node[0] == "pi" else math.e
+    try:
+        value = float(node[1]) if node[0] in ("number", "float") else math.pi if node[0] == "pi" else math.e
+    except OverflowError:  # beyond float64: nothing finite encloses it
+        return -math.inf, math.inf
+    if node[0] == "number" and value == node[1]:
+        return value, value
     return float(numpy.nextafter(value, _DOWN)), float(numpy.nextafter(value, _UP))
 
 

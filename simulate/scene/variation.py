@@ -37,7 +37,7 @@ def _enclosers(profile):
     for order in (1, 2):
         try:
             found.append(compile_pieces(profile._tree(order)))
-        except SceneError:
+        except (SceneError, ValueError):  # too large, or beyond the orders the profile keeps
             found += [None] * (3 - len(found))
             break
     return found
