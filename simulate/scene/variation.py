@@ -14,7 +14,7 @@ the cutting itself) become panel edges, so that the adaptive quadrature starts o
 
 Bounded work: a stretch longer than STRETCH u of failing pieces no wider than PRUNE u is a fast
 variation all along (an oscillation: every mesh's samples fall in it and see it), not refined
-further; more than MAX_PIECES pieces, or a piece that cannot be cut in float64, refuse the scene
+further; more than MAX_PIECES pieces (more on a long rod), or a piece that cannot be cut in float64, refuse the scene
 (SceneError naming the profile and the width it could not resolve).
 """
 import numpy
@@ -26,7 +26,7 @@ from .piece_intervals import compile_pieces
 SMOOTH = 1 / 16  # accepted: B' varies on the piece by at most this times B / min(width, Delta)
 PRUNE = 1.0  # length units: failing pieces this narrow ...
 STRETCH = 4.0  # ... in a stretch longer than this (length units; features.NARROW) are a fast variation, not a feature
-MAX_PIECES = 1 << 15  # pieces enclosed in all
+MAX_PIECES = 1 << 15  # pieces enclosed in all (or 2 SPLIT L / (PRUNE u) on a longer rod)
 SPLIT = 4  # a piece that is not accepted is cut into this many (fewer levels: each level costs about the same)
 HALVES = 64  # a piece narrower than this many units in the last place of s cannot be cut usefully
 
@@ -106,11 +106,12 @@ def resolved_pieces(profile, length, unit, coarse):
         return numpy.array([0.0]), numpy.array([float(length)])
     a, b = numpy.array([0.0]), numpy.array([float(length)])
     kept_a, kept_b, spent = [], [], 0
+    budget = max(MAX_PIECES, int(2 * SPLIT * length / (PRUNE * unit)))  # enough to reach PRUNE u everywhere, on a long rod
     while a.size:
         spent += a.size
-        if spent > MAX_PIECES:
+        if spent > budget:
             i = int(numpy.argmin(b - a))
-            _refused(profile, a[i], b[i], f"within {MAX_PIECES} pieces")
+            _refused(profile, a[i], b[i], f"within {budget} pieces")
         ok = _accepted(profile, value, slope, bend, a, b, coarse)
         kept_a.append(a[ok])
         kept_b.append(b[ok])
