@@ -63,7 +63,8 @@ def test_a_feature_too_narrow_for_float64_or_the_budget_is_refused_by_name(monke
     with pytest.raises(SceneError, match=r"B varies on a scale below .* near s = 65\b.* in float64"):
         _edges("1 + 0.5*exp(-((s - 65)/1e-13)**2)")
     monkeypatch.setattr(variation, "MAX_PIECES", 20)
-    monkeypatch.setattr(variation, "PRUNE", 1e3)  # the budget on a long rod, 2 SPLIT L / (PRUNE u), below 20
+    monkeypatch.setattr(variation, "PRUNE", 1e3)  # the budget on a long rod, 2 SPLIT L / (PRUNE u), below 20 ...
+    monkeypatch.setattr(variation, "STRETCH", 1e9)  # ... and no stretch pruned
     with pytest.raises(SceneError, match=r"'1 \+ 0.5\*exp.*B varies on a scale below .* within 20 pieces"):
         _edges("1 + 0.5*exp(-((s - 65.123)/1e-4)**2)")
 
