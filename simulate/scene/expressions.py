@@ -66,6 +66,7 @@ class Profile:
         self.text, self.where, self.symbol, self.orders = text, where, symbol, orders
         self._trees, self._derivatives, self._functions, self._mpmath = {0: self.tree}, {}, {}, {}
         self._enclosures, self._proved, self._last = {}, set(), {}
+        self.decided = {}  # what the scene decided once about this profile, by what it was asked (simulate.scene.variation)
 
     @property
     def expr(self):

@@ -137,6 +137,14 @@ def edges(profile, length, unit, fine, coarse, coarsest):
     or where the profile is a function without a formula (a family's own B: nothing to enclose)."""
     if not hasattr(profile, "tree"):
         return numpy.zeros(0)
+    key = ("variation edges", float(length), float(unit), float(fine), float(coarse), float(coarsest))
+    if key not in profile.decided:  # the centerline, the stability's integrals and a closed rod's compliance all ask
+        profile.decided[key] = _edges(profile, length, unit, fine, coarse, coarsest)
+    return profile.decided[key].copy()
+
+
+def _edges(profile, length, unit, fine, coarse, coarsest):
+    """edges, decided."""
     a, b = resolved_pieces(profile, length, unit, coarse)
     width = b - a
     narrow = numpy.flatnonzero(width < fine)
