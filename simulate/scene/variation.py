@@ -144,7 +144,7 @@ def edges(profile, length, unit, fine, coarse, coarsest):
 
 
 def _edges(profile, length, unit, fine, coarse, coarsest):
-    """edges, decided."""
+    """The edges `edges` decides, computed."""
     a, b = resolved_pieces(profile, length, unit, coarse)
     width = b - a
     narrow = numpy.flatnonzero(width < fine)
