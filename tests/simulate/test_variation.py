@@ -76,3 +76,18 @@ def test_the_flank_of_a_bump_is_no_feature_of_width_zero_and_grading_is_bounded(
     assert len(features._graded(1.0, 0.0, 8.0)) <= 2 * features.MAX_GRADINGS + 3
     edges = features.breakpoints(profile, 130.0)
     assert len(edges) < features.MAX_BREAKPOINTS and numpy.min(numpy.abs(numpy.array(edges) - 61.74527816144028)) < 0.002
+
+
+def test_the_twisting_stiffness_is_enclosed_alike_and_named_when_refused():
+    """C's narrow dips give the stability's twist integral its edges too (compute.py asks breakpoints for C)."""
+    import rods
+    from bench.problems import SCENES
+
+    scene = rods.load(SCENES / "fig2c.toml")
+    twisting = Profile(parse("1 - 0.4*exp(-((s - 33.3)/0.001)**2)", {}, "scene fig2c.toml: [rod] twisting"),
+                       "1 - 0.4*exp(-((s - 33.3)/0.001)**2)", "scene fig2c.toml: [rod] twisting", orders=2, symbol="C")
+    edges = numpy.array(features.breakpoints(twisting, scene.length))
+    assert numpy.sum(numpy.abs(edges - 33.3) < 0.001) >= 2
+    thin = Profile(parse("1 - 0.4*exp(-((s - 33)/1e-13)**2)", {}, "here"), "thin", "scene x: [rod] twisting", orders=2, symbol="C")
+    with pytest.raises(SceneError, match=r"\[rod\] twisting.*C varies on a scale below"):
+        features.breakpoints(thin, scene.length)
