@@ -7,6 +7,10 @@ import time
 
 
 def _derive(args):
+    from rods.outputs import FOLDER
+
+    if not args.check and not args.explain and _refused("derive", [("--out", args.out, FOLDER, False)]):
+        return 2  # written only where a file changed (a read-only checkout that is up to date is fine)
     from derive.registry import derivation, lineage
     from derive.latex import latex
 
@@ -58,6 +62,10 @@ def _derive(args):
 
 
 def _check(args):
+    from rods.outputs import FILE
+
+    if _refused("check", [("--json", args.json, FILE), ("--write-baseline", getattr(args, "write_baseline", None), FILE)]):
+        return 2
     from checks import report
 
     chosen = [name for name in ("equations", "solutions", "theorems", "beyond") if getattr(args, name, False)]
@@ -110,30 +118,29 @@ def _check(args):
     return status
 
 
-def _output_problem(out):
-    """Why `out` cannot take scene folders, or None: checked before any work."""
-    import os
+def _refused(command, outputs):
+    """Print the first problem of the paths the command writes (rods.outputs, checked before any work); True if any."""
+    from rods.outputs import first_problem
+
+    found = first_problem(outputs)
+    if found:
+        print(f"rods {command}: {found}", file=sys.stderr)
+    return found is not None
+
+
+def _scene_outputs(files, out):
+    """--out and the folder of each scene under it (named by the file's stem)."""
     from pathlib import Path
 
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        return f"--out {out}: exists and is not a folder"
-    existing = out
-    while not existing.exists():
-        existing = existing.parent
-    if not existing.is_dir():
-        return f"--out {out}: {existing} is not a folder"
-    if not os.access(existing, os.W_OK | os.X_OK):
-        return f"--out {out}: {existing} is not writable"
-    return None
+    from rods.outputs import FOLDER
+
+    return [("--out", out, FOLDER)] + [("--out", Path(out) / Path(path).stem, FOLDER) for path in files]
 
 
 def _scene(args):
-    problem = _output_problem(args.out)
-    if problem:
-        print(f"rods scene: {problem}", file=sys.stderr)
-        return 3
     command = getattr(args, "command", "scene")
+    if not args.plan and _refused(command, _scene_outputs(args.files, args.out)):
+        return 3
     current = [None]
     try:
         with _signals_as_interrupt() as received:
@@ -222,23 +229,36 @@ def _reproduce(args):
     from pathlib import Path
 
     import simulate
+    from rods.outputs import FILE, FOLDER
 
+    scenes = sorted((Path(simulate.__file__).resolve().parents[1] / "scenes").glob("*.toml"))
+    studies = [path for path in scenes if "[sweep]" in path.read_text(encoding="utf-8")]
+    sweeps = Path(args.out) / "sweeps"
+    outputs = [*_scene_outputs(scenes, args.out), ("--out", Path(args.out) / "check.json", FILE),
+               *(("--out", sweeps / path.stem, FOLDER) for path in studies)]
+    if _refused("reproduce", outputs):
+        return 2
     print("== rods derive --check; rods check")
     status = _derive(argparse.Namespace(explain=None, check=True, update=False, out=None))
     status = max(status, _check(argparse.Namespace(json=str(Path(args.out) / "check.json"), quiet=True)))
-    scenes = sorted((Path(simulate.__file__).resolve().parents[1] / "scenes").glob("*.toml"))
     print(f"== rods scene ({len(scenes)} scenes)")
     status = max(status, _scene(argparse.Namespace(files=scenes, out=args.out, plan=False, strict=True)))
-    studies = [path for path in scenes if "[sweep]" in path.read_text(encoding="utf-8")]
     for path in studies:
         print(f"== rods sweep {path.name}")
         status = max(status, min(1, _sweep(argparse.Namespace(file=path, vary=[], workers=None, scheduler=None, quiet=True,
-                                                               out=str(Path(args.out) / "sweeps"), keep_points=False))))
+                                                               out=str(sweeps), keep_points=False))))
     print("reproduce:", "ok" if status == 0 else "FAILED")
     return status
 
 
 def _bench(args):
+    from pathlib import Path
+
+    from rods.outputs import FILE, FOLDER
+
+    written = ("work_precision.csv", "work_precision.png", "user_path.png", "RESULTS.md", "summary.json")
+    if _refused("bench", [("--out", args.out, FOLDER)] + [("--out", Path(args.out) / name, FILE) for name in written]):
+        return 2
     try:
         import matplotlib  # noqa: F401  (the figure)
         import scipy.integrate  # noqa: F401  (the baselines)
@@ -280,9 +300,11 @@ def _sweep(args):
     from simulate.scene.errors import SceneError
     from simulate.sweep import Interrupted, failed, run_sweep, study
 
-    problem = _output_problem(args.out)
-    if problem:  # before any work
-        print(f"rods sweep: {problem}", file=sys.stderr)
+    from pathlib import Path
+
+    from rods.outputs import FOLDER
+
+    if _refused("sweep", [("--out", args.out, FOLDER), ("--out", Path(args.out) / Path(args.file).stem, FOLDER)]):
         return 101
     quiet = getattr(args, "quiet", False)  # rods reproduce: the closing line only
     progress = None if quiet else _progress()

@@ -1,5 +1,8 @@
 """The command line: exit codes, JSON shape, explanations, errors."""
 import json
+import time
+
+import pytest
 
 from rods.cli import main
 from tests.paper import paper_labels
@@ -86,3 +89,50 @@ def test_ctrl_c_of_a_scene_is_one_line_and_leaves_nothing_half_written(tmp_path,
                                      f"under {out} (the folders of the scenes before it are whole)")
     assert sorted(p.name for p in out.iterdir()) == ["fig2b"]  # no staging folder, no fig1
     assert (out / "fig2b" / "summary.json").is_file()
+
+
+def _regular_file(tmp_path):
+    blocker = tmp_path / "FILE"
+    blocker.write_text("x")
+    return blocker
+
+
+# every command that writes, with a path it cannot write: (arguments, the option named, the path named)
+UNWRITABLE = [
+    (["check", "--json", "{file}/x.json"], "--json", "{file}/x.json"),
+    (["check", "--equations", "--write-baseline", "{file}/base.json"], "--write-baseline", "{file}/base.json"),
+    (["check", "--json", "{tmp}"], "--json", "{tmp}"),
+    (["reproduce", "--out", "{file}"], "--out", "{file}"),
+    (["bench", "--quick", "--out", "{file}"], "--out", "{file}"),
+    (["derive", "--out", "{file}"], "--out", "{file}"),
+    (["scene", "{scenes}/fig2b.toml", "--out", "{file}"], "--out", "{file}"),
+    (["design", "{scenes}/inverse-nucleosome.toml", "--out", "{file}/below"], "--out", "{file}/below"),
+    (["sweep", "{scenes}/critical_length_sweep.toml", "--out", "{file}"], "--out", "{file}"),
+]
+
+
+@pytest.mark.parametrize("arguments, option, named", UNWRITABLE, ids=[" ".join(a[:2]) for a, *_ in UNWRITABLE])
+def test_every_command_that_writes_refuses_an_unwritable_output_path_before_any_work(tmp_path, capsys, arguments,
+                                                                                   option, named):
+    from tests.simulate.scenes import SHIPPED
+
+    blocker = _regular_file(tmp_path)
+    fill = {"file": blocker, "tmp": tmp_path, "scenes": SHIPPED}
+    started = time.perf_counter()
+    status = main([a.format(**fill) for a in arguments])
+    seconds = time.perf_counter() - started
+    err = capsys.readouterr().err.strip()
+    assert status != 0 and seconds < 3, (status, seconds)  # the work takes from 20 s (check) to minutes (bench)
+    assert len(err.splitlines()) == 1 and err.startswith(f"rods {arguments[0]}: {option} {named.format(**fill)}: "), err
+    assert blocker.read_text() == "x" and sorted(p.name for p in tmp_path.iterdir()) == ["FILE"]
+
+
+def test_a_scene_folder_that_is_a_file_under_out_is_refused_before_any_scene_runs(tmp_path, capsys):
+    from tests.simulate.scenes import SHIPPED
+
+    (tmp_path / "fig1").write_text("x")  # where fig1's folder would go; fig2b's run first would be work lost
+    started = time.perf_counter()
+    assert main(["scene", str(SHIPPED / "fig2b.toml"), str(SHIPPED / "fig1.toml"), "--out", str(tmp_path)]) == 3
+    assert time.perf_counter() - started < 3
+    assert capsys.readouterr().err.strip() == f"rods scene: --out {tmp_path / 'fig1'}: exists and is not a folder"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fig1"]
