@@ -211,15 +211,21 @@ def result(label):
     return derivation()[label].result
 
 
+def labels():
+    """Every step's label, in chain order, read from CHAIN without running the derivation."""
+    return [label for label, *_ in CHAIN]
+
+
 def lineage(label):
-    """The steps that lead to `label`, in chain order, ending with it."""
-    steps = derivation()
-    if label not in steps:
+    """The steps that lead to `label`, in chain order, ending with it; KeyError before any derivation
+    when no step has that label."""
+    inputs = {name: needs for name, needs, *_ in CHAIN}
+    if label not in inputs:
         raise KeyError(label)
     needed, todo = set(), [label]
     while todo:
         name = todo.pop()
         if name not in needed:
             needed.add(name)
-            todo.extend(steps[name].inputs)
-    return [step for name, step in steps.items() if name in needed]
+            todo.extend(inputs[name])
+    return [step for name, step in derivation().items() if name in needed]

@@ -11,21 +11,19 @@ def _derive(args):
 
     if not args.check and not args.explain and _refused("derive", [("--out", args.out, FOLDER, False)]):
         return 2  # written only where a file changed (a read-only checkout that is up to date is fine)
-    from derive.registry import derivation, lineage
+    from derive.registry import derivation, labels, lineage
     from derive.latex import latex
 
     if args.explain:
-        try:
-            steps = lineage(args.explain)
-        except KeyError:
+        if args.explain not in labels():  # answered from the chain's labels, before the derivation runs
             import difflib
 
-            near = difflib.get_close_matches(args.explain, list(derivation()), n=3, cutoff=0.5)
+            near = difflib.get_close_matches(args.explain, labels(), n=3, cutoff=0.5)
             hint = f"; did you mean {', '.join(near)}?" if near else ""
             print(f"rods derive: no step labelled {args.explain!r}{hint} (`rods derive --explain` takes any of: "
-                  f"{', '.join(derivation())})", file=sys.stderr)
+                  f"{', '.join(labels())})", file=sys.stderr)
             return 2
-        for step in steps:
+        for step in lineage(args.explain):
             inputs = ", ".join(f"({name})" for name in step.inputs) or "-"
             print(f"({step.label})  {step.rule}   from {inputs}   [{step.function}]")
             print(f"    {latex(step.result)}")

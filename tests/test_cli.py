@@ -31,6 +31,20 @@ def test_explain_an_unknown_label_names_it(capsys):
     assert "no step labelled 'dif_9'" in capsys.readouterr().err
 
 
+def test_explain_answers_an_unknown_label_with_the_nearest_ones_without_deriving(capsys, monkeypatch):
+    from derive import registry
+
+    def derived():
+        raise AssertionError("the derivation ran for a label that does not exist")
+
+    monkeypatch.setattr(registry, "derivation", derived)  # the derivation costs about 20 s
+    started = time.perf_counter()
+    assert main(["derive", "--explain", "closd_michel"]) == 2
+    assert time.perf_counter() - started < 5
+    err = capsys.readouterr().err
+    assert "no step labelled 'closd_michel'; did you mean closed_michell" in err and "jac_clamped" in err
+
+
 
 def test_bench_is_a_subcommand_with_its_options(capsys):
     import pytest
