@@ -23,7 +23,15 @@ def load(path, allowed_folders=()):
     and below, or from `allowed_folders`."""
     from simulate.scene.schema import load as load_scene
 
+    if isinstance(path, str) and _looks_like_text(path):
+        first = path.strip().splitlines()[0][:40]
+        raise SceneError("scene", f"{first!r}... looks like scene text, not a file's path: read text with rods.loads(text)")
     return load_scene(path, allowed_folders)
+
+
+def _looks_like_text(path):
+    """A string that is scene text rather than a path: several lines, or a TOML table header first."""
+    return "\n" in path or (path.lstrip().startswith("[") and not os.path.exists(path))
 
 
 def loads(text, name="scene.toml", allowed_folders=()):

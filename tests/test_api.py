@@ -110,3 +110,54 @@ def test_stability_is_reachable_from_the_result_and_the_error_is_listed():
     with pytest.raises(KeyError, match=r"'curvatur' was not computed \(did you mean 'curvature'\?\); computed: stability"):
         result["curvatur"]
     assert "SceneError" in dir(rods) and "SceneError" in rods.__all__ and issubclass(rods.SceneError, ValueError)
+
+
+def test_compute_given_scene_text_instead_of_a_path_says_to_use_loads():
+    text = (SHIPPED / "fig2b.toml").read_text()
+    for given in (text, "[rod]", '[rod]\nlength = 1'):
+        with pytest.raises(rods.SceneError, match=r"looks like scene text, not a file's path: read text with rods\.loads") as raised:
+            rods.compute(given)
+        assert len(str(raised.value)) < 160 and "file not found" not in str(raised.value)
+    with pytest.raises(rods.SceneError, match=r"looks like scene text"):
+        rods.load(text)
+    assert rods.compute(rods.loads(text, "fig2b.toml"), want=["curvature"]).s.size == 1301
+
+
+def test_numpy_numbers_and_arrays_are_the_numbers_they_are():
+    import dataclasses
+
+    scene = rods.load(SHIPPED / "fig2a.toml")
+    python = dict(samples=120, length=40.0, tolerance=float(numpy.float32(1e-8)), torsional_moment=0.05,
+                  initial_position=(1.0, -2.0, 0.5), initial_frame={"tangent": [0.0, 1.0, 0.0], "normal": [0, 0, 1]})
+    given = dict(samples=numpy.int64(120), length=numpy.float32(40.0), tolerance=numpy.float32(1e-8),
+                 torsional_moment=numpy.float64(0.05), initial_position=numpy.array([1.0, -2.0, 0.5]),
+                 initial_frame={"tangent": numpy.array([0.0, 1.0, 0.0]), "normal": (0, numpy.int32(0), 1)})
+    by_numpy = rods.compute(dataclasses.replace(scene, **given), want=["centerline"])
+    by_python = rods.compute(dataclasses.replace(scene, **python), want=["centerline"])
+    assert by_numpy.s.size == 120 and numpy.array_equal(by_numpy["centerline"], by_python["centerline"])
+    assert numpy.allclose(by_numpy["centerline"][0], [1.0, -2.0, 0.5], rtol=0, atol=1e-15)
+    assert not numpy.array_equal(by_numpy["centerline"], rods.compute(dataclasses.replace(
+        scene, **{**python, "initial_frame": None}), want=["centerline"])["centerline"])  # the frame was used
+
+
+BAD_NUMPY = [
+    ({"samples": numpy.float64("nan")}, r"\[output\] samples: nan is not a finite number"),
+    ({"length": numpy.float32("inf")}, r"\[rod\] length: inf is not a finite number"),
+    ({"samples": numpy.float64(3.5)}, r"\[output\] samples: expected a whole number, got 3.5"),
+    ({"initial_position": numpy.zeros(2)}, r"initial_position: expected a list of three numbers"),
+    ({"initial_position": numpy.zeros((3, 1))}, r"initial_position: expected a number, got \[0.0\]"),
+    ({"initial_frame": {"tangent": numpy.zeros(3), "normal": [0, 0, 1]}}, r"initial_frame.tangent: must be a nonzero"),
+    ({"initial_frame": {"tangent": [1, 0, 0], "normal": numpy.array([2, 0, 0])}}, r"initial_frame.normal: must not be parallel"),
+    ({"initial_frame": {"tangent": [1, 0, 0]}}, r"initial_frame: needs both tangent and normal"),
+    ({"initial_frame": {"tangent": [1, 0, 0], "normal": [0, 1, 0], "binormal": [0, 0, 1]}}, r"initial_frame: unknown key 'binormal'"),
+    ({"initial_frame": [1, 0, 0]}, r"initial_frame: expected a table with keys tangent and normal, got a list"),
+    ({"torsional_moment": numpy.bool_(True)}, r"torsional_moment: expected a number, got True"),
+]
+
+
+@pytest.mark.parametrize("change, message", BAD_NUMPY, ids=[str(c) for c, _ in BAD_NUMPY])
+def test_numpy_values_are_refused_as_a_files_values_are(change, message):
+    import dataclasses
+
+    with pytest.raises(rods.SceneError, match=message):
+        rods.compute(dataclasses.replace(rods.load(SHIPPED / "fig2a.toml"), **change), want=["centerline"])

@@ -99,7 +99,16 @@ def _number_hint(value):
     return ""
 
 
+def plain(value):
+    """A numpy number or array as the Python number or (nested) list it holds, to be judged as a file's
+    value is (numpy is not imported for it); any other value as it is."""
+    if type(value).__module__.split(".")[0] == "numpy" and hasattr(value, "tolist"):
+        return value.tolist()
+    return value
+
+
 def _number(where, value, positive=False, integer=False, nonnegative=False):
+    value = plain(value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(where, f"expected a number, got {value!r}{_number_hint(value)}")
     if not math.isfinite(value):
@@ -129,6 +138,7 @@ def _kind(value):
 
 
 def _vector(where, value):
+    value = plain(value)
     if not isinstance(value, (list, tuple)) or len(value) != 3:
         raise SceneError(where, f"expected a list of three numbers, got {value!r}")
     return tuple(float(_number(where, x)) for x in value)
@@ -204,14 +214,9 @@ def from_document(data, path="scene.toml", allowed_folders=()):
         raise SceneError(f"{label}: [output] want", f"expected a non-empty list, got {want!r}")
     settings = {key: solution[key] for key in FAMILIES[family] if key in solution}
     frame = solution.get("initial_frame")
-    if frame is not None:
-        where = f"{label}: [solution] initial_frame"
-        if not isinstance(frame, dict):
-            raise SceneError(where, "expected a table with keys tangent and normal")
-        _check_keys(where, frame, {"tangent", "normal"})
-        if set(frame) != {"tangent", "normal"}:
-            raise SceneError(where, "needs both tangent and normal")
-        frame = (frame["tangent"], frame["normal"])
+    if frame is not None and not isinstance(frame, dict):
+        raise SceneError(f"{label}: [solution] initial_frame", f"expected a table with keys tangent and normal, got "
+                                                               f"{_kind(frame)}")
     scene = Scene(path, rod["length"], rod.get("bending", "1"), rod.get("twisting"), rod.get("torsional_moment", 0.0),
                   family, settings, tuple(want), output.get("samples", 1001), output.get("tolerance", 1e-10),
                   solution.get("expect", "equilibrium"), frame, solution.get("initial_position"),
@@ -317,6 +322,7 @@ def _stiffness(where, given, parameters, units, **profile):
 
 def _position(where, value, units):
     """[solution] initial_position: three lengths (numbers, or with a length unit: "4 nm")."""
+    value = plain(value)
     if not isinstance(value, (list, tuple)) or len(value) != 3:
         raise SceneError(where, f"expected a list of three numbers, got {value!r}")
     return _vector(where, [_in_units(where, x, units, scene_units.LENGTH) for x in value])
@@ -381,6 +387,7 @@ def _non_ascii(text):
 
 def _profile(where, given, parameters, orders=3, symbol="B"):
     """A Profile from scene text (a string or a number) or an existing Profile, read with `parameters`."""
+    given = plain(given)
     text = given.text if isinstance(given, Profile) else given
     if isinstance(given, Profile) and not isinstance(text, (str, int, float)):
         return given  # built in code from a tree, not from text
@@ -401,6 +408,7 @@ def _settings(label, family, given, units=None):
     for key, value in given.items():
         if key in allowed and key != "target":
             where = f"{label}: [solution] {key}"
+            value = plain(value)
             if key in scene_units.SOLUTION_FIELDS:
                 value = _in_units(where, value, units, scene_units.SOLUTION_FIELDS[key])
             settings[key] = value if key in NON_NUMBERS else float(_number(where, value))
@@ -408,8 +416,16 @@ def _settings(label, family, given, units=None):
 
 
 def _frame(where, frame):
+    """initial_frame: a table (a dict) {tangent, normal}, as a file writes it, or the pair (tangent, normal) a
+    checked Scene holds; each a vector of three numbers (lists, tuples or numpy arrays)."""
+    if isinstance(frame, dict):
+        _check_keys(where, frame, {"tangent", "normal"})
+        if set(frame) != {"tangent", "normal"}:
+            raise SceneError(where, "needs both tangent and normal")
+        frame = (frame["tangent"], frame["normal"])
+    frame = plain(frame)
     if not isinstance(frame, (tuple, list)) or len(frame) != 2:
-        raise SceneError(where, "expected a table with keys tangent and normal")
+        raise SceneError(where, f"expected a table with keys tangent and normal, got {_kind(frame)}")
     frame = (_vector(f"{where}.tangent", frame[0]), _vector(f"{where}.normal", frame[1]))
     tangent, normal = frame
     size = math.sqrt(sum(x * x for x in tangent))
@@ -423,6 +439,7 @@ def _frame(where, frame):
 
 
 def _wants(label, want):
+    want = plain(want)
     if isinstance(want, str):
         want = (want,)
     if not isinstance(want, (tuple, list)) or not want:
