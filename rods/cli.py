@@ -195,14 +195,15 @@ def _scene_line(summary, code, out):
     expected = "" if verdict == "equilibrium" else f" (expected {summary['expected']})"
     extra = ""
     if "centerline" in summary["computed"]:
-        extra = f", centerline error <= {_number(summary['computed']['centerline']['error_estimate'])}"
+        extra = f", centerline error <= {_number(summary['computed']['centerline']['error_estimate'])}{_unit(summary, 'length')}"
     if "equilibrium_residual_max" in summary:
-        extra += f", max |residual| = {_number(summary['equilibrium_residual_max'])}"
+        extra += f", max |residual| = {_number(summary['equilibrium_residual_max'])}{_unit(summary, 'equilibrium_residual_max')}"
     if "closure_gap" in summary:
-        extra += f", closure gap {_number(summary['closure_gap'])}"
+        extra += f", closure gap {_number(summary['closure_gap'])}{_unit(summary, 'closure_gap')}"
     if "clamped_stable" in summary:
         extra += (", clamped stable" if summary["clamped_stable"] else
-                  f", critical length {summary['critical_length']:.12g} (+- {_number(summary['critical_length_error'])})")
+                  f", critical length {summary['critical_length']:.12g}{_unit(summary, 'critical_length')} "
+                  f"(+- {_number(summary['critical_length_error'])}{_unit(summary, 'critical_length_error')})")
     if summary.get("closed_stable") is not None:
         index = summary["constrained_index"]
         index = f"index {index}" if index is not None else f"index at least {summary['constrained_index_at_least']}"
@@ -210,12 +211,17 @@ def _scene_line(summary, code, out):
     elif "closed_stable" in summary:
         extra += ", closed stability undecided"
     if summary.get("critical_torsional_moment") is not None:
-        unit = f" {summary['units']['critical_torsional_moment']}" if "units" in summary else ""
-        extra += f", critical M3 {summary['critical_torsional_moment']:.10g}{unit}"
+        extra += f", critical M3 {summary['critical_torsional_moment']:.10g}{_unit(summary, 'critical_torsional_moment')}"
         if "units" in summary:  # a physical ring: its excess twist at the loss of stability
             extra += f" ({summary['critical_excess_twist_turns']:.4g} turns)"
     mark = "FAILED" if code else "WARN" if summary["warnings"] else "ok"
     return f"  {mark:6s} {summary['scene']:32s} {verdict}{expected}{extra}  -> {out}/{summary['scene']}/"
+
+
+def _unit(summary, key):
+    """' unit' of the summary's number `key` in a scene with [units] (the summary's own units record), else ''."""
+    unit = summary.get("units", {}).get(key)
+    return f" {unit}" if unit else ""
 
 
 def _number(value):
@@ -324,13 +330,22 @@ def _sweep(args):
         return 143 if received else 130
     bad = [row for row in table if failed(row)]
     for row in bad[:10]:
-        values = ", ".join(f"{a.name} = {row[a.name]:g}" for a in the_study.axes)
+        values = ", ".join(f"{a.name} = {row[a.name]:g}{_axis_unit(the_study, a.name)}" for a in the_study.axes)
         print(f"  {row['status']:18s} {values}: {row['message']}")
     if len(bad) > 10:
         print(f"  ... and {len(bad) - 10} more (sweep.csv has them all)")
     print(f"sweep {the_study.name}: {len(table)} points ({resumed} from an earlier run), {len(bad)} failed "
           f"-> {args.out}/{the_study.name}/sweep.csv")
     return min(len(bad), 100)
+
+
+def _axis_unit(the_study, name):
+    """' unit' of a swept field in a study with [units] (its numbers are in the scene's units), else ''."""
+    from simulate.scene.units import field_unit, scene_units
+
+    units = scene_units("[units]", the_study.document.get("units"))
+    unit = None if units is None else field_unit(name, units)
+    return f" {unit}" if unit else ""
 
 
 class _Terminated(Exception):

@@ -6,6 +6,9 @@ import pytest
 
 from rods.cli import main
 from tests.paper import paper_labels
+from tests.simulate.scenes import SHIPPED
+
+SHIPPED_DNA = SHIPPED / "dna-126bp.toml"
 
 
 def test_check_equations_writes_every_label_with_status_and_method(tmp_path, capsys):
@@ -150,3 +153,42 @@ def test_a_scene_folder_that_is_a_file_under_out_is_refused_before_any_scene_run
     assert time.perf_counter() - started < 3
     assert capsys.readouterr().err.strip() == f"rods scene: --out {tmp_path / 'fig1'}: exists and is not a folder"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig1"]
+
+
+NUMBER = r"[-+]?\d+(?:\.\d*)?(?:e[-+]?\d+)?"
+
+
+def _unitless_numbers(text, units):
+    """The numbers of `text` not followed by one of `units` (counts such as 'index 0' aside)."""
+    import re
+
+    text = re.sub(r"index (at least )?\d+", "", text)
+    unit = "|".join(re.escape(u) for u in sorted(units, key=len, reverse=True))
+    return [m.group(0) for m in re.finditer(rf"(?<![\w.]){NUMBER}(?![\w.])(?! (?:{unit})\b)", text)]
+
+
+def test_every_number_printed_for_a_scene_with_units_carries_its_unit(tmp_path, capsys):
+    from tests.simulate.scenes import variant
+
+    units = {"length": "nm", "energy": "kT"}
+    helix = variant(tmp_path, "fig2b", "helix", {("units", "length"): "nm", ("units", "energy"): "kT",
+                                                  ("output", "want"): ["centerline", "stability"]})
+    ring = variant(tmp_path, "dna_ring", "ring", {("units", "length"): "nm", ("units", "energy"): "kT",
+                                                  ("output", "want"): ["centerline", "stability"]})
+    plain = variant(tmp_path, "fig2b", "plain", {("output", "want"): ["centerline", "stability"]})
+    assert main(["scene", str(helix), str(ring), str(SHIPPED_DNA), str(plain), "--out", str(tmp_path / "out")]) == 0
+    lines = [line.split(" -> ")[0] for line in capsys.readouterr().out.splitlines()]
+    helix_line, ring_line, dna_line, plain_line = lines
+    assert "critical length 30.8923059274 nm (+- " in helix_line and "centerline error <= " in helix_line
+    assert "closure gap" in ring_line and "critical M3" in dna_line
+    for line in (helix_line, ring_line, dna_line):
+        assert _unitless_numbers(line, ["nm", "kT", "turns"]) == [], line
+    assert _unitless_numbers(plain_line, ["nm", "kT"]) != []  # the check sees a number without its unit
+    assert " nm" not in plain_line  # and a scene without [units] prints none
+
+
+def test_a_sweep_of_a_scene_with_units_prints_the_swept_values_with_their_unit(tmp_path, capsys):
+    status = main(["sweep", str(SHIPPED_DNA), "--vary", "rod.length=-1,-2", "--workers", "1", "--out", str(tmp_path)])
+    rows = [line for line in capsys.readouterr().out.splitlines() if "rod.length =" in line]
+    assert status == 2 and len(rows) == 2
+    assert rows[0].split(":")[0].split() == ["refused", "rod.length", "=", "-1", "nm"]

@@ -227,11 +227,25 @@ def _dimensionality(quantity):
     return f"of dimension {quantity.dimensionality}" if quantity.dimensionality else "dimensionless"
 
 
+def unit_names(units):
+    """dimension -> the name of its unit in the scene's (length, energy) units: nm, kT nm, kT / nm, ..."""
+    length, energy = units
+    return {LENGTH: length, MOMENT: energy, STIFFNESS: f"{energy} {length}", FORCE: f"{energy} / {length}",
+            CURVATURE: f"1 / {length}", RESIDUAL: f"{energy} / {length}^2"}
+
+
+def field_unit(dotted, units):
+    """The unit of the scene field `table.key` ("rod.length") in the scene's units, or None where the field
+    has no dimension of its own (a [parameters] name)."""
+    table, _, key = dotted.partition(".")
+    fields = {"rod": ROD_FIELDS, "solution": SOLUTION_FIELDS, "output": OUTPUT_FIELDS}.get(table, {})
+    return unit_names(units)[fields[key]] if key in fields else None
+
+
 def reported(units, summary):
     """Which unit each quantity of `summary` is in: the record a scene with units adds as `units`."""
     length, energy = units
-    unit = {LENGTH: length, MOMENT: energy, STIFFNESS: f"{energy} {length}", FORCE: f"{energy} / {length}",
-            CURVATURE: f"1 / {length}", RESIDUAL: f"{energy} / {length}^2"}
+    unit = unit_names(units)
     record = {"scene": {"length": length, "energy": energy},
               "kT": f"k_B * {TEMPERATURE} K", "bp": "0.34 nm"}
     for key, dimension in REPORTED.items():
