@@ -70,14 +70,33 @@ def add(*terms):
     return rest[0] if len(rest) == 1 else ("add", tuple(rest))
 
 
+def total(node):
+    """The node is defined for every real s (no log, root, negative or non-integer power, tan): what a zero
+    factor or exponent may drop without losing where the expression is undefined."""
+    kind = node[0]
+    if kind in ("number", "float", "pi", "E", "s"):
+        return True
+    if kind in ("add", "mul"):
+        return all(total(n) for n in node[1])
+    if kind == "pow":
+        exponent = node[2]
+        return exponent[0] == "number" and exponent[1].denominator == 1 and exponent[1] >= 0 and total(node[1])
+    return kind == "apply" and node[1] in ("sin", "cos", "exp", "sinh", "cosh", "tanh", "abs") and total(node[2])
+
+
 def mul(*factors):
-    """Product, with rational constants folded, nested products flattened and 0 absorbing."""
+    """Product, with rational constants folded and nested products flattened; 0 absorbs the factors
+    defined everywhere (`total`) and keeps the others, so that the interval proof still sees where
+    0 * log(s - 100) is undefined."""
     flat = []
     for factor in factors:
         flat += factor[1] if factor[0] == "mul" else [factor]
     constant = math.prod((f[1] for f in flat if f[0] == "number"), start=Fraction(1))
     rest = [f for f in flat if f[0] != "number"]
-    if constant == 0 or not rest:
+    if constant == 0:
+        rest = [f for f in rest if not total(f)]
+        return ZERO if not rest else ("mul", (ZERO, *rest))
+    if not rest:
         return ("number", constant)
     if constant != 1:
         rest.insert(0, ("number", constant))
@@ -85,8 +104,9 @@ def mul(*factors):
 
 
 def power(base, exponent):
-    """base ** exponent for a constant exponent; exact for a rational base and an integer exponent."""
-    if exponent == ZERO:
+    """base ** exponent for a constant exponent; exact for a rational base and an integer exponent. A zero
+    exponent drops a base defined everywhere only (log(s - 100)**0 stays, undefined where log is)."""
+    if exponent == ZERO and total(base):
         return ONE
     if exponent == ONE:
         return base
@@ -116,6 +136,17 @@ def _magnitude(node):
     except (ValueError, ZeroDivisionError, OverflowError, TypeError):
         return math.inf
     return float(mpmath.log10(value)) if value else 0.0
+
+
+def _real(node):
+    """A constant node whose value is a real number (log(-1) and sqrt(-1) are not)."""
+    import mpmath
+
+    try:
+        with mpmath.workdps(30):
+            return isinstance(mpmath_function(node)(mpmath.mpf(0)), mpmath.mpf)
+    except (ValueError, ZeroDivisionError, OverflowError, TypeError):
+        return False
 
 
 def _bounded(node, where):
@@ -152,7 +183,7 @@ def _convert(node, parameters, where):
             if right == ZERO:
                 raise SceneError(where, "division by zero")
             return _bounded(mul(left, power(right, number(-1))), where)
-        if not (is_constant(right) and _magnitude(right) <= math.log10(MAX_EXPONENT) and abs(numeric_constant(right)) <= MAX_EXPONENT):
+        if not (is_constant(right) and _real(right) and _magnitude(right) <= math.log10(MAX_EXPONENT) and abs(numeric_constant(right)) <= MAX_EXPONENT):
             raise SceneError(where, f"exponent {to_text(right)} is not a number of size at most {MAX_EXPONENT}")
         if is_constant(left) and left != ZERO and abs(numeric_constant(right)) * abs(_magnitude(left)) > MAX_MAGNITUDE_DIGITS:
             raise SceneError(where, f"a constant overflows: a power beyond 10^{MAX_MAGNITUDE_DIGITS}")
@@ -333,10 +364,13 @@ def collected_sum(terms):
 
 
 def collected_product(factors):
-    """A product with powers of one base gathered (u u^-2 = u^-1), for rational exponents."""
+    """A product with powers of one base gathered (u u^-2 = u^-1), for rational exponents. A derivative's
+    zero factor absorbs the rest: the term is 0 wherever the profile itself is proved defined."""
     flat = []
     for factor in factors:
         flat += factor[1] if factor[0] == "mul" else [factor]
+    if ZERO in flat:
+        return ZERO
     exponents, order = {}, []
     for factor in flat:
         base, exponent = (factor[1], factor[2][1]) if factor[0] == "pow" and factor[2][0] == "number" else (factor, None)
