@@ -114,21 +114,24 @@ def _regular_file(tmp_path):
     return blocker
 
 
-# every command that writes, with a path it cannot write: (arguments, the option named, the path named)
+# every command that writes, with a path it cannot write: (id, arguments, the option named, the path named)
 UNWRITABLE = [
-    (["check", "--json", "{file}/x.json"], "--json", "{file}/x.json"),
-    (["check", "--equations", "--write-baseline", "{file}/base.json"], "--write-baseline", "{file}/base.json"),
-    (["check", "--json", "{tmp}"], "--json", "{tmp}"),
-    (["reproduce", "--out", "{file}"], "--out", "{file}"),
-    (["bench", "--quick", "--out", "{file}"], "--out", "{file}"),
-    (["derive", "--out", "{file}"], "--out", "{file}"),
-    (["scene", "{scenes}/fig2b.toml", "--out", "{file}"], "--out", "{file}"),
-    (["design", "{scenes}/inverse-nucleosome.toml", "--out", "{file}/below"], "--out", "{file}/below"),
-    (["sweep", "{scenes}/critical_length_sweep.toml", "--out", "{file}"], "--out", "{file}"),
+    ("check-json-under-a-file", ["check", "--equations", "--json", "{file}/x.json"], "--json", "{file}/x.json"),
+    ("check-json-all-sections", ["check", "--json", "{file}/x.json"], "--json", "{file}/x.json"),
+    ("check-baseline-under-a-file", ["check", "--equations", "--write-baseline", "{file}/base.json"], "--write-baseline",
+     "{file}/base.json"),
+    ("check-json-a-folder", ["check", "--equations", "--json", "{tmp}"], "--json", "{tmp}"),
+    ("reproduce-out-a-file", ["reproduce", "--out", "{file}"], "--out", "{file}"),
+    ("bench-out-a-file", ["bench", "--quick", "--out", "{file}"], "--out", "{file}"),
+    ("derive-out-a-file", ["derive", "--out", "{file}"], "--out", "{file}"),
+    ("scene-out-a-file", ["scene", "{scenes}/fig2b.toml", "--out", "{file}"], "--out", "{file}"),
+    ("design-out-under-a-file", ["design", "{scenes}/inverse-nucleosome.toml", "--out", "{file}/below"], "--out",
+     "{file}/below"),
+    ("sweep-out-a-file", ["sweep", "{scenes}/critical_length_sweep.toml", "--out", "{file}"], "--out", "{file}"),
 ]
 
 
-@pytest.mark.parametrize("arguments, option, named", UNWRITABLE, ids=[" ".join(a[:2]) for a, *_ in UNWRITABLE])
+@pytest.mark.parametrize("arguments, option, named", [row[1:] for row in UNWRITABLE], ids=[row[0] for row in UNWRITABLE])
 def test_every_command_that_writes_refuses_an_unwritable_output_path_before_any_work(tmp_path, capsys, arguments,
                                                                                    option, named):
     from tests.simulate.scenes import SHIPPED

@@ -41,6 +41,7 @@ FINGERPRINTS = "tests/checks/test_baseline.py"
 SWEEP = "tests/simulate/test_sweep.py"
 SWEEP_SIGNALS = "tests/simulate/test_sweep_signals.py"
 API = "tests/test_api.py"
+CLI = "tests/test_cli.py"
 NAMES_AND_FILES = "tests/simulate/test_names_and_files.py"
 VERDICTS = "tests/simulate/test_verdicts.py"
 CLOSED_DERIVE = "tests/derive/test_closed.py"
@@ -325,6 +326,10 @@ FAULTS = (
           "if not text.isascii():  # Python folds", "if False:  # Python folds", (NAMES_AND_FILES,)),
     Fault("csv-anywhere", "target_csv read from any folder", "simulate/scene/schema.py",
           "if not any(path.is_relative_to(root) for root in roots):", "if False:", (NAMES_AND_FILES,)),
+    Fault("output-paths-unchecked", "the commands' shared output-path check finds no problem: a path that cannot be "
+          "written ends the work, not starts it", "rods/outputs.py", "        if found:\n            return found",
+          "        if False:\n            return found",
+          (CLI + "::test_every_command_that_writes_refuses_an_unwritable_output_path_before_any_work",)),
     # the stability of closed rods
     Fault("closed-no-multiplier", "the closed rod's Lagrangian without the closure constraint's multiplier",
           "derive/closed.py", "return along - force.dot(directors[:, 2])", "return along",
