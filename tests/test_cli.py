@@ -195,3 +195,12 @@ def test_a_sweep_of_a_scene_with_units_prints_the_swept_values_with_their_unit(t
     rows = [line for line in capsys.readouterr().out.splitlines() if "rod.length =" in line]
     assert status == 2 and len(rows) == 2
     assert rows[0].split(":")[0].split() == ["refused", "rod.length", "=", "-1", "nm"]
+
+
+def test_a_refused_number_of_a_scene_with_units_carries_its_unit(tmp_path, capsys):
+    text = SHIPPED_DNA.read_text()
+    for name, (old, new), printed in [("short", ('"126 bp"', '"-126 bp"'), "[rod] length: must be positive, got -42.84 nm"),
+                                      ("bent", ('"1/126 turn/bp"', '"-1 / nm"'), "[solution] curvature: must be positive, got -1.0 1 / nm")]:
+        (tmp_path / f"{name}.toml").write_text(text.replace(old, new))
+        assert main(["scene", str(tmp_path / f"{name}.toml"), "--out", str(tmp_path / "out")]) == 3
+        assert capsys.readouterr().err.strip() == f"rods scene: scene {name}.toml: {printed}"

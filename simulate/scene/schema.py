@@ -107,7 +107,9 @@ def plain(value):
     return value
 
 
-def _number(where, value, positive=False, integer=False, nonnegative=False):
+def _number(where, value, positive=False, integer=False, nonnegative=False, unit=""):
+    """The number `value`, refused unless finite (and positive, whole, not negative as asked); `unit` (" nm")
+    follows the number in a refusal of a scene with [units], whose numbers are already converted."""
     value = plain(value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(where, f"expected a number, got {value!r}{_number_hint(value)}")
@@ -116,10 +118,16 @@ def _number(where, value, positive=False, integer=False, nonnegative=False):
     if integer and not isinstance(value, int):
         raise SceneError(where, f"expected a whole number, got {value!r}")
     if positive and value <= 0:
-        raise SceneError(where, f"must be positive, got {value!r}")
+        raise SceneError(where, f"must be positive, got {value!r}{unit}")
     if nonnegative and value < 0:
-        raise SceneError(where, f"must not be negative, got {value!r}")
+        raise SceneError(where, f"must not be negative, got {value!r}{unit}")
     return value
+
+
+def _unit(units, field):
+    """' unit' of a [rod], [solution] or [output] field (dotted: "rod.length") in a scene with units, else ''."""
+    unit = None if not units else scene_units.field_unit(field, units)
+    return f" {unit}" if unit else ""
 
 
 def _kind(value):
@@ -246,7 +254,7 @@ def check(scene):
     rod = {key: _in_units(f"{label}: [rod] {key}", getattr(scene, key), units, dimension,
                           formula=key in ("bending", "twisting"))
            for key, dimension in scene_units.ROD_FIELDS.items()}
-    length = float(_number(f"{label}: [rod] length", rod["length"], positive=True))
+    length = float(_number(f"{label}: [rod] length", rod["length"], positive=True, unit=_unit(units, "rod.length")))
     bending = _stiffness(f"{label}: [rod] bending", rod["bending"], parameters, units)
     if family == "ring" and bending.text != "1" and _homogeneous_ring(family, bending, settings):
         settings["c0"] = _ring_c0(label, float(bending(0.0)), settings["curvature"])
@@ -267,7 +275,7 @@ def check(scene):
     if samples < 2 or samples > 10**7:
         raise SceneError(f"{label}: [output] samples", f"must be between 2 and 10^7, got {samples}")
     tolerance = _in_units(f"{label}: [output] tolerance", scene.tolerance, units, scene_units.OUTPUT_FIELDS["tolerance"])
-    tolerance = float(_number(f"{label}: [output] tolerance", tolerance, positive=True))
+    tolerance = float(_number(f"{label}: [output] tolerance", tolerance, positive=True, unit=_unit(units, "output.tolerance")))
     max_nodes = int(_number(f"{label}: [output] max_nodes", scene.max_nodes, integer=True))
     if not 64 <= max_nodes <= 2 ** 26:
         raise SceneError(f"{label}: [output] max_nodes", f"must be between 64 and 2^26, got {max_nodes}")
@@ -486,12 +494,12 @@ def _validate_family(scene, label):
         if len(given) + bool(closed) != 1:
             raise SceneError(where, "give exactly one of moment_constant, initial_curvature, closed = true")
         for key in given:  # k_F = c / B is a curvature: positive (c = 0 is the straight rod, its own family)
-            _number(f"{where} {key}", settings[key], positive=True)
+            _number(f"{where} {key}", settings[key], positive=True, unit=_unit(scene.units, f"solution.{key}"))
     if scene.family == "ring":
         for key in ("curvature",):
             if key not in settings:
                 raise SceneError(where, f"missing key {key!r}")
-        _number(f"{where} curvature", settings["curvature"], positive=True)
+        _number(f"{where} curvature", settings["curvature"], positive=True, unit=_unit(scene.units, "solution.curvature"))
     if scene.family == "lancret":
         for key in ("lambda", "energy", "s0", "lancret_ratio"):
             if key not in settings:
