@@ -130,9 +130,9 @@ def _scene_outputs(files, out):
     """--out and the folder of each scene under it (named by the file's stem)."""
     from pathlib import Path
 
-    from rods.outputs import FOLDER
+    from rods.outputs import FOLDER, SWAPPED
 
-    return [("--out", out, FOLDER)] + [("--out", Path(out) / Path(path).stem, FOLDER) for path in files]
+    return [("--out", out, FOLDER)] + [("--out", Path(out) / Path(path).stem, SWAPPED) for path in files]
 
 
 def _scene(args):

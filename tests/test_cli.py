@@ -148,14 +148,18 @@ def test_every_command_that_writes_refuses_an_unwritable_output_path_before_any_
 
 
 def test_a_scene_folder_that_is_a_file_under_out_is_refused_before_any_scene_runs(tmp_path, capsys):
-    from tests.simulate.scenes import SHIPPED
-
     (tmp_path / "fig1").write_text("x")  # where fig1's folder would go; fig2b's run first would be work lost
     started = time.perf_counter()
     assert main(["scene", str(SHIPPED / "fig2b.toml"), str(SHIPPED / "fig1.toml"), "--out", str(tmp_path)]) == 3
     assert time.perf_counter() - started < 3
     assert capsys.readouterr().err.strip() == f"rods scene: --out {tmp_path / 'fig1'}: exists and is not a folder"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig1"]
+    (tmp_path / "fig1").unlink()
+    (tmp_path / "elsewhere").mkdir()
+    (tmp_path / "fig1").symlink_to(tmp_path / "elsewhere")  # write_folder replaces a folder whole: never a link
+    assert main(["scene", str(SHIPPED / "fig2b.toml"), str(SHIPPED / "fig1.toml"), "--out", str(tmp_path)]) == 3
+    assert capsys.readouterr().err.strip().startswith(f"rods scene: --out {tmp_path / 'fig1'}: is a symbolic link")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["elsewhere", "fig1"]
 
 
 NUMBER = r"[-+]?\d+(?:\.\d*)?(?:e[-+]?\d+)?"
