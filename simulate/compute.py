@@ -144,7 +144,8 @@ def centerline(state):
     error = abs(shape.error)
     if not shape.converged or not error <= scene.tolerance:
         reason = f": {shape.note}" if shape.note else ""
-        state.warnings.append(f"centerline: tolerance {scene.tolerance:g} not met (error estimate {error:.3g}){reason}")
+        unit = f" {scene.units[0]}" if scene.units else ""  # a scene with [units]: its lengths are in its length unit
+        state.warnings.append(f"centerline: tolerance {scene.tolerance:g}{unit} not met (error estimate {error:.3g}{unit}){reason}")
     return shape.method, error, shape.evaluations
 
 

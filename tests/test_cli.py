@@ -208,3 +208,15 @@ def test_a_refused_number_of_a_scene_with_units_carries_its_unit(tmp_path, capsy
         (tmp_path / f"{name}.toml").write_text(text.replace(old, new))
         assert main(["scene", str(tmp_path / f"{name}.toml"), "--out", str(tmp_path / "out")]) == 3
         assert capsys.readouterr().err.strip() == f"rods scene: scene {name}.toml: {printed}"
+
+
+def test_the_centerline_warning_of_a_scene_with_units_gives_the_tolerance_and_the_estimate_their_unit(tmp_path, capsys):
+    import re
+
+    from tests.simulate.scenes import variant
+
+    tight = variant(tmp_path, "fig2c", "tight", {("units", "length"): "nm", ("units", "energy"): "kT",
+                                                 ("output", "want"): ["centerline"], ("output", "tolerance"): "1e-25 nm"})
+    assert main(["scene", str(tight), "--out", str(tmp_path / "out")]) == 0
+    warning = next(line for line in capsys.readouterr().out.splitlines() if "warning: centerline" in line)
+    assert re.search(rf"tolerance 1e-25 nm not met \(error estimate {NUMBER} nm\)", warning), warning
