@@ -7,10 +7,13 @@ import time
 
 
 def _derive(args):
+    from pathlib import Path
+
     from rods.outputs import FOLDER
 
-    if not args.check and not args.explain and _refused("derive", [("--out", args.out, FOLDER, False)]):
-        return 2  # written only where a file changed (a read-only checkout that is up to date is fine)
+    created = args.out is not None and not Path(args.out).exists()  # else written only where a file changed:
+    if not args.check and not args.explain and _refused("derive", [("--out", args.out, FOLDER, created)]):
+        return 2  # a read-only folder that is up to date is fine
     from derive.registry import derivation, labels, lineage
     from derive.latex import latex
 

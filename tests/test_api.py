@@ -138,6 +138,12 @@ def test_numpy_numbers_and_arrays_are_the_numbers_they_are():
     assert numpy.allclose(by_numpy["centerline"][0], [1.0, -2.0, 0.5], rtol=0, atol=1e-15)
     assert not numpy.array_equal(by_numpy["centerline"], rods.compute(dataclasses.replace(
         scene, **{**python, "initial_frame": None}), want=["centerline"])["centerline"])  # the frame was used
+    fig1 = rods.load(SHIPPED / "fig1.toml")
+    name = next(iter(fig1.parameters))
+    for numbers, plain in [({"parameters": {name: numpy.float32(0.25)}}, {"parameters": {name: 0.25}}),
+                           ({"bending": numpy.int64(2), "samples": numpy.uint16(50)}, {"bending": 2, "samples": 50})]:
+        a = rods.compute(dataclasses.replace(fig1, **numbers), want=["curvature"])["curvature"]
+        assert numpy.array_equal(a, rods.compute(dataclasses.replace(fig1, **plain), want=["curvature"])["curvature"])
 
 
 BAD_NUMPY = [

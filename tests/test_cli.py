@@ -147,6 +147,23 @@ def test_every_command_that_writes_refuses_an_unwritable_output_path_before_any_
     assert blocker.read_text() == "x" and sorted(p.name for p in tmp_path.iterdir()) == ["FILE"]
 
 
+def test_derive_refuses_a_new_out_folder_it_cannot_create_but_not_an_existing_read_only_one(tmp_path, capsys, monkeypatch):
+    import os
+
+    from derive import registry
+
+    def derived():
+        raise AssertionError("the derivation ran")
+
+    monkeypatch.setattr(registry, "derivation", derived)
+    monkeypatch.setattr(os, "access", lambda path, mode: False)  # as for a user without write permission
+    started = time.perf_counter()
+    assert main(["derive", "--out", str(tmp_path / "new")]) == 2 and time.perf_counter() - started < 3
+    assert capsys.readouterr().err.strip() == f"rods derive: --out {tmp_path / 'new'}: {tmp_path} is not writable"
+    with pytest.raises(AssertionError, match="the derivation ran"):  # an existing folder passes: it may be up to date
+        main(["derive", "--out", str(tmp_path)])
+
+
 def test_a_scene_folder_that_is_a_file_under_out_is_refused_before_any_scene_runs(tmp_path, capsys):
     (tmp_path / "fig1").write_text("x")  # where fig1's folder would go; fig2b's run first would be work lost
     started = time.perf_counter()
