@@ -11,9 +11,10 @@ def _derive(args):
 
     from rods.outputs import FOLDER
 
-    created = args.out is not None and not Path(args.out).exists()  # else written only where a file changed:
+    # only a folder to be created must be writable: an existing one is written where a file changed, if anywhere
+    created = args.out is not None and not Path(args.out).exists()
     if not args.check and not args.explain and _refused("derive", [("--out", args.out, FOLDER, created)]):
-        return 2  # a read-only folder that is up to date is fine
+        return 2
     from derive.registry import derivation, labels, lineage
     from derive.latex import latex
 
@@ -198,7 +199,8 @@ def _scene_line(summary, code, out):
     expected = "" if verdict == "equilibrium" else f" (expected {summary['expected']})"
     extra = ""
     if "centerline" in summary["computed"]:
-        extra = f", centerline error <= {_number(summary['computed']['centerline']['error_estimate'])}{_unit(summary, 'length')}"
+        error = summary["computed"]["centerline"]["error_estimate"]
+        extra = f", centerline error <= {_number(error)}{_unit(summary, 'length')}"  # a length, as the rod's
     if "equilibrium_residual_max" in summary:
         extra += f", max |residual| = {_number(summary['equilibrium_residual_max'])}{_unit(summary, 'equilibrium_residual_max')}"
     if "closure_gap" in summary:
