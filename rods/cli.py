@@ -7,21 +7,27 @@ import time
 
 
 def _derive(args):
-    from derive.registry import derivation, lineage
+    from pathlib import Path
+
+    from rods.outputs import FOLDER
+
+    # only a folder to be created must be writable: an existing one is written where a file changed, if anywhere
+    created = args.out is not None and not Path(args.out).exists()
+    if not args.check and not args.explain and _refused("derive", [("--out", args.out, FOLDER, created)]):
+        return 2
+    from derive.registry import derivation, labels, lineage
     from derive.latex import latex
 
     if args.explain:
-        try:
-            steps = lineage(args.explain)
-        except KeyError:
+        if args.explain not in labels():  # answered from the chain's labels, before the derivation runs
             import difflib
 
-            near = difflib.get_close_matches(args.explain, list(derivation()), n=3, cutoff=0.5)
+            near = difflib.get_close_matches(args.explain, labels(), n=3, cutoff=0.5)
             hint = f"; did you mean {', '.join(near)}?" if near else ""
             print(f"rods derive: no step labelled {args.explain!r}{hint} (`rods derive --explain` takes any of: "
-                  f"{', '.join(derivation())})", file=sys.stderr)
+                  f"{', '.join(labels())})", file=sys.stderr)
             return 2
-        for step in steps:
+        for step in lineage(args.explain):
             inputs = ", ".join(f"({name})" for name in step.inputs) or "-"
             print(f"({step.label})  {step.rule}   from {inputs}   [{step.function}]")
             print(f"    {latex(step.result)}")
@@ -58,6 +64,10 @@ def _derive(args):
 
 
 def _check(args):
+    from rods.outputs import FILE
+
+    if _refused("check", [("--json", args.json, FILE), ("--write-baseline", getattr(args, "write_baseline", None), FILE)]):
+        return 2
     from checks import report
 
     chosen = [name for name in ("equations", "solutions", "theorems", "beyond") if getattr(args, name, False)]
@@ -110,30 +120,29 @@ def _check(args):
     return status
 
 
-def _output_problem(out):
-    """Why `out` cannot take scene folders, or None: checked before any work."""
-    import os
+def _refused(command, outputs):
+    """Print the first problem of the paths the command writes (rods.outputs, checked before any work); True if any."""
+    from rods.outputs import first_problem
+
+    found = first_problem(outputs)
+    if found:
+        print(f"rods {command}: {found}", file=sys.stderr)
+    return found is not None
+
+
+def _scene_outputs(files, out):
+    """--out and the folder of each scene under it (named by the file's stem)."""
     from pathlib import Path
 
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        return f"--out {out}: exists and is not a folder"
-    existing = out
-    while not existing.exists():
-        existing = existing.parent
-    if not existing.is_dir():
-        return f"--out {out}: {existing} is not a folder"
-    if not os.access(existing, os.W_OK | os.X_OK):
-        return f"--out {out}: {existing} is not writable"
-    return None
+    from rods.outputs import FOLDER, SWAPPED
+
+    return [("--out", out, FOLDER)] + [("--out", Path(out) / Path(path).stem, SWAPPED) for path in files]
 
 
 def _scene(args):
-    problem = _output_problem(args.out)
-    if problem:
-        print(f"rods scene: {problem}", file=sys.stderr)
-        return 3
     command = getattr(args, "command", "scene")
+    if not args.plan and _refused(command, _scene_outputs(args.files, args.out)):
+        return 3
     current = [None]
     try:
         with _signals_as_interrupt() as received:
@@ -190,14 +199,16 @@ def _scene_line(summary, code, out):
     expected = "" if verdict == "equilibrium" else f" (expected {summary['expected']})"
     extra = ""
     if "centerline" in summary["computed"]:
-        extra = f", centerline error <= {_number(summary['computed']['centerline']['error_estimate'])}"
+        error = summary["computed"]["centerline"]["error_estimate"]
+        extra = f", centerline error <= {_number(error)}{_unit(summary, 'length')}"  # a length, as the rod's
     if "equilibrium_residual_max" in summary:
-        extra += f", max |residual| = {_number(summary['equilibrium_residual_max'])}"
+        extra += f", max |residual| = {_number(summary['equilibrium_residual_max'])}{_unit(summary, 'equilibrium_residual_max')}"
     if "closure_gap" in summary:
-        extra += f", closure gap {_number(summary['closure_gap'])}"
+        extra += f", closure gap {_number(summary['closure_gap'])}{_unit(summary, 'closure_gap')}"
     if "clamped_stable" in summary:
         extra += (", clamped stable" if summary["clamped_stable"] else
-                  f", critical length {summary['critical_length']:.12g} (+- {_number(summary['critical_length_error'])})")
+                  f", critical length {summary['critical_length']:.12g}{_unit(summary, 'critical_length')} "
+                  f"(+- {_number(summary['critical_length_error'])}{_unit(summary, 'critical_length_error')})")
     if summary.get("closed_stable") is not None:
         index = summary["constrained_index"]
         index = f"index {index}" if index is not None else f"index at least {summary['constrained_index_at_least']}"
@@ -205,12 +216,17 @@ def _scene_line(summary, code, out):
     elif "closed_stable" in summary:
         extra += ", closed stability undecided"
     if summary.get("critical_torsional_moment") is not None:
-        unit = f" {summary['units']['critical_torsional_moment']}" if "units" in summary else ""
-        extra += f", critical M3 {summary['critical_torsional_moment']:.10g}{unit}"
+        extra += f", critical M3 {summary['critical_torsional_moment']:.10g}{_unit(summary, 'critical_torsional_moment')}"
         if "units" in summary:  # a physical ring: its excess twist at the loss of stability
             extra += f" ({summary['critical_excess_twist_turns']:.4g} turns)"
     mark = "FAILED" if code else "WARN" if summary["warnings"] else "ok"
     return f"  {mark:6s} {summary['scene']:32s} {verdict}{expected}{extra}  -> {out}/{summary['scene']}/"
+
+
+def _unit(summary, key):
+    """' unit' of the summary's number `key` in a scene with [units] (the summary's own units record), else ''."""
+    unit = summary.get("units", {}).get(key)
+    return f" {unit}" if unit else ""
 
 
 def _number(value):
@@ -222,23 +238,36 @@ def _reproduce(args):
     from pathlib import Path
 
     import simulate
+    from rods.outputs import FILE, FOLDER
 
+    scenes = sorted((Path(simulate.__file__).resolve().parents[1] / "scenes").glob("*.toml"))
+    studies = [path for path in scenes if "[sweep]" in path.read_text(encoding="utf-8")]
+    sweeps = Path(args.out) / "sweeps"
+    outputs = [*_scene_outputs(scenes, args.out), ("--out", Path(args.out) / "check.json", FILE),
+               *(("--out", sweeps / path.stem, FOLDER) for path in studies)]
+    if _refused("reproduce", outputs):
+        return 2
     print("== rods derive --check; rods check")
     status = _derive(argparse.Namespace(explain=None, check=True, update=False, out=None))
     status = max(status, _check(argparse.Namespace(json=str(Path(args.out) / "check.json"), quiet=True)))
-    scenes = sorted((Path(simulate.__file__).resolve().parents[1] / "scenes").glob("*.toml"))
     print(f"== rods scene ({len(scenes)} scenes)")
     status = max(status, _scene(argparse.Namespace(files=scenes, out=args.out, plan=False, strict=True)))
-    studies = [path for path in scenes if "[sweep]" in path.read_text(encoding="utf-8")]
     for path in studies:
         print(f"== rods sweep {path.name}")
         status = max(status, min(1, _sweep(argparse.Namespace(file=path, vary=[], workers=None, scheduler=None, quiet=True,
-                                                               out=str(Path(args.out) / "sweeps"), keep_points=False))))
+                                                               out=str(sweeps), keep_points=False))))
     print("reproduce:", "ok" if status == 0 else "FAILED")
     return status
 
 
 def _bench(args):
+    from pathlib import Path
+
+    from rods.outputs import FILE, FOLDER
+
+    written = ("work_precision.csv", "work_precision.png", "user_path.png", "RESULTS.md", "summary.json")
+    if _refused("bench", [("--out", args.out, FOLDER)] + [("--out", Path(args.out) / name, FILE) for name in written]):
+        return 2
     try:
         import matplotlib  # noqa: F401  (the figure)
         import scipy.integrate  # noqa: F401  (the baselines)
@@ -292,9 +321,11 @@ def _sweep(args):
     from simulate.scene.errors import SceneError
     from simulate.sweep import Interrupted, failed, run_sweep, study
 
-    problem = _output_problem(args.out)
-    if problem:  # before any work
-        print(f"rods sweep: {problem}", file=sys.stderr)
+    from pathlib import Path
+
+    from rods.outputs import FOLDER
+
+    if _refused("sweep", [("--out", args.out, FOLDER), ("--out", Path(args.out) / Path(args.file).stem, FOLDER)]):
         return 101
     quiet = getattr(args, "quiet", False)  # rods reproduce: the closing line only
     progress = None if quiet else _progress()
@@ -317,13 +348,22 @@ def _sweep(args):
         return 143 if received else 130
     bad = [row for row in table if failed(row)]
     for row in bad[:10]:
-        values = ", ".join(f"{a.name} = {row[a.name]:g}" for a in the_study.axes)
+        values = ", ".join(f"{a.name} = {row[a.name]:g}{_axis_unit(the_study, a.name)}" for a in the_study.axes)
         print(f"  {row['status']:18s} {values}: {row['message']}")
     if len(bad) > 10:
         print(f"  ... and {len(bad) - 10} more (sweep.csv has them all)")
     print(f"sweep {the_study.name}: {len(table)} points ({resumed} from an earlier run), {len(bad)} failed "
           f"-> {args.out}/{the_study.name}/sweep.csv")
     return min(len(bad), 100)
+
+
+def _axis_unit(the_study, name):
+    """' unit' of a swept field in a study with [units] (its numbers are in the scene's units), else ''."""
+    from simulate.scene.units import field_unit, scene_units
+
+    units = scene_units("[units]", the_study.document.get("units"))
+    unit = None if units is None else field_unit(name, units)
+    return f" {unit}" if unit else ""
 
 
 class _Terminated(Exception):

@@ -99,7 +99,18 @@ def _number_hint(value):
     return ""
 
 
-def _number(where, value, positive=False, integer=False, nonnegative=False):
+def plain(value):
+    """A numpy number or array as the Python number or (nested) list it holds, to be judged as a file's
+    value is (numpy is not imported for it); any other value as it is."""
+    if type(value).__module__.split(".")[0] == "numpy" and hasattr(value, "tolist"):
+        return value.tolist()
+    return value
+
+
+def _number(where, value, positive=False, integer=False, nonnegative=False, unit=""):
+    """The number `value`, refused unless finite (and positive, whole, not negative as asked); `unit` (" nm")
+    follows the number in a refusal of a scene with [units], whose numbers are already converted."""
+    value = plain(value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(where, f"expected a number, got {value!r}{_number_hint(value)}")
     if not math.isfinite(value):
@@ -107,10 +118,16 @@ def _number(where, value, positive=False, integer=False, nonnegative=False):
     if integer and not isinstance(value, int):
         raise SceneError(where, f"expected a whole number, got {value!r}")
     if positive and value <= 0:
-        raise SceneError(where, f"must be positive, got {value!r}")
+        raise SceneError(where, f"must be positive, got {value!r}{unit}")
     if nonnegative and value < 0:
-        raise SceneError(where, f"must not be negative, got {value!r}")
+        raise SceneError(where, f"must not be negative, got {value!r}{unit}")
     return value
+
+
+def _unit(units, field):
+    """' unit' of a [rod], [solution] or [output] field (dotted: "rod.length") in a scene with units, else ''."""
+    unit = None if not units else scene_units.field_unit(field, units)
+    return f" {unit}" if unit else ""
 
 
 def _kind(value):
@@ -129,6 +146,7 @@ def _kind(value):
 
 
 def _vector(where, value):
+    value = plain(value)
     if not isinstance(value, (list, tuple)) or len(value) != 3:
         raise SceneError(where, f"expected a list of three numbers, got {value!r}")
     return tuple(float(_number(where, x)) for x in value)
@@ -204,14 +222,9 @@ def from_document(data, path="scene.toml", allowed_folders=()):
         raise SceneError(f"{label}: [output] want", f"expected a non-empty list, got {want!r}")
     settings = {key: solution[key] for key in FAMILIES[family] if key in solution}
     frame = solution.get("initial_frame")
-    if frame is not None:
-        where = f"{label}: [solution] initial_frame"
-        if not isinstance(frame, dict):
-            raise SceneError(where, "expected a table with keys tangent and normal")
-        _check_keys(where, frame, {"tangent", "normal"})
-        if set(frame) != {"tangent", "normal"}:
-            raise SceneError(where, "needs both tangent and normal")
-        frame = (frame["tangent"], frame["normal"])
+    if frame is not None and not isinstance(frame, dict):
+        raise SceneError(f"{label}: [solution] initial_frame", f"expected a table with keys tangent and normal, got "
+                                                               f"{_kind(frame)}")
     scene = Scene(path, rod["length"], rod.get("bending"), rod.get("twisting"), rod.get("torsional_moment", 0.0),
                   family, settings, tuple(want), output.get("samples", 1001), output.get("tolerance", 1e-10),
                   solution.get("expect", "equilibrium"), frame, solution.get("initial_position"),
@@ -241,7 +254,7 @@ def check(scene):
     rod = {key: _in_units(f"{label}: [rod] {key}", getattr(scene, key), units, dimension,
                           formula=key in ("bending", "twisting"))
            for key, dimension in scene_units.ROD_FIELDS.items()}
-    length = float(_number(f"{label}: [rod] length", rod["length"], positive=True))
+    length = float(_number(f"{label}: [rod] length", rod["length"], positive=True, unit=_unit(units, "rod.length")))
     bending = _bending(label, family, rod["bending"], parameters, units, settings)
     twisting = None if rod["twisting"] is None else _stiffness(f"{label}: [rod] twisting", rod["twisting"], parameters,
                                                                 units, orders=2, symbol="C")
@@ -257,7 +270,7 @@ def check(scene):
     if samples < 2 or samples > 10**7:
         raise SceneError(f"{label}: [output] samples", f"must be between 2 and 10^7, got {samples}")
     tolerance = _in_units(f"{label}: [output] tolerance", scene.tolerance, units, scene_units.OUTPUT_FIELDS["tolerance"])
-    tolerance = float(_number(f"{label}: [output] tolerance", tolerance, positive=True))
+    tolerance = float(_number(f"{label}: [output] tolerance", tolerance, positive=True, unit=_unit(units, "output.tolerance")))
     max_nodes = int(_number(f"{label}: [output] max_nodes", scene.max_nodes, integer=True))
     if not 64 <= max_nodes <= 2 ** 26:
         raise SceneError(f"{label}: [output] max_nodes", f"must be between 64 and 2^26, got {max_nodes}")
@@ -312,6 +325,7 @@ def _stiffness(where, given, parameters, units, **profile):
 
 def _position(where, value, units):
     """[solution] initial_position: three lengths (numbers, or with a length unit: "4 nm")."""
+    value = plain(value)
     if not isinstance(value, (list, tuple)) or len(value) != 3:
         raise SceneError(where, f"expected a list of three numbers, got {value!r}")
     return _vector(where, [_in_units(where, x, units, scene_units.LENGTH) for x in value])
@@ -411,6 +425,7 @@ def _non_ascii(text):
 
 def _profile(where, given, parameters, orders=3, symbol="B"):
     """A Profile from scene text (a string or a number) or an existing Profile, read with `parameters`."""
+    given = plain(given)
     text = given.text if isinstance(given, Profile) else given
     if isinstance(given, Profile) and not isinstance(text, (str, int, float)):
         return given  # built in code from a tree, not from text
@@ -431,6 +446,7 @@ def _settings(label, family, given, units=None):
     for key, value in given.items():
         if key in allowed and key != "target":
             where = f"{label}: [solution] {key}"
+            value = plain(value)
             if key in scene_units.SOLUTION_FIELDS:
                 value = _in_units(where, value, units, scene_units.SOLUTION_FIELDS[key])
             settings[key] = value if key in NON_NUMBERS else float(_number(where, value))
@@ -438,8 +454,16 @@ def _settings(label, family, given, units=None):
 
 
 def _frame(where, frame):
+    """initial_frame: a table (a dict) {tangent, normal}, as a file writes it, or the pair (tangent, normal) a
+    checked Scene holds; each a vector of three numbers (lists, tuples or numpy arrays)."""
+    if isinstance(frame, dict):
+        _check_keys(where, frame, {"tangent", "normal"})
+        if set(frame) != {"tangent", "normal"}:
+            raise SceneError(where, "needs both tangent and normal")
+        frame = (frame["tangent"], frame["normal"])
+    frame = plain(frame)
     if not isinstance(frame, (tuple, list)) or len(frame) != 2:
-        raise SceneError(where, "expected a table with keys tangent and normal")
+        raise SceneError(where, f"expected a table with keys tangent and normal, got {_kind(frame)}")
     frame = (_vector(f"{where}.tangent", frame[0]), _vector(f"{where}.normal", frame[1]))
     tangent, normal = frame
     size = math.sqrt(sum(x * x for x in tangent))
@@ -453,6 +477,7 @@ def _frame(where, frame):
 
 
 def _wants(label, want):
+    want = plain(want)
     if isinstance(want, str):
         want = (want,)
     if not isinstance(want, (tuple, list)) or not want:
@@ -499,12 +524,12 @@ def _validate_family(scene, label):
         if len(given) + bool(closed) != 1:
             raise SceneError(where, "give exactly one of moment_constant, initial_curvature, closed = true")
         for key in given:  # k_F = c / B is a curvature: positive (c = 0 is the straight rod, its own family)
-            _number(f"{where} {key}", settings[key], positive=True)
+            _number(f"{where} {key}", settings[key], positive=True, unit=_unit(scene.units, f"solution.{key}"))
     if scene.family == "ring":
         for key in ("curvature",):
             if key not in settings:
                 raise SceneError(where, f"missing key {key!r}")
-        _number(f"{where} curvature", settings["curvature"], positive=True)
+        _number(f"{where} curvature", settings["curvature"], positive=True, unit=_unit(scene.units, "solution.curvature"))
     if scene.family == "lancret":
         for key in ("lambda", "energy", "s0", "lancret_ratio"):
             if key not in settings:
