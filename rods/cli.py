@@ -260,25 +260,6 @@ def _reproduce(args):
     return status
 
 
-def _bench(args):
-    from pathlib import Path
-
-    from rods.outputs import FILE, FOLDER
-
-    written = ("work_precision.csv", "work_precision.png", "user_path.png", "RESULTS.md", "summary.json")
-    if _refused("bench", [("--out", args.out, FOLDER)] + [("--out", Path(args.out) / name, FILE) for name in written]):
-        return 2
-    try:
-        import matplotlib  # noqa: F401  (the figure)
-        import scipy.integrate  # noqa: F401  (the baselines)
-
-        from bench.run import bench
-    except ImportError as error:
-        print(f"rods bench: {error.name} is missing; install the bench extra: pip install -e '.[bench]'", file=sys.stderr)
-        return 2
-    return bench(args.out, quick=args.quick, strict=args.strict)
-
-
 def _positive_int(text):
     try:
         value = int(text)
@@ -405,6 +386,8 @@ def _version():
 
 
 def parser():
+    from importlib.metadata import entry_points
+
     top = argparse.ArgumentParser(prog="rods", description="Derive, check and evaluate the equilibria of Kirchhoff rods with varying bending and twisting stiffness.")
     top.add_argument("--version", action="version", version=f"rods {_version()}")
     commands = top.add_subparsers(dest="command", required=True)
@@ -455,11 +438,8 @@ def parser():
     _allow_files(sweep)
     sweep.set_defaults(run=_sweep)
 
-    bench = commands.add_parser("bench", help="work-precision of the integrators against SciPy and mpmath; symbolic costs")
-    bench.add_argument("--quick", action="store_true", help="fewer settings (under a minute); still measures the headline")
-    bench.add_argument("--out", default="out/bench", metavar="DIR", help="output folder (default: out/bench/)")
-    bench.add_argument("--strict", action="store_true", help="exit 1 when a warning is raised (an unmet tolerance, a weak reference)")
-    bench.set_defaults(run=_bench)
+    for command in entry_points(group="rods.commands"):  # commands of packages that stand on rods (bench)
+        command.load()(commands)
 
     reproduce = commands.add_parser("reproduce", help="derivation check, rods check, every shipped scene and study")
     reproduce.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")

@@ -61,9 +61,8 @@ def test_simulate_never_imports_the_derivation_or_the_judges():
 
 
 def test_the_command_line_finds_the_bench_without_depending_on_it():
-    top_level = {node.module for node in ast.parse((ROOT / "rods" / "cli.py").read_text()).body
-                 if isinstance(node, ast.ImportFrom) and node.module}
-    assert not any(name.split(".")[0] == "bench" for name in top_level)
+    for path in sorted((ROOT / "rods").glob("*.py")):  # no import of bench anywhere in rods/, in a function or not
+        assert not any(name.split(".")[0] == "bench" for name in imported_modules(path)), path
     loaded = subprocess.run([sys.executable, "-c", "import sys, rods, rods.cli; print(sorted(m for m in sys.modules if m.split('.')[0] == 'bench'))"],
                             capture_output=True, text=True, check=True, cwd=ROOT).stdout.strip()
     assert loaded == "[]"
