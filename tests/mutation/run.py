@@ -1,6 +1,10 @@
 """Mutation suite: plant each fault of tests/mutation/faults.py in a copy of the project and run its guards.
 
-    python -m tests.mutation.run [--jobs N] [--report FILE] [--only ID ...]
+    python -m tests.mutation.run [--jobs N] [--report FILE] [--only ID ...] [--groups K [--group G]]
+
+With no option every fault is judged. `--groups K` judges one of K groups (fault i is in group
+i mod K, so each group mixes the modules): group G, by default the commit count of HEAD mod K, so
+that K consecutive commits judge every fault once (CI: K = 8, about a fifth of an hour on 2 cores).
 
 Each fault is applied to its own copy (the tracked and untracked, not ignored, files; `shared/`
 linked beside it, as in a clone), generated/ is rewritten where the fault asks, and the fault's
@@ -65,8 +69,12 @@ def run_guard(guard, project):
         command = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", guard]
     else:
         command = [sys.executable, "-m", "rods", *guard[1:]]
-    done = subprocess.run(command, cwd=project, env=_environment(project), capture_output=True, text=True,
-                          timeout=GUARD_SECONDS)
+    try:
+        done = subprocess.run(command, cwd=project, env=_environment(project), capture_output=True, text=True,
+                              timeout=GUARD_SECONDS)
+    except subprocess.TimeoutExpired:  # the tests' own per-phase limit (tests/conftest.py) should have said so first
+        print(f"mutation: guard {_name(guard)} in {project.parent.name} over {GUARD_SECONDS} s", file=sys.stderr)
+        return False
     if done.returncode != 0 and project.parent.name.startswith("unmutated-"):  # say why, or nothing can be fixed
         print(f"mutation: unmutated guard {_name(guard)}:\n{done.stdout[-3000:]}{done.stderr[-1000:]}", file=sys.stderr)
     return done.returncode == 0
@@ -95,13 +103,36 @@ def judge(fault, scratch):
     return {"id": fault.id, "description": fault.description, "caught_by": caught}
 
 
+def commit_count():
+    """The number of commits up to HEAD (0 outside a git checkout): what picks the group."""
+    done = subprocess.run(["git", "rev-list", "--count", "HEAD"], cwd=ROOT, capture_output=True, text=True)
+    return int(done.stdout.strip()) if done.returncode == 0 and done.stdout.strip().isdigit() else 0
+
+
+def chosen(faults, only=None, groups=None, group=None):
+    """The faults to judge: `only` by id, else group `group` of `groups` (fault i in group i mod groups)."""
+    if only:
+        return [f for f in faults if f.id in only]
+    if not groups:
+        return list(faults)
+    group = commit_count() % groups if group is None else group
+    return [f for i, f in enumerate(faults) if i % groups == group]
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m tests.mutation.run", description=__doc__.split("\n\n")[0])
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="faults judged at once (default: the cores)")
     parser.add_argument("--report", default="out/mutation.json", help="the JSON report (default: out/mutation.json)")
     parser.add_argument("--only", nargs="*", help="judge only these fault ids")
+    parser.add_argument("--groups", type=int, help="judge one of this many groups of the faults")
+    parser.add_argument("--group", type=int, help="which group (default: the commit count of HEAD mod --groups)")
     args = parser.parse_args(argv)
-    faults = [f for f in FAULTS if not args.only or f.id in args.only]
+    if args.groups is not None and (args.groups < 1 or args.group is not None and not 0 <= args.group < args.groups):
+        parser.error(f"--groups {args.groups} --group {args.group}: need groups >= 1 and 0 <= group < groups")
+    faults = chosen(FAULTS, args.only, args.groups, args.group)
+    if args.groups:
+        group = commit_count() % args.groups if args.group is None else args.group
+        print(f"mutation: group {group} of {args.groups}: {len(faults)} of {len(FAULTS)} faults")
     started = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="rods-mutation-") as scratch:
         scratch = Path(scratch)

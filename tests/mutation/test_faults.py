@@ -30,3 +30,31 @@ def test_no_guard_name_is_assigned_twice():
     names = [target.id for node in tree.body if isinstance(node, ast.Assign) for target in node.targets
              if isinstance(target, ast.Name)]
     assert sorted({n for n in names if names.count(n) > 1}) == []
+
+
+@pytest.mark.parametrize("groups", [1, 5, 8])
+def test_k_consecutive_commits_judge_every_fault_once(groups):
+    """The sampled mode's groups partition the faults: the K groups that K consecutive commits pick cover
+    each fault exactly once, and each group mixes the modules (no group is one guard file's faults)."""
+    from tests.mutation.run import chosen
+
+    picked = [f.id for group in range(groups) for f in chosen(FAULTS, groups=groups, group=group)]
+    assert sorted(picked) == sorted(f.id for f in FAULTS)
+    sizes = [len(chosen(FAULTS, groups=groups, group=group)) for group in range(groups)]
+    assert max(sizes) - min(sizes) <= 1
+    for group in range(groups if groups > 1 else 0):
+        assert len({f.path for f in chosen(FAULTS, groups=groups, group=group)}) >= 5
+    assert chosen(FAULTS, only=["t2-vacuous"], groups=groups, group=0)[0].id == "t2-vacuous"
+    assert len(chosen(FAULTS)) == len(FAULTS)  # no option: every fault
+
+
+def test_the_process_limits_are_set_for_the_tests():
+    """tests/conftest.py: an address-space limit of a few GB, so that a runaway allocation fails its test."""
+    import resource
+
+    import numpy
+
+    soft, _ = resource.getrlimit(resource.RLIMIT_AS)
+    assert soft != resource.RLIM_INFINITY and soft <= 16 * 2 ** 30
+    with pytest.raises(MemoryError):
+        numpy.empty(soft // 8 + 1)
