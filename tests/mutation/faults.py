@@ -48,6 +48,7 @@ CLOSED_CHECK = "tests/checks/test_closed_check.py"
 CLOSED_KERNELS = "tests/generated/test_closed_kernels.py"
 CLOSED_SOLVER = "tests/simulate/test_closed_stability.py"
 CLOSED_STUDIES = "tests/simulate/test_closed_studies.py"
+CLOSED_COUNTS = "tests/simulate/test_closed_counts.py"
 UNITS = "tests/simulate/test_units.py"
 REPRODUCE = "tests/test_reproduce.py"  # one `rods reproduce` run: only where nothing cheaper judges
 
@@ -342,6 +343,17 @@ FAULTS = (
     Fault("closed-index-unsettled-trusted", "a Ritz count that moved with the last doubling of the modes reported as the index",
           "simulate/solvers/closed_stability.py", "[float(v) for v in values], index == half)",
           "[float(v) for v in values], True)", (CLOSED_STUDIES,)),
+    Fault("closed-index-six-only", "the constrained index counted among the six reported eigenvalues only",
+          "simulate/solvers/closed_stability.py", "    index = int(numpy.sum(values < -error))",
+          "    index = int(numpy.sum(values[:EIGENVALUES_REPORTED] < -error))", (CLOSED_COUNTS,)),
+    Fault("closed-contour-inside", "the monodromy count's contour started at 0.95 x the lower bound (inside the spectrum)",
+          "simulate/solvers/closed_stability.py", "low = lower_bound(sample(rod, 512)) * 1.05 - gap",
+          "low = lower_bound(sample(rod, 512)) * 0.95 - gap", (CLOSED_COUNTS,)),
+    Fault("closed-floor-stop-weak", "the modes doubled until the floor itself, not the next doubling's (4 x), passes the target",
+          "simulate/solvers/closed_stability.py", "or 4 * floor > wanted:", "or floor > wanted:", (CLOSED_COUNTS,)),
+    Fault("critical-no-change", "the critical M3's error without the change between the last two mode counts",
+          "simulate/solvers/closed_stability.py", "error = abs(value - previous) + rounding", "error = rounding",
+          (CLOSED_COUNTS,)),
     # units
     Fault("ring-a0-dimension", "a0 and b0 of the (ring) family converted as energies per length", "simulate/scene/units.py",
           '"a0": STIFFNESS, "b0": STIFFNESS,', '"a0": FORCE, "b0": FORCE,', (UNITS,)),
