@@ -33,6 +33,7 @@ ELASTICA = "tests/simulate/test_elastica.py"
 STABILITY = "tests/simulate/test_stability.py"
 STABILITY_VERDICTS = "tests/simulate/test_stability_verdicts.py"
 ESTIMATES = "tests/hard/test_estimates.py"
+BOUND_TERMS = "tests/hard/test_bound_terms.py"
 NUMERICS = "tests/simulate/test_numerics.py"
 BENCH_ROWS = "tests/bench/test_rows.py"
 INTERVALS = "tests/simulate/test_intervals.py"
@@ -326,6 +327,9 @@ FAULTS = (
           "if not text.isascii():  # Python folds", "if False:  # Python folds", (NAMES_AND_FILES,)),
     Fault("csv-anywhere", "target_csv read from any folder", "simulate/scene/schema.py",
           "if not any(path.is_relative_to(root) for root in roots):", "if False:", (NAMES_AND_FILES,)),
+    Fault("floor-no-x0", "the conditioning floor without x0's ulp", "simulate/solvers/centerline.py",
+          "return EPS * (float(numpy.hypot(*v)) / 2 + abs(x0) + ", "return EPS * (float(numpy.hypot(*v)) / 2 + ",
+          (BOUND_TERMS,)),
     # the stability of closed rods
     Fault("closed-no-multiplier", "the closed rod's Lagrangian without the closure constraint's multiplier",
           "derive/closed.py", "return along - force.dot(directors[:, 2])", "return along",
