@@ -33,6 +33,7 @@ ELASTICA = "tests/simulate/test_elastica.py"
 STABILITY = "tests/simulate/test_stability.py"
 STABILITY_VERDICTS = "tests/simulate/test_stability_verdicts.py"
 ESTIMATES = "tests/hard/test_estimates.py"
+BOUND_TERMS = "tests/hard/test_bound_terms.py"
 NUMERICS = "tests/simulate/test_numerics.py"
 VARIATION = "tests/simulate/test_variation.py"
 BENCH_ROWS = "tests/bench/test_rows.py"
@@ -51,6 +52,7 @@ CLOSED_CHECK = "tests/checks/test_closed_check.py"
 CLOSED_KERNELS = "tests/generated/test_closed_kernels.py"
 CLOSED_SOLVER = "tests/simulate/test_closed_stability.py"
 CLOSED_STUDIES = "tests/simulate/test_closed_studies.py"
+CLOSED_COUNTS = "tests/simulate/test_closed_counts.py"
 UNITS = "tests/simulate/test_units.py"
 REPRODUCE = "tests/test_reproduce.py"  # one `rods reproduce` run: only where nothing cheaper judges
 
@@ -341,6 +343,9 @@ FAULTS = (
           "written ends the work, not starts it", "rods/outputs.py", "        if found:\n            return found",
           "        if False:\n            return found",
           (CLI + "::test_every_command_that_writes_refuses_an_unwritable_output_path_before_any_work",)),
+    Fault("floor-no-x0", "the conditioning floor without x0's ulp", "simulate/solvers/centerline.py",
+          "return EPS * (float(numpy.hypot(*v)) / 2 + abs(x0) + ", "return EPS * (float(numpy.hypot(*v)) / 2 + ",
+          (BOUND_TERMS,)),
     # the stability of closed rods
     Fault("closed-no-multiplier", "the closed rod's Lagrangian without the closure constraint's multiplier",
           "derive/closed.py", "return along - force.dot(directors[:, 2])", "return along",
@@ -361,6 +366,17 @@ FAULTS = (
     Fault("closed-ratio-unchecked", "a ring whose C / B puts rounding over every eigenvalue that could decide run on, not refused",
           "simulate/solvers/closed_stability.py", "if values[0] <= floor and low >= -floor:", "if False:",
           (BAD_INPUT + "::test_a_ring_at_the_edge_of_float64_is_refused_naming_what_fails",)),
+    Fault("closed-index-six-only", "the constrained index counted among the six reported eigenvalues only",
+          "simulate/solvers/closed_stability.py", "    index = int(numpy.sum(values < -error))",
+          "    index = int(numpy.sum(values[:EIGENVALUES_REPORTED] < -error))", (CLOSED_COUNTS,)),
+    Fault("closed-contour-inside", "the monodromy count's contour started at 0.95 x the lower bound (inside the spectrum)",
+          "simulate/solvers/closed_stability.py", "low = lower_bound(sample(rod, 512)) * 1.05 - gap",
+          "low = lower_bound(sample(rod, 512)) * 0.95 - gap", (CLOSED_COUNTS,)),
+    Fault("closed-floor-stop-weak", "the modes doubled until the floor itself, not the next doubling's (4 x), passes the target",
+          "simulate/solvers/closed_stability.py", "or 4 * floor > wanted:", "or floor > wanted:", (CLOSED_COUNTS,)),
+    Fault("critical-no-change", "the critical M3's error without the change between the last two mode counts",
+          "simulate/solvers/closed_stability.py", "error = abs(value - previous) + rounding", "error = rounding",
+          (CLOSED_COUNTS,)),
     # units
     Fault("ring-a0-dimension", "a0 and b0 of the (ring) family converted as energies per length", "simulate/scene/units.py",
           '"a0": STIFFNESS, "b0": STIFFNESS,', '"a0": FORCE, "b0": FORCE,', (UNITS,)),
