@@ -151,7 +151,7 @@ def variant(text, k, key="torsional_moment"):
     nothing decided for one scene (its tree, its numbers) is the same for the next."""
     def scaled(found):
         return f"{found.group(1)}{float(found.group(2)) * (1 + k * 2.0 ** -48)!r}"
-    changed, count = re.subn(rf"(?m)^({re.escape(key)} = )([-+0-9.eE]+)", scaled, text)
+    changed, count = re.subn(rf"(?m)^({re.escape(key)} = \"?)([-+0-9.eE]+)", scaled, text)  # a number or a quoted one with units
     if count != 1:
         raise ValueError(f"the scene text has no single `{key} = <number>` line")
     return changed

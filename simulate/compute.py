@@ -21,7 +21,7 @@ from .families import fields as family_fields, length_unit, scale_from_scene
 from .scene.features import breakpoints
 from .plan import GRAPH, plan
 from .scene.schema import WANTS, Scene, check, check_wants, nearest
-from .solvers.spectral import DEGREE, PANEL_LENGTH, antiderivative
+from .solvers.spectral import DEGREE, PANEL_LENGTH, antiderivative, one_blas_thread
 from .solvers.stability import RELATIVE_TARGET, Refused, critical_length, inherit, jacobi_matrix
 from .solvers import closed_stability
 from .scene.schema import closes
@@ -218,7 +218,8 @@ def stiffness(state):
 def stability(state):
     scene, fields = state.scene, state.fields
     if closes(scene):
-        return closed_rod_stability(state)
+        with one_blas_thread():
+            return closed_rod_stability(state)
     if scene.family == "ring":
         turns = scene.length * scene.settings["curvature"] / (2 * math.pi)
         if round(turns) >= 1 and abs(turns - round(turns)) <= NEARLY_CLOSED * turns:

@@ -26,6 +26,8 @@ import numpy
 
 from generated import numpy_kernels as kernels
 
+from . import monodromy
+
 RELATIVE_TARGET = 1e-10  # on the lowest eigenvalues, relative to the scale
 EPS = float(numpy.finfo(float).eps)
 START_MODES, MAX_MODES = 16, 256
@@ -495,29 +497,31 @@ def lower_bound(sampled):
     return float(numpy.min(numpy.linalg.eigvalsh((schur + numpy.swapaxes(schur, 1, 2)) / 2))) / sampled.scale
 
 
+UNIFORM = 64 * EPS  # H and k_F equal to this, relative, at every sample: a ring (monodromy.ring_monodromy)
+
+
+def uniform_ring(rod, sampled):
+    """True where H and k_F are the same at every sample (to rounding): the Jacobi system is equivariant."""
+    density, curvature = sampled.density, rod.curvature(sampled.s)
+    with numpy.errstate(all="ignore"):
+        return bool(numpy.max(numpy.abs(density - density[:1])) <= UNIFORM * numpy.max(numpy.abs(density))
+                    and numpy.max(numpy.abs(curvature - curvature[0])) <= UNIFORM * abs(curvature[0]))
+
+
 def shooting_matrix(rod, eigenvalues, steps):
-    """The 9 x 9 periodicity-and-closure matrix at each normalised eigenvalue candidate (complex array), by RK4."""
+    """The 9 x 9 periodicity-and-closure matrix at each normalised eigenvalue candidate (complex array), by RK4
+    (monodromy: all candidates and steps as stacked products; a ring by powering its one step)."""
     sampled = sample(rod, 2 * steps)
     system, factor = jacobi_system(sampled)
     system = numpy.concatenate([system, system[:1]])  # s = L is s = 0 (the Frenet frame closes)
-    lam = numpy.asarray(eigenvalues, dtype=complex) * sampled.scale * factor
+    lam = numpy.asarray(eigenvalues, dtype=complex).ravel() * sampled.scale * factor
     h = rod.length / steps
-    state = numpy.zeros((lam.size, 12, 9), dtype=complex)
-    state[:, list(range(6)) + [9, 10, 11], range(9)] = 1.0
-
-    def rate(index, x):
-        y = system[index] @ x
-        y[:, 3:6] -= lam[:, None, None] * x[:, 0:3]
-        return y
-
-    for step in range(steps):
-        a, m, e = 2 * step, 2 * step + 1, 2 * step + 2
-        k1 = rate(a, state)
-        k2 = rate(m, state + h / 2 * k1)
-        k3 = rate(m, state + h / 2 * k2)
-        k4 = rate(e, state + h * k3)
-        state = state + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    matrix = state[:, :9, :].copy()
+    if uniform_ring(rod, sampled):
+        turn = sampled.frame[2] @ sampled.frame[0].T  # the frame's rotation over one step
+        total = monodromy.ring_monodromy(system, lam, h, turn)
+    else:
+        total = monodromy.monodromy(system, lam, h)
+    matrix = total.copy()  # rows u, p, c; columns u, p, mu at s = 0
     matrix[:, range(6), range(6)] -= 1.0
     return matrix
 

@@ -5,6 +5,7 @@ coefficients and the integration map are two small matrices computed once; a who
 is evaluated with one call of the integrand and one matrix product. Adaptivity bisects, in one
 batch per round, the panels whose coefficient tail is above their share of the tolerance.
 """
+import contextlib
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -41,6 +42,13 @@ SERIAL_WORK = 1 << 18
 def _blas():
     """The BLAS libraries' thread controls, looked up once per process (None without threadpoolctl)."""
     return None if ThreadpoolController is None else ThreadpoolController()
+
+
+def one_blas_thread():
+    """A context in which BLAS runs on one thread (threadpoolctl; a no-op without it): for the closed ring's
+    many small products and factorisations, which two OpenBLAS threads on a loaded machine made up to 5x slower."""
+    controller = _blas()
+    return contextlib.nullcontext() if controller is None else controller.limit(limits=1, user_api="blas")
 
 
 def product(a, b):
