@@ -187,8 +187,13 @@ def sample(rod, points_count):
 
 
 def fourier(s, length, modes):
-    """L2-orthonormal complex Fourier basis exp(2 pi i j s / L) / sqrt(L), j = -modes..modes: (Q, 2 modes + 1)."""
+    """L2-orthonormal complex Fourier basis exp(2 pi i j s / L) / sqrt(L), j = -modes..modes: (Q, 2 modes + 1).
+    On the uniform grid s_k = k L / Q the phases are the Q-th roots of unity at (j k mod Q): a table, not Q (2m+1) exp."""
     j = numpy.arange(-modes, modes + 1)
+    q = s.size
+    if numpy.array_equal(s, numpy.arange(q) * (length / q)):
+        roots = numpy.exp(2j * numpy.pi * numpy.arange(q) / q) / numpy.sqrt(length)
+        return roots[numpy.outer(numpy.arange(q), j) % q]
     return numpy.exp(2j * numpy.pi * numpy.outer(s, j) / length) / numpy.sqrt(length)
 
 
@@ -197,20 +202,25 @@ def stiffness_matrix(sampled, modes):
 
     Entry (a, b) of block (i, j) is c_ij(a - b) conj(D_i(a)) D_j(b), c_ij the trapezoid Fourier
     coefficient of H_ij and D = 1 on u, 2 pi i a / L on u' (exact for the modes when Q > 4 modes).
+    Block (i, j) sums its four (u or u', u or u') parts in the order of the 36 entries, each gathered from a
+    contiguous row of coefficients.
     """
     q = sampled.s.size
     length = q * sampled.weight
     j = numpy.arange(-modes, modes + 1)
     m = j.size
     coefficients = numpy.fft.fft(sampled.density, axis=0) / q  # (Q, 6, 6): c(k) at index k mod Q
+    rows = numpy.ascontiguousarray(coefficients.transpose(1, 2, 0))  # (6, 6, Q)
     difference = (j[:, None] - j[None, :]) % q
     rate = 2j * numpy.pi * j / length
-    factors = (numpy.ones(m), numpy.ones(m), numpy.ones(m), rate, rate, rate)
-    matrix = numpy.zeros((3 * m, 3 * m), dtype=complex)
-    for a in range(6):
-        for b in range(6):
-            block = coefficients[difference, a, b] * numpy.conj(factors[a])[:, None] * factors[b][None, :]
-            matrix[(a % 3) * m:(a % 3 + 1) * m, (b % 3) * m:(b % 3 + 1) * m] += block
+    left, right = numpy.conj(rate)[:, None], rate[None, :]
+    matrix = numpy.empty((3 * m, 3 * m), dtype=complex)
+    for a in range(3):
+        for b in range(3):
+            block = rows[a, b][difference] + rows[a, b + 3][difference] * right
+            block += rows[a + 3, b][difference] * left
+            block += rows[a + 3, b + 3][difference] * left * right
+            matrix[a * m:(a + 1) * m, b * m:(b + 1) * m] = block
     return (matrix + matrix.conj().T) / 2
 
 
@@ -407,6 +417,15 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
                            [float(v) for v in values], index == half)
 
 
+def pencil_ends(sampled0, sampled1, modes):
+    """The reduced second variation at two M3 on one admissible basis: the constraint rows depend on the frame
+    alone (not on M3), so the null space is found once, as constrained_spectrum would find it for each."""
+    matrix0, rows = real_forms(sampled0, modes)
+    matrix1, _ = real_form(stiffness_matrix(sampled1, modes), numpy.zeros((0, rows.shape[1])))
+    null, _ = _null_space(rows)
+    return null.T @ matrix0 @ null, null.T @ matrix1 @ null
+
+
 def critical_torsional_moment(rod_at, bound, modes=START_MODES, pencil=None, unit=1.0):
     """Smallest M3 in (0, bound] where the ring loses stability: H is affine in M3, so the reduced matrix
     is A0 + M3 A1 and the answer is the smallest positive root of the pencil (None if above bound).
@@ -420,13 +439,13 @@ def critical_torsional_moment(rod_at, bound, modes=START_MODES, pencil=None, uni
     previous = None
     while True:
         sampled0, sampled1 = sample(rod_at(0.0), points_for(modes)), sample(rod_at(unit), points_for(modes))
-        _, a0 = constrained_spectrum(sampled0, modes)
-        _, a_unit = constrained_spectrum(sampled1, modes)
+        a0, a_unit = pencil_ends(sampled0, sampled1, modes)
         slope = (a_unit - a0) / unit
         if pencil is not None:
             pencil.update(a0=a0, slope=slope, scale=sampled0.scale, modes=modes)
-        lowest = numpy.linalg.eigvalsh(a0)[0]
-        if lowest <= EPS * numpy.linalg.norm(a0, 2):
+        spectrum0 = numpy.linalg.eigvalsh(a0)
+        lowest = spectrum0[0]
+        if lowest <= EPS * float(numpy.max(numpy.abs(spectrum0))):  # |A0|_2 of the symmetric A0
             return 0.0, 0.0, modes  # unstable (or neutral) already without torsion
         factor = numpy.linalg.cholesky(a0)
         inverse = numpy.linalg.inv(factor)
@@ -508,27 +527,48 @@ def uniform_ring(rod, sampled):
                     and numpy.max(numpy.abs(curvature - curvature[0])) <= UNIFORM * abs(curvature[0]))
 
 
-def shooting_matrix(rod, eigenvalues, steps):
-    """The 9 x 9 periodicity-and-closure matrix at each normalised eigenvalue candidate (complex array), by RK4
-    (monodromy: all candidates and steps as stacked products; a ring by powering its one step)."""
-    sampled = sample(rod, 2 * steps)
+@dataclass
+class Shooting:
+    """The Jacobi system sampled for `steps` RK4 steps (2 steps + 1 points, s = L being s = 0), reused by
+    every contour batch of one count."""
+    steps: int
+    system: numpy.ndarray
+    lam_scale: float  # a normalised eigenvalue times this is lambda in the scaled system
+    ring: bool
+    turn: numpy.ndarray  # the frame's rotation over one step (used on a ring)
+
+
+def shooting_system(rod, steps, sampled=None):
+    """Shooting for `steps` steps; `sampled` is sample(rod, 2 steps) when already computed."""
+    sampled = sampled if sampled is not None and sampled.s.size == 2 * steps else sample(rod, 2 * steps)
     system, factor = jacobi_system(sampled)
     system = numpy.concatenate([system, system[:1]])  # s = L is s = 0 (the Frenet frame closes)
-    lam = numpy.asarray(eigenvalues, dtype=complex).ravel() * sampled.scale * factor
+    return Shooting(steps, system, sampled.scale * factor, uniform_ring(rod, sampled), sampled.frame[2] @ sampled.frame[0].T)
+
+
+def shooting_matrix(rod, eigenvalues, steps, prepared=None):
+    """The 9 x 9 periodicity-and-closure matrix at each normalised eigenvalue candidate (complex array), by RK4
+    (monodromy: all candidates and steps as stacked products; a ring by powering its one step);
+    `prepared` is shooting_system(rod, steps) when already sampled."""
+    shooting = prepared if prepared is not None and prepared.steps == steps else shooting_system(rod, steps)
+    lam = numpy.asarray(eigenvalues, dtype=complex).ravel() * shooting.lam_scale
     h = rod.length / steps
-    if uniform_ring(rod, sampled):
-        turn = sampled.frame[2] @ sampled.frame[0].T  # the frame's rotation over one step
-        total = monodromy.ring_monodromy(system, lam, h, turn)
+    if shooting.ring:
+        total = monodromy.ring_monodromy(shooting.system, lam, h, shooting.turn)
     else:
-        total = monodromy.monodromy(system, lam, h)
+        total = monodromy.monodromy(shooting.system, lam, h)
     matrix = total.copy()  # rows u, p, c; columns u, p, mu at s = 0
     matrix[:, range(6), range(6)] -= 1.0
     return matrix
 
 
-def shooting_steps(rod, lowest, norm=STEP_NORM):
-    sampled = sample(rod, 512)
+def shooting_steps(rod, lowest, norm=STEP_NORM, sampled=None):
+    """RK4 steps with h ||A|| at most `norm` (||A|| the largest 2-norm on 512 samples; on a ring, whose samples
+    are one matrix turned, that of the first); `sampled` is sample(rod, 512) when already computed."""
+    sampled = sampled if sampled is not None else sample(rod, 512)
     system, factor = jacobi_system(sampled)
+    if uniform_ring(rod, sampled):
+        system = system[:1]
     with numpy.errstate(all="ignore"):
         size = float(numpy.max(numpy.linalg.norm(system, 2, axis=(1, 2)))) + abs(lowest) * sampled.scale * factor
         steps = rod.length * size / norm
@@ -560,12 +600,14 @@ def count_below(rod, gap=COUNT_RESOLUTION, steps=None):
     confirm the count. Returns (count, lower bound, distance of the winding from a whole number,
     contour points).
     """
-    low = lower_bound(sample(rod, 512)) * 1.05 - gap
+    sampled = sample(rod, 512)
+    low = lower_bound(sampled) * 1.05 - gap
     if not numpy.isfinite(low):
         raise CountBudget(f"the monodromy count's lower bound on the eigenvalues is {low:g} in float64 (a C / B near 0?)")
     if low >= -gap:
         return 0, low, 0.0, 0
-    steps = steps or shooting_steps(rod, low, COUNT_STEP_NORM)
+    steps = steps or shooting_steps(rod, low, COUNT_STEP_NORM, sampled)
+    prepared = {}
     centre, radius = (low - gap) / 2, (-gap - low) / 2
     evaluated = {"points": 0}
 
@@ -575,7 +617,10 @@ def count_below(rod, gap=COUNT_RESOLUTION, steps=None):
             raise CountBudget(count_budget_message(steps, evaluated["points"]))
         circle = centre + radius * numpy.exp(1j * angles)
         with numpy.errstate(all="ignore"):
-            determinants = numpy.linalg.det(shooting_matrix(rod, circle, steps)) / circle ** len(ZERO_MODES)
+            if not prepared:
+                prepared["shooting"] = shooting_system(rod, steps, sampled)
+            determinants = (numpy.linalg.det(shooting_matrix(rod, circle, steps, prepared["shooting"]))
+                            / circle ** len(ZERO_MODES))
         if not numpy.all(numpy.isfinite(determinants)) or not numpy.all(determinants != 0):
             raise CountBudget(f"the monodromy determinant D(lambda) / lambda^4 is not a finite nonzero float64 on the "
                               f"count's contour (radius {radius:.3g}): its phase cannot be followed")
