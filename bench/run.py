@@ -12,6 +12,7 @@ from simulate.output.files import write_atomic
 
 from . import costs
 from . import design as design_bench
+from . import closed_ring as closed_ring_bench
 from . import stability as stability_bench
 from . import sweep as sweep_bench
 from .figure import user_path_png, work_precision_png
@@ -64,7 +65,7 @@ def plain(value):
     return value
 
 
-def goal_rows(path_rows, jacobi, design, sweep):
+def goal_rows(path_rows, jacobi, design, sweep, closed=None):
     """Every goal of the bench: {goal, measured, target, kind (at least / at most), met}."""
     found = []
 
@@ -89,6 +90,9 @@ def goal_rows(path_rows, jacobi, design, sweep):
     if sweep is not None:
         add(f"{sweep['study']}: run_sweep per point / a plain loop over new scenes", sweep["sweep_over_direct"],
             sweep["goal"], False)
+    for name, r in (closed or {}).items():
+        if r.get("goal") is not None:
+            add(f"{name} closed-rod stability, new scene: seconds", r["seconds"], r["goal"], False)
     return found
 
 
@@ -179,6 +183,10 @@ def _markdown(records, summary):
         f"(goal at most {design['goal']:g}x, {'met' if design['goal_met'] else 'NOT met'}). With its figure: "
         f"{design['with_figure_seconds']:.3g} s, {design['figure_over_design']:.3g}x the design: the time goes to matplotlib "
         "(drawing, tight_layout, PNG; its import adds about 2 s to a fresh process).", "",
+        "## Closed rods' stability", "",
+        "New scenes (stability only), in turns: " + ", ".join(
+            f"{name} {r['seconds'] * 1e3:.3g} ms ({'stable' if r['closed_stable'] else 'unstable' if r['closed_stable'] is False else 'undecided'}"
+            f", index {r['constrained_index']})" for name, r in summary["closed_rings"].items()) + ".", "",
         "## rods sweep", "",
         f"{sc['study']}, {sc['points']} points: a plain loop over the new scenes {sc['direct_ms_per_point']:.3g} ms a point, "
         f"`run_sweep` in process {sc['sweep_ms_per_point']:.3g} ms a point: {sc['sweep_over_direct']:.3f}x (goal at most "
@@ -258,6 +266,9 @@ def bench(out, quick=False, strict=False, log=print):
     designed = plain(design_bench.measure(quick))
     log(f"  design {designed['design_seconds'] * 1e3:.3g} ms, forward {designed['forward_seconds'] * 1e3:.3g} ms: "
         f"{designed['ratio']:.3g}x; with the figure {designed['with_figure_seconds']:.3g} s")
+    log("closed rods' stability (new scenes, in turns):")
+    closed = plain(closed_ring_bench.measure(quick))
+    log("  " + ", ".join(f"{name} {r['seconds'] * 1e3:.3g} ms" for name, r in closed.items()))
     log("rods sweep (per point against a plain loop, two workers; the figure after the points):")
     sweep_costs = plain(sweep_bench.measure(quick))
     log(f"  {sweep_costs['points']} points: direct {sweep_costs['direct_seconds']:.3g} s, in process "
@@ -277,13 +288,13 @@ def bench(out, quick=False, strict=False, log=print):
                  if ref["error"] > 1e-30]
     if worse["ratio"] is None:
         warnings.append(f"headline not measured on {worse['scene']}: no run of one of the two methods reached its error")
-    goals = plain(goal_rows(path_rows, jacobi, designed, sweep_costs))
+    goals = plain(goal_rows(path_rows, jacobi, designed, sweep_costs, closed))
     summary = plain({"goals": goals, "goals_met": all(g["met"] for g in goals),
                      "user_path": path_rows, "user_path_tolerance": tolerance_rows, "user_path_ratio": worst_ratio(path_rows),
                      "user_path_estimate_factors": estimate_factors(every_row),
                      "stability": {"scene": "fig2b", "reference": float(reference), "rows": stability_rows,
                                    "goal": stability_goal, "new_scene": jacobi},
-                     "design": designed, "sweep": sweep_costs, "stability_map": the_map, "startup": start_up,
+                     "design": designed, "closed_rings": closed, "sweep": sweep_costs, "stability_map": the_map, "startup": start_up,
                      "headline": worse, "headline_by_scene": by_scene, "headline_kernel_rhs": kernel_rhs, "quick": quick,
                      "startup_goal_met": start_up["ratio"] <= 1.0,
                      "phases": phases, "throughput": rates, "references": references, "machine": about,

@@ -168,3 +168,18 @@ def test_the_sweep_bench_times_the_points_without_the_figure():
     grid = sweep_bench.map_study()
     assert [len(a.values) for a in grid.axes] == [100, 100] and grid.want == ("stability",)
     assert max(grid.axes[1].values) < 1  # the soft spot never reaches B = 0
+
+
+def test_closed_ring_goals_are_at_most_their_seconds_and_only_where_set():
+    closed = {"michell": {"seconds": 0.04, "goal": 0.05}, "dna-168bp": {"seconds": 0.2, "goal": None},
+              "dna_ring": {"seconds": 0.5, "goal": 0.05}}
+    found = goal_rows([], None, None, None, closed)
+    assert [(g["measured"], g["met"], g["kind"]) for g in found] == [(0.04, True, "at most"), (0.5, False, "at most")]
+    assert "michell" in found[0]["goal"] and "dna_ring" in found[1]["goal"]
+
+
+def test_a_quantity_with_units_is_varied_by_its_number():
+    text = 'twisting = "86 kT nm"\n'
+    changed = [variant(text, k, key="twisting") for k in range(1, 4)]
+    numbers = [float(re.search(r'"([^ ]+) kT nm"', t).group(1)) for t in changed]
+    assert len(set(numbers)) == 3 and all(abs(n / 86 - 1) < 1e-13 and n != 86 for n in numbers)

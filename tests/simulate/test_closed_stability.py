@@ -187,3 +187,41 @@ def test_a_stiffness_ratio_beyond_float64_is_not_representable(twisting, named):
     with pytest.raises(closed.NotRepresentable) as refused:
         closed.representable(natural)
     assert refused.value.fields == named and f"C / B up to {twisting:.3g}" in refused.value.reason
+
+
+def _rk4_loop(rod, eigenvalues, steps):
+    """The shooting matrix by the plain loop over RK4 steps on the 12-dimensional state (the reference)."""
+    sampled = closed.sample(rod, 2 * steps)
+    system, factor = closed.jacobi_system(sampled)
+    system = numpy.concatenate([system, system[:1]])
+    lam = numpy.asarray(eigenvalues, dtype=complex) * sampled.scale * factor
+    h = rod.length / steps
+    state = numpy.zeros((lam.size, 12, 9), dtype=complex)
+    state[:, list(range(6)) + [9, 10, 11], range(9)] = 1.0
+
+    def rate(index, x):
+        y = system[index] @ x
+        y[:, 3:6] -= lam[:, None, None] * x[:, 0:3]
+        return y
+
+    for step in range(steps):
+        k1 = rate(2 * step, state)
+        k2 = rate(2 * step + 1, state + h / 2 * k1)
+        k3 = rate(2 * step + 1, state + h / 2 * k2)
+        k4 = rate(2 * step + 2, state + h * k3)
+        state = state + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    matrix = state[:, :9, :].copy()
+    matrix[:, range(6), range(6)] -= 1.0
+    return matrix
+
+
+@pytest.mark.parametrize("rod, uniform", [(ring(1.25), True), (ring(1.25, a0=0.04, b0=0.02), False), (planar(0.5), False)])
+def test_the_batched_shooting_is_the_rk4_loop_to_rounding(rod, uniform):
+    """Stacked step polynomials and the pairwise product (and a ring's powered step) against the loop over steps."""
+    steps = 96
+    assert closed.uniform_ring(rod, closed.sample(rod, 2 * steps)) is uniform
+    circle = -0.4 + 0.9 * numpy.exp(1j * numpy.linspace(0.0, 2 * math.pi, 7))
+    expected, found = _rk4_loop(rod, circle, steps), closed.shooting_matrix(rod, circle, steps)
+    assert numpy.max(numpy.abs(found - expected)) <= 1e-12 * numpy.max(numpy.abs(expected))
+    determinants = numpy.linalg.det(expected)
+    assert numpy.max(numpy.abs(numpy.linalg.det(found) - determinants) / numpy.abs(determinants)) <= 1e-10
