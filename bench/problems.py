@@ -13,7 +13,7 @@ from typing import Callable
 import mpmath
 
 from generated import mpmath_kernels as mp_kernels
-from simulate.scene.expressions import linear_coefficients
+from simulate.scene.expressions import Profile, linear_coefficients
 from simulate.families import fields as family_fields
 from simulate.scene.features import breakpoints
 from simulate.scene.schema import load
@@ -75,7 +75,7 @@ def _high_precision(scene, fields):
             tau0 = torsion.high_precision(0)
             return rate, alpha, mp_kernels.lancret_initial_radius(ratio * tau0, tau0 ** -0.5, 1), None
         return build
-    if scene.family == "design" and isinstance(settings.get("target"), type(profile)):
+    if scene.family == "design" and isinstance(settings.get("target"), Profile):  # the scene's own B is FamilyBending
         target = settings["target"]
         def build():
             return (lambda s: target.high_precision(s)), mpmath.pi / 2, 1 / target.high_precision(0), None
