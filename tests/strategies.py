@@ -4,6 +4,8 @@ Every parameter is a bounded rational (integers over 100), so there are no NaNs,
 subnormals, and each family is bounded below by 0.2 on [0, LENGTH] (tests/test_strategies.py proves
 it for every draw by interval arithmetic).
 """
+import math
+
 from hypothesis import strategies as st
 from sympy import Rational, cos, exp, sin
 
@@ -68,7 +70,8 @@ narrow_gaussians = st.tuples(st.sampled_from([10.0, 130.0, 1e3, 1e4]), st.floats
                              st.floats(-0.45, 2.0).filter(lambda a: abs(a) >= 1e-3))
 
 # a bump or a dip narrower than any sampling, on the fig2c helix (L = 130): (width, height, sign, place), the width
-# log-uniform from 1e-4 to 0.05 length units, the height from 1 % to 90 % of B, the place a fraction of [60, 70]
-# (the test moves it off every dyadic grid by an irrational fraction of the width)
-sub_sampling_features = st.tuples(st.floats(-4.0, -1.3).map(lambda e: 10.0 ** e), st.floats(0.01, 0.9),
+# log-uniform from 1e-4 to 0.05 length units, the height log-uniform from 1e-7 to 90 % of B (a low bump hides
+# where a high one cannot), the place a fraction of [60, 70] (the test moves it off every dyadic grid by an
+# irrational fraction of the width)
+sub_sampling_features = st.tuples(st.floats(-4.0, -1.3).map(lambda e: 10.0 ** e), st.floats(-7.0, math.log10(0.9)).map(lambda e: 10.0 ** e),
                                   st.sampled_from([1, -1]), st.floats(0.0, 1.0))

@@ -21,6 +21,7 @@ import numpy
 
 from .errors import SceneError
 from .formula import is_constant
+from .hidden import deviation, enclosers
 from .piece_intervals import compile_pieces
 
 SMOOTH = 1 / 16  # accepted: B' varies on the piece by at most this times B / min(width, Delta)
@@ -29,6 +30,7 @@ STRETCH = 4.0  # ... in a stretch longer than this (length units; features.NARRO
 MAX_PIECES = 1 << 15  # pieces enclosed in all (or 2 SPLIT L / (PRUNE u) on a longer rod)
 SPLIT = 4  # a piece that is not accepted is cut into this many (fewer levels: each level costs about the same)
 HALVES = 64  # a piece narrower than this many units in the last place of s cannot be cut usefully
+HIDDEN = 2.0 ** -64  # accepted: h times what B can hide on the piece (hidden.deviation) at most this times B max(h, u)
 
 
 def _enclosers(profile):
@@ -51,8 +53,9 @@ def _spread(enclose, a, b, memo=None):
     return numpy.where(numpy.isfinite(spread), spread, numpy.inf)
 
 
-def _accepted(profile, value, slope, bend, a, b, coarse):
-    """Which pieces have B nearly linear at the coarse spacing (see the module's text)."""
+def _accepted(profile, value, slope, bend, a, b, coarse, fine, unit):
+    """Which pieces have B nearly linear at the coarse spacing (see the module's text), and on them, the
+    part of B that sampling at the fine spacing can miss (hidden.deviation; inf on the others)."""
     h = b - a
     with numpy.errstate(all="ignore"):
         scale = numpy.abs(profile(numpy.concatenate([a, (a + b) / 2, b]))).reshape(3, -1).min(axis=0)
@@ -72,7 +75,31 @@ def _accepted(profile, value, slope, bend, a, b, coarse):
     kinked = ~numpy.isfinite(spread)
     if kinked.any():
         ok[kinked] = _spread(value, a[kinked], b[kinked]) * (reach[kinked] / h[kinked]) <= SMOOTH * scale[kinked]
-    return ok
+    hidden, least = numpy.full(a.size, numpy.inf), numpy.zeros(a.size)
+    if ok.any():
+        least[ok] = _least(value, a[ok], b[ok])
+        hidden[ok] = deviation(enclosers(profile), value, a[ok], b[ok], fine, _allowed(h[ok], least[ok], unit))
+    return ok, hidden, least
+
+
+def _allowed(h, least, unit):
+    """The deviation a piece may hide and be accepted: HIDDEN B max(h, u) / h."""
+    return HIDDEN * least * numpy.maximum(h, unit) / h
+
+
+def _least(value, a, b):
+    """The lower end of B's enclosure on each piece (0 where it is not positive)."""
+    low, _ = value(a, b)
+    with numpy.errstate(invalid="ignore"):
+        low = numpy.broadcast_to(low, a.shape)
+    return numpy.where(low > 0, low, 0.0)
+
+
+def _effect(h, hidden, least):
+    """Per piece: h |dB| / (B (B - |dB|)) at the largest |dB| it can hide, the 1/B integrands' change per unit of strength."""
+    with numpy.errstate(all="ignore"):
+        effect = h * hidden / (least * (least - hidden))
+    return numpy.where((least > hidden) & numpy.isfinite(effect), effect, numpy.inf)
 
 
 def _in_long_stretches(a, b, stretch):
@@ -99,25 +126,33 @@ def _refused(profile, a, b, why):
                                     f"s = {middle:.9g}, which its enclosures do not resolve {why}")
 
 
-def resolved_pieces(profile, length, unit, coarse):
-    """(a, b): the accepted pieces of [0, length], sorted (see the module's text)."""
+def resolved_pieces(profile, length, unit, coarse, fine):
+    """(a, b, hidden): the accepted pieces of [0, length], sorted (see the module's text), and what B can hide from
+    sampling at the fine spacing: (sum of `_effect` over the pieces, the piece where the budget ended first or None)."""
     value, slope, bend = _enclosers(profile)
     if slope is not None and is_constant(profile._tree(1)):
-        return numpy.array([0.0]), numpy.array([float(length)])
+        return numpy.array([0.0]), numpy.array([float(length)]), (0.0, None)
     a, b = numpy.array([0.0]), numpy.array([float(length)])
-    kept_a, kept_b, spent = [], [], 0
+    kept_a, kept_b, spent, effect, unresolved = [], [], 0, 0.0, None
     budget = max(MAX_PIECES, int(2 * SPLIT * length / (PRUNE * unit)))  # enough to reach PRUNE u everywhere, on a long rod
     while a.size:
         spent += a.size
-        if spent > budget:
-            i = int(numpy.argmin(b - a))
+        smooth, hidden, least = _accepted(profile, value, slope, bend, a, b, coarse, fine, unit)
+        if spent > budget and not smooth.all():
+            i = int(numpy.argmin(numpy.where(smooth, numpy.inf, b - a)))
             _refused(profile, a[i], b[i], f"within {budget} pieces")
-        ok = _accepted(profile, value, slope, bend, a, b, coarse)
+        ok = smooth & (hidden <= _allowed(b - a, least, unit))
+        if spent > budget:  # only what B can hide is left: kept, and said (the centerline's estimate carries it)
+            ok[:] = True
+            i = int(numpy.argmax(hidden))
+            unresolved = float((a[i] + b[i]) / 2), float(b[i] - a[i]), float(hidden[i] / max(least[i], 1e-300))
+        effect += float(numpy.sum(_effect(b - a, hidden, least)[ok]))
         kept_a.append(a[ok])
         kept_b.append(b[ok])
-        a, b = a[~ok], b[~ok]
+        a, b, rest = a[~ok], b[~ok], _effect(b - a, hidden, least)[~ok]
         if a.size and b[0] - a[0] <= PRUNE * unit:
             fast = _in_long_stretches(a, b, STRETCH * unit)
+            effect += float(numpy.sum(rest[fast & numpy.isfinite(rest)]))  # what a fast variation's pieces can hide, where known
             a, b = a[~fast], b[~fast]
         if not a.size:
             break
@@ -128,7 +163,13 @@ def resolved_pieces(profile, length, unit, coarse):
         a, b = _split(a, b)
     a, b = numpy.concatenate(kept_a), numpy.concatenate(kept_b)
     order = numpy.argsort(a)
-    return a[order], b[order]
+    return a[order], b[order], (effect, unresolved)
+
+
+def hidden_effect(profile, length, unit):
+    """(sum over the pieces of h |dB| / (B (B - |dB|)), the unresolved piece or None): what `resolved_pieces` found
+    B can hide, once `edges` decided it for this rod (0 and None for a profile without a formula, or a linear one)."""
+    return profile.decided.get(("hidden", float(length), float(unit)), (0.0, None)) if hasattr(profile, "decided") else (0.0, None)
 
 
 def edges(profile, length, unit, fine, coarse, coarsest):
@@ -145,7 +186,8 @@ def edges(profile, length, unit, fine, coarse, coarsest):
 
 def _edges(profile, length, unit, fine, coarse, coarsest):
     """The edges `edges` decides, computed."""
-    a, b = resolved_pieces(profile, length, unit, coarse)
+    a, b, hidden = resolved_pieces(profile, length, unit, coarse, fine)
+    profile.decided["hidden", float(length), float(unit)] = hidden
     width = b - a
     narrow = numpy.flatnonzero(width < fine)
     if narrow.size == 0:

@@ -16,6 +16,7 @@ import numpy
 from ..scene.expressions import linear_coefficients
 from ..scene.errors import SceneError
 from ..scene.features import breakpoints
+from ..scene.variation import hidden_effect
 from .spectral import (DEGREE, bare_mesh, EPS, LONG_EPS, MAX_NODES, MESH_SAMPLES, TWO_PI, Mesh, antiderivative, aligned, antiderivative_at, at_fractions, at_samples,
                        fraction_values, integrate, mesh, node_integration, nodes, product)
 
@@ -103,8 +104,9 @@ def curve(scene, fields, samples=None, decided=None):
     if kind == "general":
         try:
             breaks = () if "curve" in decided else breakpoints(fields.bending, length, unit=fields.unit)
-            return spectral_curve(fields.turning_rate, alpha, x0, length, scene.tolerance, scene.max_nodes, breaks,
-                                  samples, decided, fields.unit)
+            found = spectral_curve(fields.turning_rate, alpha, x0, length, scene.tolerance, scene.max_nodes, breaks,
+                                   samples, decided, fields.unit)
+            return with_hidden(found, scene, fields)
         except FloatingPointError as error:
             raise SceneError(f"scene {scene.path.name}: centerline", str(error)) from None
     rate = float(fields.turning_rate(numpy.array([0.0]))[0])
@@ -116,6 +118,26 @@ def curve(scene, fields, samples=None, decided=None):
         decided["closed form"] = closed_form_error(position, samples, turning, reach, x0) + floor, floor
     error, floor = decided["closed form"]
     return Curve(angle, position, method, error, 1, floor=floor)
+
+
+def with_hidden(found, scene, fields):
+    """The curve with its estimate raised by what B can hide from its samples (variation.hidden_effect): with
+    theta' = strength / B (planar, generalized-helix), theta moves by at most |strength| times the effect and
+    x by L times that; where the enclosures' budget ended, not converged, the note naming what was not excluded."""
+    if scene.family not in ("planar", "generalized-helix"):
+        return found
+    effect, unresolved = hidden_effect(fields.bending, scene.length, fields.unit)
+    if not effect and unresolved is None:
+        return found
+    strength = abs(float(fields.turning_rate(numpy.array([0.0]))[0]) * float(fields.bending(numpy.array([0.0]))[0]))
+    bound = strength * effect * (1 + scene.length) * (1 + 2.0 ** -40)
+    if unresolved is None:
+        return dataclasses.replace(found, error=found.error + bound)
+    where, width, share = unresolved
+    note = (f"{fields.bending.symbol} is not resolved by its enclosures near s = {where:.9g} (pieces of {width:.3g}): a deviation "
+            f"of up to {share:.3g} of {fields.bending.symbol} narrower than the scan's fine spacing is not excluded there; "
+            f"the estimate includes its effect, at most {bound:.3g}")
+    return dataclasses.replace(found, error=found.error + bound, converged=False, note="; ".join(filter(None, [found.note, note])))
 
 
 def constant_rate(rate, alpha, x0, length):

@@ -9,7 +9,7 @@ import textwrap
 import mpmath
 import numpy
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 
 import rods
 from bench.problems import SCENES, problem
@@ -43,9 +43,13 @@ def _reference(scene, samples, centre, width, digits=20, points=28):
 
 @settings(max_examples=6, deadline=None)
 @given(sub_sampling_features)
+@example((0.009, 5e-5, -1, 0.277))  # hid below the slope test once: estimate 1.3e-13, true error 1.5e-6
+@example((0.0028, 4.5e-6, 1, 0.788))  # ... estimate 1.3e-13, true error 2.7e-8
+@example((1e-4, 1e-7, 1, 0.5))  # the lowest and narrowest drawn: its effect on x, about 3e-10, above the tolerance
 def test_a_bump_or_dip_narrower_than_any_sampling_is_estimated_honestly_or_said(drawn):
-    """B = 1 +- a exp(-((s - s0)/w)^2) with w down to 1e-4 u, anywhere: the centerline's estimate is at least
-    its true error (against a 20-digit reference graded at the feature), or the scene is refused or warned."""
+    """B = 1 +- a exp(-((s - s0)/w)^2) with w down to 1e-4 u and a down to 1e-7, anywhere: the centerline's
+    estimate is at least its true error (against a 20-digit reference graded at the feature), or the scene is
+    refused or warned (the warning naming B and what its enclosures could not exclude)."""
     width, height, sign, place = drawn
     centre = 60.0 + 10.0 * place + OFF_GRID * width
     try:
@@ -55,6 +59,7 @@ def test_a_bump_or_dip_narrower_than_any_sampling_is_estimated_honestly_or_said(
         assert "[rod] bending" in str(refused) and "B varies on a scale below" in str(refused), str(refused)
         return
     if result.summary["warnings"]:
+        assert any("B is not resolved by its enclosures" in w or "tolerance" in w for w in result.summary["warnings"])
         return
     estimate = result.summary["computed"]["centerline"]["error_estimate"]
     after = numpy.flatnonzero(result.s > centre)[:3]  # the first samples past the feature, and the end
