@@ -142,9 +142,11 @@ def centerline(state):
     state.values["centerline"] = points
     state.keep("centerline", ["s", "x", "y", "z"], stacked)
     error = abs(shape.error)
-    if not shape.converged or not error <= scene.tolerance:
+    if not error <= scene.tolerance:
         reason = f": {shape.note}" if shape.note else ""
         state.warnings.append(f"centerline: tolerance {scene.tolerance:g} not met (error estimate {error:.3g}){reason}")
+    elif not shape.converged:  # within the tolerance, but something was not decided (the note says what)
+        state.warnings.append(f"centerline: error estimate {error:.3g}, but {shape.note or 'not converged'}")
     return shape.method, error, shape.evaluations
 
 

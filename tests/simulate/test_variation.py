@@ -67,6 +67,10 @@ def test_a_feature_too_narrow_for_float64_or_the_budget_is_refused_by_name(monke
     monkeypatch.setattr(variation, "STRETCH", 1e9)  # ... and no stretch pruned
     with pytest.raises(SceneError, match=r"'1 \+ 0.5\*exp.*B varies on a scale below .* within 20 pieces"):
         _edges("1 + 0.5*exp(-((s - 65.123)/1e-4)**2)")
+    # a low bump whose slope the pieces still fail at the budget's end is refused too (only what B can hide is
+    # kept and said, test_where_the_budget_ends_...)
+    with pytest.raises(SceneError, match=r"'1 \+ 0.003\*exp.*B varies on a scale below .* within 20 pieces"):
+        _edges("1 + 0.003*exp(-((s - 65.123)/0.01)**2)")
 
 
 def test_the_flank_of_a_bump_is_no_feature_of_width_zero_and_grading_is_bounded():
@@ -91,3 +95,38 @@ def test_the_twisting_stiffness_is_enclosed_alike_and_named_when_refused():
     thin = Profile(parse("1 - 0.4*exp(-((s - 33)/1e-13)**2)", {}, "here"), "thin", "scene x: [rod] twisting", orders=2, symbol="C")
     with pytest.raises(SceneError, match=r"\[rod\] twisting.*C varies on a scale below"):
         features.breakpoints(thin, scene.length)
+
+
+def test_a_low_narrow_bump_below_the_slope_test_is_cut_down_by_what_it_can_hide():
+    """a = 5e-5 at w = 0.009 passes the slope test (B' times the coarse spacing below B / 16) but can move x by
+    1.5e-6: what B can hide there (hidden.deviation) cuts it down to pieces within its width, graded out."""
+    centre = 62.772663127607196
+    profile = _profile(f"1 - 5e-05*exp(-((s - {centre!r})/0.009)**2)")
+    fine = features._fine_spacing(130.0)
+    a, b, (effect, unresolved) = variation.resolved_pieces(profile, 130.0, 1.0, features.COARSENING * fine, fine)
+    assert unresolved is None and 0 < effect <= variation.HIDDEN * 2 * (130.0 + a.size)
+    near = numpy.sort(numpy.abs(_edges(profile.text) - centre))
+    assert numpy.sum(near < 0.009) >= 2
+
+
+def test_where_the_budget_ends_on_what_b_can_hide_the_centerline_says_it_and_carries_it(monkeypatch):
+    """The budget cut short (MAX_PIECES 40, none from the rod's length): the scene runs, its estimate raised by the
+    effect of what could not be excluded, and warned, naming B, the place and the share of B."""
+    import dataclasses
+
+    import rods
+    from bench.problems import SCENES
+    from simulate.scene.schema import check
+
+    monkeypatch.setattr(variation, "MAX_PIECES", 40)
+    monkeypatch.setattr(variation, "PRUNE", 1e3)
+    monkeypatch.setattr(variation, "STRETCH", 1e9)  # no stretch pruned
+    centre = 62.772663127607196
+    scene = rods.load(SCENES / "fig2c.toml")
+    scene = check(dataclasses.replace(scene, want=("centerline",), bending=f"1 - 5e-05*exp(-((s - {centre!r})/0.009)**2)"))
+    result = rods.compute(scene)
+    warned = [w for w in result.summary["warnings"] if w.startswith("centerline")]
+    assert len(warned) == 1 and "B is not resolved by its enclosures near s = 62.7" in warned[0], warned
+    effect, unresolved = variation.hidden_effect(scene.bending, scene.length, 1.0)
+    assert unresolved is not None and abs(unresolved[0] - centre) < 1.0
+    assert result.summary["computed"]["centerline"]["error_estimate"] >= 0.22 * effect * scene.length
