@@ -12,10 +12,19 @@ w = 1e-4 u); it is cut down to pieces of about 0.18 w / sqrt(a). A piece accepte
 fine spacing is B varying faster than the scan can sample: the accepted pieces around it (graded by
 the cutting itself) become panel edges, so that the adaptive quadrature starts on panels that see it.
 
+A lower bump passes that slope test (a <= B w / (27 Delta)) yet can move x far beyond the tolerance, so
+a piece is accepted only where also what B can hide from sampling at the fine spacing is small: on
+every stretch narrower than the fine spacing B is within hidden.deviation (|dB|, from the enclosures of
+B^(k), k up to 12) of a polynomial, and h |dB| <= HIDDEN B max(h, u). The sum over the pieces of
+h |dB| / (B (B - |dB|)) is kept (`hidden_effect`): with theta' = c / B it bounds how far theta can move
+per unit of |c|, and the centerline adds |c| (1 + L) times it to its estimate.
+
 Bounded work: a stretch longer than STRETCH u of failing pieces no wider than PRUNE u is a fast
 variation all along (an oscillation: every mesh's samples fall in it and see it), not refined
 further; more than MAX_PIECES pieces (more on a long rod), or a piece that cannot be cut in float64, refuse the scene
-(SceneError naming the profile and the width it could not resolve).
+(SceneError naming the profile and the width it could not resolve) where the slope test still fails;
+where only what B can hide is left, the pieces are kept and the place, width and share of B said
+(`hidden_effect`: the centerline warns and carries it).
 """
 import numpy
 
