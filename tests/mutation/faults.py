@@ -171,7 +171,7 @@ FAULTS = (
           "simulate/scene/variation.py", "        ok = smooth & (hidden <= _allowed(b - a, least, unit))\n", "        ok = smooth\n",
           (VARIATION + "::test_a_low_narrow_bump_below_the_slope_test_is_cut_down_by_what_it_can_hide",)),
     Fault("variation-hidden-one-order", "what B can hide bounded from B'' alone: a smooth profile's pieces cut without end",
-          "simulate/scene/hidden.py", "            if order >= 2:\n", "            if order == 2:\n",
+          "simulate/scene/hidden.py", "TRIED = (2, 3, 5, 8, 12)  #", "TRIED = (2,)  #",
           (VARIATION + "::test_a_profile_the_scan_sees_asks_for_no_edges",)),
     Fault("hidden-effect-unsaid", "the budget ended on what B can hide, and the centerline neither says it nor carries it",
           "simulate/solvers/centerline.py", "    if not effect and unresolved is None:\n", "    if True:\n",
