@@ -195,7 +195,7 @@ FAULTS = (
           "simulate/scene/rounding.py", "                error = error + _rounded(value)",
           "                error = error + 0 * _rounded(value)", (VERDICTS,)),
     Fault("tolerance-warning", "an unmet tolerance warns only when the integral did not converge", "simulate/compute.py",
-          "if not shape.converged or not error <= scene.tolerance:", "if not shape.converged:", (BAD_INPUT,)),
+          "    if not error <= scene.tolerance:\n", "    if not error <= scene.tolerance and not shape.converged:\n", (BAD_INPUT,)),
     Fault("profile-derivative", "B' computed with a wrong factor", "simulate/scene/expressions.py",
           "value = _derivative_of(self._tree(order - 1))",
           "value = formula.mul(formula.number(1.001), _derivative_of(self._tree(order - 1)))", (SCENES,)),
