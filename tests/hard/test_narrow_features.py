@@ -45,7 +45,7 @@ def _reference(scene, samples, centre, width, digits=20, points=28):
 @given(sub_sampling_features)
 @example((0.009, 5e-5, -1, 0.277))  # hid below the slope test once: estimate 1.3e-13, true error 1.5e-6
 @example((0.0028, 4.5e-6, 1, 0.788))  # ... estimate 1.3e-13, true error 2.7e-8
-@example((1e-4, 1e-7, 1, 0.5))  # the lowest and narrowest drawn: its effect on x, about 3e-10, above the tolerance
+@example((1e-4, 1e-7, 1, 0.5))  # the lowest and narrowest drawn: ... estimate 1.3e-13, true error 3e-11
 def test_a_bump_or_dip_narrower_than_any_sampling_is_estimated_honestly_or_said(drawn):
     """B = 1 +- a exp(-((s - s0)/w)^2) with w down to 1e-4 u and a down to 1e-7, anywhere: the centerline's
     estimate is at least its true error (against a 20-digit reference graded at the feature), or the scene is
