@@ -108,7 +108,8 @@ def _effect(h, hidden, least):
     """Per piece: h |dB| / (B (B - |dB|)) at the largest |dB| it can hide, the 1/B integrands' change per unit of strength."""
     with numpy.errstate(all="ignore"):
         effect = h * hidden / (least * (least - hidden))
-    return numpy.where((least > hidden) & numpy.isfinite(effect), effect, numpy.inf)
+    effect = numpy.where((least > hidden) & numpy.isfinite(effect), effect, numpy.inf)
+    return numpy.where(hidden == 0, 0.0, effect)  # B a polynomial of degree below k there: nothing to hide
 
 
 def _in_long_stretches(a, b, stretch):
