@@ -142,10 +142,13 @@ def centerline(state):
     state.values["centerline"] = points
     state.keep("centerline", ["s", "x", "y", "z"], stacked)
     error = abs(shape.error)
-    if not shape.converged or not error <= scene.tolerance:
+    if not error <= scene.tolerance:
         reason = f": {shape.note}" if shape.note else ""
         unit = f" {scene.units[0]}" if scene.units else ""  # a scene with [units]: its lengths are in its length unit
         state.warnings.append(f"centerline: tolerance {scene.tolerance:g}{unit} not met (error estimate {error:.3g}{unit}){reason}")
+    elif not shape.converged:  # within the tolerance, but something was not decided (the note says what)
+        unit = f" {scene.units[0]}" if scene.units else ""
+        state.warnings.append(f"centerline: error estimate {error:.3g}{unit}, but {shape.note or 'not converged'}")
     return shape.method, error, shape.evaluations
 
 
