@@ -12,6 +12,7 @@ s = Symbol("s", real=True)
 B = Function("B", real=True)  # bending stiffness B(s)
 C = Function("C", real=True)  # twisting stiffness C(s)
 M3 = Symbol("M_3", real=True)  # torsional moment, constant by (f)
+Mt = Function("M_3", real=True)  # the torsional moment C (k3 - kh3) of a general law, M3(s): (f) gives its rate
 
 # Director-basis unknowns: twist vector and force components
 k1, k2, k3 = (Function(f"k_{i}", real=True) for i in (1, 2, 3))

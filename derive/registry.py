@@ -6,7 +6,7 @@ the paper's `\\label`s; the few steps the paper does in prose carry descriptive 
 from dataclasses import dataclass
 from functools import cache
 
-from . import appendix, closed, elastica, frenet, helical, inverse, jacobi, lancret, planar, statics
+from . import appendix, closed, elastica, frenet, helical, inverse, jacobi, lancret, law, planar, statics
 
 CHAIN = (
     # Vector statics and the component equations (Sec. II)
@@ -159,7 +159,39 @@ CHAIN = (
     ("closed_ring_thresholds", ("closed_ring_modes",), "det H_k = 0, solve for M3 R / B, smallest positive root",
      closed.closed_ring_thresholds),
     ("closed_michell", ("closed_ring_thresholds",), "increasing in k: the value at k = 2", closed.closed_michell),
+    # The general constitutive law: anisotropy, intrinsic curvature and twist (not in the paper); (a)-(c), (ar)-(cr)
+    # do not hold the law and are the paper's; every step is the paper's function with the law as an input
+    ("law_gen", (), "assume: B1, B2, C, intrinsic kh1, kh2, kh3 unknown functions of s", law.general_rod),
+    ("kir1_c_gen", ("dis", "law_gen"), "constitutive law, about the intrinsic strains", statics.kir1_c),
+    ("kir1_b_gen", ("kir1_c_gen", "F", "dis"), "M' - F x d3 = 0, derivative in the moving basis", statics.kir1_b),
+    ("d_gen", ("kir1_b_gen",), "project on d1", statics.eq_d),
+    ("e_gen", ("kir1_b_gen",), "project on d2", statics.eq_e),
+    ("f_gen", ("kir1_b_gen",), "project on d3", statics.eq_f),
+    ("k3_gen", ("f_gen",), "C (k3 - kh3) = M3(s), solve for k3", statics.k3_law),
+    ("torsion_gen", ("f_gen",), "(f) solved for M3(s)': bending couples into twist", statics.torsion_rate),
+    ("twist_rate_gen", ("k3_gen", "hel_k3"), "solve (hel_k3) for xi', k3 from (k3_gen)", frenet.twist_rate),
+    ("dr_gen", ("d_gen", "hel_k1", "hel_k2", "hel_k3"), "substitute (hel_k1)-(hel_k3)", appendix.dr),
+    ("er_gen", ("e_gen", "hel_k1", "hel_k2", "hel_k3"), "substitute (hel_k1)-(hel_k3)", appendix.er),
+    ("fr_gen", ("f_gen", "hel_k1", "hel_k2", "hel_k3"), "substitute (hel_k1)-(hel_k3)", appendix.fr),
+    ("torsion_rate_gen", ("fr_gen",), "(fr_gen) solved for M3(s)'", statics.torsion_rate),
+    ("f1r_gen", ("er_gen", "fr_gen", "law_gen"), "solve for f1, use C (xi' + tau_F - kh3) = M3(s)", appendix.f1r),
+    ("f2r_gen", ("dr_gen", "fr_gen", "law_gen"), "solve for f2, use C (xi' + tau_F - kh3) = M3(s)", appendix.f2r),
+    ("eq_A_gen", ("ar", "f1r_gen", "f2r_gen", "law_gen", "twist_rate_gen", "torsion_rate_gen"),
+     "substitute f1, f2, differentiate, xi' and M3' from their rates, collect on cos xi, sin xi", appendix.eq_A),
+    ("eq_B_gen", ("br", "f1r_gen", "f2r_gen", "law_gen", "twist_rate_gen", "torsion_rate_gen"),
+     "substitute f1, f2, differentiate, xi' and M3' from their rates, collect on cos xi, sin xi", appendix.eq_B),
+    ("dif1r_gen", ("eq_A_gen", "eq_B_gen", "law_gen"), "sin xi (eq_A_gen) + cos xi (eq_B_gen)", appendix.dif1r),
+    ("dif2r_gen", ("eq_A_gen", "eq_B_gen", "law_gen"), "-cos xi (eq_A_gen) + sin xi (eq_B_gen)", appendix.dif2r),
+    ("dif3r_gen", ("cr", "f1r_gen", "f2r_gen", "law_gen"), "substitute f1, f2", appendix.dif3r),
+    ("p1_gen", ("dif1r_gen",), "set tau_F = 0", planar.p1),
+    ("Blinha_gen", ("dif1r_gen",), "set k_F, tau_F constant", helical.Blinha),
 )
+
+# the general chain's steps and the paper's step each one specializes to (B1 = B2 = B, kh = 0, M3(s) = M3)
+SPECIALIZES_TO = {"kir1_c_gen": "kir1_c", "kir1_b_gen": "kir1_b", "d_gen": "d", "e_gen": "e", "f_gen": "f",
+                  "k3_gen": "k3", "twist_rate_gen": "twist_rate", "dr_gen": "dr", "er_gen": "er", "fr_gen": "fr",
+                  "f1r_gen": "f1r", "f2r_gen": "f2r", "eq_A_gen": "eq_A", "eq_B_gen": "eq_B", "dif1r_gen": "dif1r",
+                  "dif2r_gen": "dif2r", "dif3r_gen": "dif3r", "p1_gen": "p1", "Blinha_gen": "Blinha"}
 
 
 # (first label of a part, its title, whether the paper derives it): how the documents are divided
@@ -173,6 +205,7 @@ PARTS = (
     ("elastica_nleq", "Beyond the paper: the inhomogeneous elastica and inverse design", False),
     ("jac_directors", "Beyond the paper: the second variation (Jacobi equations)", False),
     ("closed_directors", "Beyond the paper: the stability of closed rods", False),
+    ("law_gen", "Beyond the paper: the general constitutive law", False),
 )
 
 

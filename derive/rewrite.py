@@ -1,7 +1,7 @@
 """Targeted rewrites used by the derivation steps (no blind `simplify`)."""
 from itertools import count
 
-from sympy import Add, Derivative, Dummy, Function, collect, cos, expand, integrate, sin
+from sympy import Add, Derivative, Dummy, Function, Pow, collect, cos, expand, integrate, sin
 
 from .model import s
 
@@ -51,7 +51,11 @@ def collect_angle(expr, angle):
 
 def pythagoras(expr, angle):
     """Replace sin^2 by 1 - cos^2 of `angle` and expand, so that sin^2 + cos^2 cancels."""
-    return expand(expand(expr).subs(sin(angle) ** 2, 1 - cos(angle) ** 2))
+    reduced = expand(expr).subs(sin(angle) ** 2, 1 - cos(angle) ** 2)
+    odd = lambda e: e.is_Pow and e.base == sin(angle) and e.exp.is_Integer and e.exp > 2  # sin^3, ... (a general law)
+    if any(odd(p) for p in reduced.atoms(Pow)):
+        reduced = reduced.replace(odd, lambda e: sin(angle) * (1 - cos(angle) ** 2) ** ((e.exp - 1) // 2))
+    return expand(reduced)
 
 
 def first_integral(total_derivative):

@@ -1,7 +1,8 @@
 """Component equations (a)-(f) and (k3) from the vector statics (kir1_a)-(kir1_c), (dis), (F)."""
-from sympy import Derivative, Eq, collect
+from sympy import Add, Derivative, Eq, collect
 
-from .model import B, C, M3, TANGENT, cross, f1, f2, f3, k1, k2, k3, moving_derivative, s, vector
+from .law import PAPER_ROD
+from .model import M3, TANGENT, Mt, cross, f1, f2, f3, k1, k2, k3, moving_derivative, s, vector
 from .rewrite import solve_linear
 
 
@@ -15,9 +16,9 @@ def dis():
     return vector(k1(s), k2(s), k3(s))
 
 
-def kir1_c(twist):
-    """Constitutive law M = B k1 d1 + B k2 d2 + C k3 d3 (kir1_c)."""
-    return vector(B(s) * twist[0], B(s) * twist[1], C(s) * twist[2])
+def kir1_c(twist, law=PAPER_ROD):
+    """Constitutive law M = B k1 d1 + B k2 d2 + C k3 d3 (kir1_c); on a general `law` (kir1_c_gen)."""
+    return vector(*law.moment(twist))
 
 
 def kir1_a(force, twist):
@@ -60,11 +61,25 @@ def eq_f(moment_balance):
     return moment_balance[2]
 
 
+def _torsion_parts(component_f):
+    """(f) as (C (k3 - kh3))' + coupling: the derivative of the torsional moment and the rest."""
+    exact = [term for term in Add.make_args(component_f) if isinstance(term, Derivative)]
+    if len(exact) != 1:
+        raise ValueError(f"(f) is expected as a derivative plus coupling terms, got {component_f}")
+    return exact[0], component_f - exact[0]
+
+
 def torsional_moment(component_f):
-    """First integral of (f): (C k3)' = 0 gives C k3 = M3, a constant."""
-    if not isinstance(component_f, Derivative):
-        raise ValueError(f"(f) is expected as a total derivative, got {component_f}")
-    return Eq(component_f.expr, M3)
+    """First integral of (f): (C k3)' = 0 gives C k3 = M3, a constant; where (f) couples bending and
+    twist (anisotropy, intrinsic curvature) the torsional moment is a function M3(s) (torsion_gen)."""
+    exact, coupling = _torsion_parts(component_f)
+    return Eq(exact.expr, M3 if coupling == 0 else Mt(s))
+
+
+def torsion_rate(component_f):
+    """M3(s)' from (f): M3' = k2 M1 - k1 M2, zero on the paper's rod (torsion_gen)."""
+    exact, coupling = _torsion_parts(component_f)
+    return Eq(Derivative(torsional_moment(component_f).rhs, s), -coupling)
 
 
 def k3_law(component_f):

@@ -4,6 +4,7 @@ import re
 from sympy import Add, Eq, MatrixBase, Mul, Pow
 
 from .latex import RodLatexPrinter, latex
+from .law import ConstitutiveLaw
 from .printed import ALIAS, BY_LABEL, PRINTED, section_of
 from .registry import parts
 
@@ -18,6 +19,8 @@ VECTORS = {  # label: (left side, basis, the components are a residual set to ze
     "kir1_c": (r"\mathbf{M}", DIRECTORS, False),
     "kir1_a": (r"\mathbf{F}'", DIRECTORS, True),
     "kir1_b": (r"\mathbf{M}' - \mathbf{F}\times\mathbf{d}_3", DIRECTORS, True),
+    "kir1_c_gen": (r"\mathbf{M}", DIRECTORS, False),
+    "kir1_b_gen": (r"\mathbf{M}' - \mathbf{F}\times\mathbf{d}_3", DIRECTORS, True),
     "frenet_rotation": (r"\boldsymbol{\omega}", FRENET, False),
     "sf1": (r"\mathbf{t}'", FRENET, False),
     "sf2": (r"\mathbf{n}'", FRENET, False),
@@ -60,16 +63,20 @@ def tex_text(text):
     return "".join(p if p.startswith("$") else "".join(escape.get(ch, ch) for ch in p) for p in parts)
 
 
-def _width(source):
-    """The printed width of LaTeX math, in symbols: commands count one, markup nothing, a fraction its wider part."""
+def _width(source, named_functions=True):
+    """The printed width of LaTeX math, in symbols: commands count one (sin, cos three), markup nothing, a fraction
+    its wider part; a matrix is measured without the names (named_functions=False), as its layout was chosen."""
     while True:
         fraction = re.search(r"\\frac\{((?:[^{}]|\{[^{}]*\})*)\}\{((?:[^{}]|\{[^{}]*\})*)\}", source)
         if fraction is None:
             break
-        wider = max(fraction.groups(), key=_width)
+        wider = max(fraction.groups(), key=lambda part: _width(part, named_functions))
         source = source[:fraction.start()] + "{" + wider + "}" + source[fraction.end():]
     source = re.sub(r"\\(left|right|Bigl|Bigr|bigl|bigr|mathbf|mathrm|mathcal|boldsymbol|operatorname)\b", "", source)
     source = re.sub(r"\\[,;:! ]", "", source)
+    source = re.sub(r"\\hat\{([^{}]*)\}", r"\1", source)  # an accent takes no width of its own
+    if named_functions:
+        source = re.sub(r"\\(sin|cos)\b", "xxx", source)  # a named function prints its name
     source = re.sub(r"\\[A-Za-z]+", "x", source)
     operators = len(re.findall(r"(?<![{(])[-+=]", source))  # a binary operator and its spaces
     return len(re.sub(r"[{}_^&\s]", "", source)) + 2 * operators
@@ -135,6 +142,10 @@ def _lines(lhs, expr, rhs=None):
     tail = f" = {rhs}" if rhs is not None else ""
     if len(lines) == 1 and _width(head + lines[0] + tail) <= LINE_WIDTH:
         return [head + lines[0] + tail]
+    width = LINE_WIDTH
+    while lhs is not None and _width(f"{lhs} ={{}}& " + lines[0] + tail) > LINE_WIDTH - 2 and width > LINE_WIDTH // 2:
+        width -= 4  # too wide behind its left side (2 symbols of slack: the estimate is rough): pack narrower
+        lines = _term_lines(expr, width)
     if len(lines) == 1:
         return [(f"{lhs} ={{}}& " if lhs is not None else "& ") + lines[0] + tail]
     first = (f"{lhs} ={{}}& " if lhs is not None else "& ") + lines[0]
@@ -199,9 +210,11 @@ def _sparse_lines(name, matrix):
 
 def display(label, result, tag=None):
     """An amsmath display of one result, labelled `tag` (unnumbered without one)."""
-    if isinstance(result, MatrixBase) and label in SPARSE:
+    if isinstance(result, ConstitutiveLaw):
+        lines = [latex(result)]
+    elif isinstance(result, MatrixBase) and label in SPARSE:
         lines = _sparse_lines(SPARSE[label], result)
-    elif isinstance(result, MatrixBase) and label in MATRICES and _width(MATRICES[label] + latex(result)) <= LINE_WIDTH:
+    elif isinstance(result, MatrixBase) and label in MATRICES and _width(MATRICES[label] + latex(result), False) <= LINE_WIDTH:
         lines = [MATRICES[label] + " " + latex(result)]
     elif isinstance(result, MatrixBase) and label in MATRICES:  # too wide as a whole: its entries, named G
         lines = ["&" + MATRICES[label] + " G"] + _sparse_lines("G", result)
@@ -214,7 +227,7 @@ def display(label, result, tag=None):
     if tag is None:
         body = " \\\\\n".join(lines) if any("&" in line for line in lines) else " \\\\\n".join("&" + line for line in lines)
         return "\n".join([r"\begin{align*}", body, r"\end{align*}"])
-    if len(lines) == 1:
+    if len(lines) == 1 and not (lines[0].startswith("&") or "={}&" in lines[0]):  # a matrix's & are its columns
         return "\n".join([r"\begin{equation}" + rf"\label{{{tag}}}", lines[0], r"\end{equation}"])
     if any("&" in line for line in lines):
         return "\n".join([r"\begin{equation}" + rf"\label{{{tag}}}", r"\begin{split}",

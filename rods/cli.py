@@ -60,8 +60,8 @@ def _derive(args):
 def _check(args):
     from checks import report
 
-    chosen = [name for name in ("equations", "solutions", "theorems", "beyond") if getattr(args, name, False)]
-    chosen = chosen or ["equations", "solutions", "theorems", "beyond"]
+    chosen = [name for name in ("equations", "solutions", "theorems", "beyond", "general") if getattr(args, name, False)]
+    chosen = chosen or ["equations", "solutions", "theorems", "beyond", "general"]
     quiet = getattr(args, "quiet", False)
     sections, status, counted = {}, 0, []
     for name in chosen:
@@ -76,13 +76,15 @@ def _check(args):
             bad = [row for row in rows if row["status"] == "undecided"]
         else:
             from checks.beyond import check_beyond
+            from checks.general import check_general
             from checks.solutions import check_solutions
             from checks.theorems import check_theorems
 
-            rows = {"solutions": check_solutions, "theorems": check_theorems, "beyond": check_beyond}[name]()
+            rows = {"solutions": check_solutions, "theorems": check_theorems, "beyond": check_beyond,
+                    "general": check_general}[name]()
             if not quiet:
                 print(report.verdict_table(rows))
-            if name in ("theorems", "beyond") and not quiet:
+            if name in ("theorems", "beyond", "general") and not quiet:
                 for row in rows:
                     print(f"  {row['name']}: {row['detail']}")
             bad = [row for row in rows if row["status"] != "verified"]
@@ -369,6 +371,8 @@ def parser():
     check.add_argument("--solutions", action="store_true", help="closed-form solutions in the full equations")
     check.add_argument("--theorems", action="store_true", help="the paper's theorems, proved by computation")
     check.add_argument("--beyond", action="store_true", help="the derivations beyond the paper, each by a route of its own")
+    check.add_argument("--general", action="store_true",
+                       help="the paper's results re-asked under the general law (anisotropy, intrinsic curvature and twist)")
     check.add_argument("--json", metavar="FILE", help="also write the verdicts as JSON")
     check.add_argument("--quiet", action="store_true", help="print the counts only, not the tables")
     check.add_argument("--baseline", metavar="FILE", help="compare every verdict with a recorded baseline; exit 1 on any change")

@@ -29,8 +29,8 @@ def test_every_shipped_summary_is_strict_json(reproduced):
 
 def test_every_check_row_in_the_json_is_verified_with_its_fields(reproduced):
     report = json.loads((reproduced[2] / "check.json").read_text())  # rods reproduce ran every section
-    assert set(report) == {"equations", "solutions", "theorems", "beyond"}
-    for row in report["solutions"] + report["theorems"] + report["beyond"]:
+    assert set(report) == {"equations", "solutions", "theorems", "beyond", "general"}
+    for row in report["solutions"] + report["theorems"] + report["beyond"] + report["general"]:
         assert {"name", "status", "method", "max_residual", "detail"} <= set(row)
         assert set(row) <= {"name", "status", "method", "max_residual", "detail", "residuals", "threshold"}
         assert isinstance(row["residuals"], int) and row["residuals"] > 0  # what the fingerprint counts

@@ -49,14 +49,20 @@ CLOSED_KERNELS = "tests/generated/test_closed_kernels.py"
 CLOSED_SOLVER = "tests/simulate/test_closed_stability.py"
 CLOSED_STUDIES = "tests/simulate/test_closed_studies.py"
 UNITS = "tests/simulate/test_units.py"
+GENERAL = "tests/checks/test_general.py"
+GENERAL_CHECK = ("rods", "check", "--general", "--quiet")
 REPRODUCE = "tests/test_reproduce.py"  # one `rods reproduce` run: only where nothing cheaper judges
 
 FAULTS = (
     # the derivation (regenerated)
     Fault("statics-cross-order", "M' = d3 x F instead of F x d3", "derive/statics.py",
           "- cross(force, TANGENT)", "- cross(TANGENT, force)", (SOLUTIONS,), True),
-    Fault("statics-constitutive", "M3 = B k3 instead of C k3", "derive/statics.py",
-          "C(s) * twist[2])", "B(s) * twist[2])", (SOLUTIONS,), True),
+    Fault("law-intrinsic-curvature-sign", "M2 = B2 (k2 + kh2) in the general law", "derive/law.py",
+          "self.B2 * twist[1] - self.B2 * self.kh2", "self.B2 * twist[1] + self.B2 * self.kh2", (GENERAL_CHECK, GENERAL), True),
+    Fault("law-intrinsic-curvature-dropped", "M1 = B1 k1: the intrinsic curvature kh1 left out of the general law",
+          "derive/law.py", "(self.B1 * twist[0] - self.B1 * self.kh1,", "(self.B1 * twist[0],", (GENERAL_CHECK, GENERAL), True),
+    Fault("statics-constitutive", "M3 = B k3 instead of C k3", "derive/law.py",
+          "PAPER_ROD = ConstitutiveLaw(B(s), B(s), C(s))", "PAPER_ROD = ConstitutiveLaw(B(s), B(s), B(s))", (SOLUTIONS,), True),
     Fault("frenet-hel_k3-sign", "k3 = -d1' . d2", "derive/frenet.py",
           "_director_derivative(directors, rotation, 0).dot(directors[:, 1])",
           "-_director_derivative(directors, rotation, 0).dot(directors[:, 1])", (SOLUTIONS, KERNELS), True),
