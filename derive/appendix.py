@@ -73,7 +73,8 @@ def eq_B(component_br, f1_law, f2_law, law=PAPER_ROD, *rates):
 
 
 def _combine(first, first_weight, second, second_weight, law):
-    abbreviated, restore = abbreviate(first * first_weight + second * second_weight, units(law))
+    sums = [unit for unit in units(law) if unit.is_Add]  # expand opens sums, not products: only those kept whole
+    abbreviated, restore = abbreviate(first * first_weight + second * second_weight, sums)
     return restore(pythagoras(abbreviated, xi(s)))
 
 

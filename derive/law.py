@@ -34,7 +34,7 @@ class ConstitutiveLaw:
     def _latex(self, printer):
         """M = B1 (k1 - kh1) d1 + ... as the printer writes it (rods derive --explain, derivation.tex)."""
         from .model import k1, k2, k3
-        components = self.moment((k1(s), k2(s), k3(s)))
+        components = (self.B1 * (k1(s) - self.kh1), self.B2 * (k2(s) - self.kh2), self.C * (k3(s) - self.kh3))
         terms = [rf"\left({printer._print(m)}\right) \mathbf{{d}}_{i}" for i, m in enumerate(components, 1)]
         return r"\mathbf{M} = " + " + ".join(terms)
 
