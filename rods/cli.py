@@ -23,9 +23,9 @@ def _derive(args):
             import difflib
 
             near = difflib.get_close_matches(args.explain, labels(), n=3, cutoff=0.5)
-            hint = f"; did you mean {', '.join(near)}?" if near else ""
-            print(f"rods derive: no step labelled {args.explain!r}{hint} (`rods derive --explain` takes any of: "
-                  f"{', '.join(labels())})", file=sys.stderr)
+            # the nearest labels, or all of them when none is near
+            hint = f"; did you mean {', '.join(near)}?" if near else f" (it takes any of: {', '.join(labels())})"
+            print(f"rods derive: no step labelled {args.explain!r}{hint}", file=sys.stderr)
             return 2
         for step in lineage(args.explain):
             inputs = ", ".join(f"({name})" for name in step.inputs) or "-"

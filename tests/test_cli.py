@@ -45,7 +45,9 @@ def test_explain_answers_an_unknown_label_with_the_nearest_ones_without_deriving
     assert main(["derive", "--explain", "closd_michel"]) == 2
     assert time.perf_counter() - started < 5
     err = capsys.readouterr().err
-    assert "no step labelled 'closd_michel'; did you mean closed_michell" in err and "jac_clamped" in err
+    assert "no step labelled 'closd_michel'; did you mean closed_michell" in err and "jac_clamped" not in err
+    assert main(["derive", "--explain", "zzzz"]) == 2  # nothing near: every label, so the user can pick
+    assert "jac_clamped" in capsys.readouterr().err
 
 
 
