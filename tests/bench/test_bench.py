@@ -127,6 +127,13 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
         "study": "critical_length_sweep", "points": 4, "direct_seconds": 1.0, "in_process_seconds": 1.04,
         "two_workers_seconds": 0.6, "direct_ms_per_point": 250.0, "sweep_ms_per_point": 260.0, "sweep_over_direct": 1.04,
         "goal": 1.2, "goal_met": True, "speedup_two_workers": 1.67, "figure_seconds": 0.4, "failed_points": 0})
+    monkeypatch.setattr(bench_run.closed_ring_bench, "measure", lambda quick: {
+        "michell": {"seconds": 0.03, "rounds": [0.03], "closed_stable": True, "constrained_index": 0, "goal": 0.05,
+                    "goal_met": True},
+        "dna-168bp": {"seconds": 0.06, "rounds": [0.06], "closed_stable": True, "constrained_index": 0, "goal": None,
+                      "goal_met": None},
+        "dna_ring": {"seconds": 2.0, "rounds": [2.0], "closed_stable": True, "constrained_index": 0, "goal": 0.05,
+                     "goal_met": False}})
     status = bench_run.bench(tmp_path, quick=True, log=lambda *_: None)
     assert status == 0
     rows = list(csv.reader((tmp_path / "work_precision.csv").open()))
@@ -136,7 +143,8 @@ def test_the_outputs_are_written_whole(tmp_path, monkeypatch):
     assert summary["headline"]["ratio"] is None and summary["warnings"]  # fig2b and fig2c were not run
     assert summary["stability"]["goal"]["goal_met"] is True and summary["stability"]["goal"]["ratio"] == 50.0
     goals = [(g["measured"], g["met"]) for g in summary["goals"]]
-    assert goals == [(25.0, True), (2.75, False), (5.0, False), (0.5, True), (1.04, True)] and not summary["goals_met"]
+    assert goals == [(25.0, True), (2.75, False), (5.0, False), (0.5, True), (1.04, True), (0.03, True), (2.0, False)]
+    assert not summary["goals_met"]  # the closed rings' goal is per scene: dna-168bp has none
     assert summary["machine"]["load_average_start"] and "blas_threads" in summary["machine"]
     results = (tmp_path / "RESULTS.md").read_text()
     assert "critical length of fig2b" in results and "## rods sweep" in results and "## Goals" in results
