@@ -77,17 +77,27 @@ def _recorded(entry):
     return entry, None
 
 
+def read_baseline(path):
+    """(the recorded baseline, None), or (None, why it cannot be used): read before any check runs."""
+    try:
+        with open(path, encoding="utf-8") as stream:
+            recorded = json.load(stream)
+    except (OSError, ValueError) as error:
+        return None, f"the baseline {path} cannot be read ({error})"
+    if not isinstance(recorded, dict):
+        return None, f"the baseline {path} is not a table of sections (got {type(recorded).__name__})"
+    return recorded, None
+
+
 def compare_baseline(current, path):
     """Every verdict that differs from the baseline at `path`, appeared or disappeared, as a sentence.
 
     A verdict whose status is unchanged but whose fingerprint moved is a change too: the judge
     computed something else (fewer residuals, another threshold, a step gone) and still agreed.
     """
-    try:
-        with open(path, encoding="utf-8") as stream:
-            recorded = json.load(stream)
-    except (OSError, ValueError) as error:
-        return [f"the baseline {path} cannot be read ({error})"]
+    recorded, problem = read_baseline(path)
+    if problem:
+        return [problem]
     changes = []
     for section, rows in current.items():
         before = recorded.get(section)

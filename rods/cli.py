@@ -70,6 +70,12 @@ def _check(args):
         return 2
     from checks import report
 
+    if getattr(args, "baseline", None):  # an input too: read before the minute of checks, not after
+        problem = report.read_baseline(args.baseline)[1]
+        if problem:
+            print(f"rods check: --baseline: {problem}", file=sys.stderr)
+            return 2
+
     chosen = [name for name in ("equations", "solutions", "theorems", "beyond", "general") if getattr(args, name, False)]
     chosen = chosen or ["equations", "solutions", "theorems", "beyond", "general"]
     quiet = getattr(args, "quiet", False)

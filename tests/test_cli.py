@@ -239,3 +239,21 @@ def test_the_centerline_warning_of_a_scene_with_units_gives_the_tolerance_and_th
     assert main(["scene", str(tight), "--out", str(tmp_path / "out")]) == 0
     warning = next(line for line in capsys.readouterr().out.splitlines() if "warning: centerline" in line)
     assert re.search(rf"tolerance 1e-25 nm not met \(error estimate {NUMBER} nm\)", warning), warning
+
+
+@pytest.mark.parametrize("content", [None, "{not json", "[1, 2]"], ids=["missing", "not-json", "not-a-table"])
+def test_check_refuses_an_unreadable_baseline_before_any_check(tmp_path, capsys, monkeypatch, content):
+    from checks import equations
+
+    def audited():
+        raise AssertionError("the checks ran before the baseline was read")
+
+    monkeypatch.setattr(equations, "audit", audited)
+    path = tmp_path / "baseline.json"
+    if content is not None:
+        path.write_text(content)
+    started = time.perf_counter()
+    status = main(["check", "--equations", "--quiet", "--baseline", str(path)])
+    err = capsys.readouterr().err.strip()
+    assert status == 2 and time.perf_counter() - started < 3
+    assert len(err.splitlines()) == 1 and err.startswith(f"rods check: --baseline: the baseline {path}"), err
