@@ -399,11 +399,11 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
         note = f"the lowest eigenvalues moved by {error:.3g} from {modes // 2} to {modes} modes (limit {limit})"
     if index and near_zero:
         nearest = float(values[numpy.argmin(numpy.abs(values))])
-        # an upper bound only where the count is settled: modes not kept may add eigenvalues below 0 otherwise
-        reach = (f"so the index {index} may be up to {index + near_zero}" if index == half else
-                 "their sign is undecided, and the count is not settled (below), so no upper bound on the index is known")
+        # no upper bound: eigenvalues near 0 may sit at every Fourier mode, kept or not (a soft twist C / B << 1)
         note = (note + "; " if note else "") + (f"unstable: {index} eigenvalues below -{error:.3g}; {near_zero} more within "
-                                                f"the error of 0 (e.g. {nearest:.3g}: a mode at its threshold); {reach}")
+                                                f"the error of 0 on the {modes} modes kept (e.g. {nearest:.3g}: a mode at its "
+                                                f"threshold?): their sign is undecided, so the index is at least {index} and "
+                                                "no upper bound is known (modes not kept may hold more)")
     if index != half:  # Ritz values bound the true eigenvalues from above: their count below 0 bounds the index from below
         note = (note + "; " if note else "") + (f"the index is not settled on the modes kept: {index} eigenvalues below "
                                                 f"-{error:.3g} on {modes} modes, {half} on {modes // 2}; the rod is unstable "
@@ -414,7 +414,7 @@ def spectral(rod, target=RELATIVE_TARGET, start=START_MODES, limit=MAX_MODES):
                                                 f"of 0 (a threshold to this accuracy): stability undecided")
     return ClosedStability(None if undecided else index == 0, index, [float(v) for v in lowest], error, modes,
                            residual, sampled.scale, note, {k: [float(x) for x in v] for k, v in spectra.items()},
-                           [float(v) for v in values], index == half)
+                           [float(v) for v in values], index == half and not (index and near_zero))
 
 
 def pencil_ends(sampled0, sampled1, modes):

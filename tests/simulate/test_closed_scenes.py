@@ -127,8 +127,19 @@ def _michell(**values):
 def test_clearly_negative_eigenvalues_decide_even_with_a_mode_at_its_threshold(sign):
     """M3 = sqrt(8) is mode 3's threshold (two eigenvalues at 0) and past mode 2's (two at -1.98): unstable."""
     summary = _michell(**{"torsional_moment = 1.5": f"torsional_moment = {sign * math.sqrt(8)!r}"})
-    assert summary["closed_stable"] is False and summary["constrained_index"] == summary["constrained_index_by_monodromy"] == 2
-    assert any("may be up to 4" in warning for warning in summary["warnings"]), summary["warnings"]
+    assert summary["closed_stable"] is False and summary["constrained_index_at_least"] == 2
+    assert summary["constrained_index"] is None  # two eigenvalues within their error of 0: 2 or more
+    assert not any("may be up to" in warning for warning in summary["warnings"]), summary["warnings"]
+
+
+def test_eigenvalues_within_the_error_of_0_leave_the_index_open_with_no_false_upper_bound():
+    """c0 = 1e300, M3 = 2e300 (C / B = 1.4e-300): a near-zero twist mode at every Fourier mode, kept or not.
+    The summary said index 2 while the warning said "may be up to 66" (the modes kept, not a bound)."""
+    summary = _michell(**{"c0 = 1.0": "c0 = 1e300", "torsional_moment = 1.5": "torsional_moment = 2e300"})
+    assert summary["closed_stable"] is False and summary["constrained_index"] is None
+    assert summary["constrained_index_at_least"] >= 2
+    assert not any("may be up to" in warning for warning in summary["warnings"]), summary["warnings"]
+    assert any("no upper bound" in warning for warning in summary["warnings"]), summary["warnings"]
 
 
 @pytest.mark.parametrize("energy", [1e-100, 1e48, 1e100])
