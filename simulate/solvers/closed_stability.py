@@ -22,6 +22,7 @@ Eigenvalues are reported for the L2 normalisation int |w|^2 ds = 1, divided by t
 from dataclasses import dataclass, field
 from typing import Callable
 
+import math
 import numpy
 
 from generated import numpy_kernels as kernels
@@ -115,6 +116,19 @@ def in_natural_units(rod):
                      rod.torsional_moment / stiffness * ell), NaturalUnits(ell, stiffness)
 
 
+def _far_from_one(rod, points):
+    """The rod's dimensionless ratios (natural units) farthest from 1, within 3 decades of the farthest: the
+    fields responsible when float64 cannot decide, and a phrase giving their values. Returns (fields, phrase)."""
+    with numpy.errstate(all="ignore"):
+        ratios = [(("twisting", "bending"), "C / B up to", float(numpy.max(rod.twisting(points)) / numpy.min(rod.bending(points)))),
+                  (("torsional_moment",), "|M3| L / (2 pi <B>) =", abs(float(rod.torsional_moment))),
+                  (("curvature",), "|K| L / (2 pi) up to", float(numpy.max(numpy.abs(rod.curvature(points)))))]
+    decades = [abs(math.log10(value)) if value > 0 and math.isfinite(value) else 0.0 for _, _, value in ratios]
+    chosen = [r for r, d in zip(ratios, decades) if d >= max(decades) - 3 and (d > 0 or max(decades) == 0)]
+    fields = tuple(dict.fromkeys(f for r in chosen for f in r[0]))
+    return fields, ", ".join(f"{name} {value:.3g}" for _, name, value in chosen)
+
+
 def representable(rod):
     """NotRepresentable unless the rod (in natural units) can be decided in float64: its fields and the second
     variation finite where they are sampled, and its rounding floor on the first START_MODES modes below
@@ -134,23 +148,23 @@ def representable(rod):
             raise NotRepresentable(("twisting", "torsional_moment", "curvature"),
                                    "the second variation's entries overflow float64 (C / B, M3 L / (2 pi B) or K L / 2 pi "
                                    "beyond 1e150)")
-        ratio = float(numpy.max(rod.twisting(points)) / numpy.min(rod.bending(points)))
+        fields, ratios = _far_from_one(rod, points)
+        units = "; are B and C in the same units?" if "twisting" in fields else ""
         try:
             values, _ = constrained_spectrum(sampled, START_MODES)
             low = lower_bound(sampled)
         except numpy.linalg.LinAlgError as failed:
-            raise NotRepresentable(("twisting", "bending"), f"C / B up to {ratio:.3g}: the eigensolver fails on the second "
-                                                            f"variation in float64 ({failed}; are B and C in the same "
-                                                            "units?)") from None
+            raise NotRepresentable(fields, f"{ratios}: the eigensolver fails on the second variation in float64 "
+                                           f"({failed}{units})") from None
     if not numpy.all(numpy.isfinite(values)):
         raise NotRepresentable(("twisting", "torsional_moment"), "the second variation's eigenvalues are not finite in float64")
     floor = rounding_floor(values)
     if values[0] <= floor and low >= -floor:  # every eigenvalue that could decide lies within rounding of 0
-        raise NotRepresentable(("twisting", "bending"), (
-            f"C / B up to {ratio:.3g}: the rounding of the second variation on its first {START_MODES} Fourier modes, "
+        raise NotRepresentable(fields, (
+            f"{ratios}: the rounding of the second variation on its first {START_MODES} Fourier modes, "
             f"2 eps |A| = {floor:.3g} times the scale (2 pi / L)^2 <B>, covers every eigenvalue that could decide "
             f"stability (the lowest lies in [{low:.3g}, {values[0]:.3g}]) and grows with the modes: float64 cannot "
-            "decide it (are B and C in the same units?)"))
+            f"decide it{' (are B and C in the same units?)' if units else ''}"))
 
 
 def turning_angle(curvature, length, points):

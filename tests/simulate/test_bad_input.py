@@ -1,6 +1,7 @@
 """Bad input ends in a clear refusal (exit 3, file/table/key named), never in "ok" with a wrong number."""
 import json
 import os
+import pathlib
 import re
 import signal
 import subprocess
@@ -359,6 +360,19 @@ def test_a_ring_at_the_edge_of_float64_is_refused_naming_what_fails(tmp_path, ca
     err = capsys.readouterr().err
     assert re.search(named, err) and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "out" / "edge").exists()
+
+
+def test_a_ring_torque_beyond_float64_is_refused_naming_the_torque(tmp_path, capsys):
+    """michell.toml with M3 = 1e300: the refusal named C = 1.4 and c0 = 1 (and asked about B and C's units),
+    never [rod] torsional_moment, the field out of range."""
+    text = (pathlib.Path(__file__).parents[2] / "scenes" / "michell.toml").read_text()
+    path = tmp_path / "edge.toml"
+    path.write_text(text.replace("torsional_moment = 1.5", "torsional_moment = 1e300")
+                    .replace('want = ["stability", "figure"]', 'want = ["stability"]'))
+    assert main(["scene", str(path), "--out", str(tmp_path / "out")]) == 3
+    err = capsys.readouterr().err
+    assert re.search(r"edge: \[rod\] torsional_moment = 1e\+300: stability: \|M3\| L / \(2 pi <B>\) = 1e\+300", err), err
+    assert "twisting" not in err and "same units" not in err and len(err.strip().splitlines()) == 1, err
 
 
 @pytest.mark.parametrize("bending", ['"1"', '"1.0"', '"1e0"', '"2/2"', "1"])
