@@ -481,9 +481,28 @@ def ring_profile(scene):
     settings = scene.settings
     K = settings["curvature"]
     a0, b0, c0 = settings.get("a0", 0.0), settings.get("b0", 0.0), settings.get("c0", K * K)
+    _ring_constants_in_float64(scene, K, c0)
     text = f"{a0!r}*cos({K!r}*s) + {b0!r}*sin({K!r}*s) + {c0!r}/{K!r}**2"
     where = f"scene {scene.path.name}: [solution] (ring stiffness)"
     return Profile(parse(text, {}, where), text, where)
+
+
+def _ring_constants_in_float64(scene, K, c0):
+    """Refuse, naming curvature and its value, a ring whose c0 / K^2 (ring) or K L is beyond float64."""
+    where = f"scene {scene.path.name}: [solution] curvature = {K:g}"
+    stiffness = c0 / K / K if K != 0 else math.inf
+    if not math.isfinite(stiffness) or (stiffness == 0 and c0 != 0):
+        what = "overflows" if stiffness else "underflows to 0"
+        raise SceneError(where, f"the ring's stiffness c0 / K^2 = {c0:g} / ({K:g})^2 {what} in float64: "
+                                "choose units nearer the rod's scale")
+    square = K * K  # (ring) is written and evaluated with K^2 itself
+    if not (math.isfinite(square) and square >= numpy.finfo(float).tiny):
+        what = "overflows" if square else "underflows"
+        raise SceneError(where, f"the ring's K^2 = ({K:g})^2 {what} float64's normal range (its stiffness is "
+                                f"c0 / K^2): choose units nearer the rod's scale")
+    if not math.isfinite(K * scene.length):
+        raise SceneError(where, f"the ring's turning K L = {K:g} x {scene.length:g} overflows float64: "
+                                "choose units nearer the rod's scale")
 
 
 def validate(scene):

@@ -376,7 +376,7 @@ def _ring_c0(label, profile, curvature):
         c0 = math.inf
     if not math.isfinite(c0) or c0 == 0:
         what = "overflows" if c0 else "underflows to 0"
-        raise SceneError(f"{label}: [solution] curvature", f"the ring's c0 = B K^2 = {bending:g} x ({curvature:g})^2 "
+        raise SceneError(f"{label}: [solution] curvature = {curvature:g}", f"the ring's c0 = B K^2 = {bending:g} x ({curvature:g})^2 "
                                                              f"{what} in float64: choose units nearer the rod's scale")
     return c0
 

@@ -335,8 +335,11 @@ def test_constants_such_as_e_are_enclosed_like_numbers(bending, verdict):
 
 
 @pytest.mark.parametrize("rod, solution, named", [
-    ('length = 6.283185307179586e-200\nbending = "1e300"', "curvature = 1e200", r"\[solution\] curvature: .*c0 = B K\^2 .* overflows"),
-    ('length = 6.283185307179586e300\nbending = "1e-300"', "curvature = 1e-300", r"\[solution\] curvature: .*underflows to 0"),
+    ('length = 6.283185307179586e-200\nbending = "1e300"', "curvature = 1e200", r"\[solution\] curvature = 1e\+200: .*c0 = B K\^2 .* overflows"),
+    ('length = 6.283185307179586e300\nbending = "1e-300"', "curvature = 1e-300", r"\[solution\] curvature = 1e-300: .*underflows to 0"),
+    # c0 = 1 given with K = 1e-300: B = c0 / K^2 = 1e600 ("[solution] (ring stiffness): a constant overflows")
+    ('length = 6.283185307179586\ntwisting = "1.4"', "curvature = 1e-300\nc0 = 1",
+     r"\[solution\] curvature = 1e-300: the ring's stiffness c0 / K\^2 = 1 / \(1e-300\)\^2 overflows in float64"),
     ('length = 6.283185307179586\nbending = "1"\ntwisting = "1e-320"', "curvature = 1",
      r"\[rod\] twisting = '1e-320'; \[rod\] bending = '1': stability: C / B up to 1e-320"),
     # a minicircle in SI numbers without [units] (B in J m) with C left at 86 (kT nm): NaN in the count
