@@ -152,7 +152,7 @@ BAD_NUMPY = [
     ({"samples": numpy.float64(3.5)}, r"\[output\] samples: expected a whole number, got 3.5"),
     ({"initial_position": numpy.zeros(2)}, r"initial_position: expected a list of three numbers"),
     ({"initial_position": numpy.zeros((3, 1))}, r"initial_position: expected a number, got \[0.0\]"),
-    ({"initial_frame": {"tangent": numpy.zeros(3), "normal": [0, 0, 1]}}, r"initial_frame.tangent: must be a nonzero"),
+    ({"initial_frame": {"tangent": numpy.zeros(3), "normal": [0, 0, 1]}}, r"initial_frame.tangent: is zero: it must give a direction"),
     ({"initial_frame": {"tangent": [1, 0, 0], "normal": numpy.array([2, 0, 0])}}, r"initial_frame.normal: must not be parallel"),
     ({"initial_frame": {"tangent": [1, 0, 0]}}, r"initial_frame: needs both tangent and normal"),
     ({"initial_frame": {"tangent": [1, 0, 0], "normal": [0, 1, 0], "binormal": [0, 0, 1]}}, r"initial_frame: unknown key 'binormal'"),

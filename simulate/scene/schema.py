@@ -14,6 +14,7 @@ from .expressions import Profile
 from .formula import FUNCTIONS, exact_number, parse
 from .budgets import MAX_NODES
 from . import units as scene_units
+from .vectors import unit
 
 FAMILIES = {
     "ring": {"curvature", "a0", "b0", "c0"},
@@ -465,14 +466,16 @@ def _frame(where, frame):
     if not isinstance(frame, (tuple, list)) or len(frame) != 2:
         raise SceneError(where, f"expected a table with keys tangent and normal, got {_kind(frame)}")
     frame = (_vector(f"{where}.tangent", frame[0]), _vector(f"{where}.normal", frame[1]))
-    tangent, normal = frame
-    size = math.sqrt(sum(x * x for x in tangent))
-    if not size > 0 or not math.isfinite(size):
-        raise SceneError(f"{where}.tangent", f"must be a nonzero finite vector, got {list(tangent)}")
-    along = sum(a * b for a, b in zip(tangent, normal)) / size
-    rest = math.sqrt(max(0.0, sum(x * x for x in normal) - along * along))
-    if not rest > 1e-12 * max(1.0, math.sqrt(sum(x * x for x in normal))) or not math.isfinite(rest):
-        raise SceneError(f"{where}.normal", f"must not be parallel to the tangent, got {list(normal)}")
+    directions = [unit(v) for v in frame]
+    for name, vector, direction in zip(("tangent", "normal"), frame, directions):
+        if direction is None:
+            what = "is zero" if all(math.isfinite(x) for x in vector) else "has a component that is not finite"
+            raise SceneError(f"{where}.{name}", f"{what}: it must give a direction, got {list(vector)}")
+    tangent, normal = directions
+    along = sum(a * b for a, b in zip(tangent, normal))
+    rest = math.sqrt(max(0.0, 1.0 - along * along))  # the sine of the angle between them
+    if not rest > 1e-12:
+        raise SceneError(f"{where}.normal", f"must not be parallel to the tangent, got {list(frame[1])}")
     return frame
 
 

@@ -17,6 +17,7 @@ from ..scene.expressions import linear_coefficients
 from ..scene.errors import SceneError
 from ..scene.features import breakpoints
 from ..scene.variation import hidden_effect
+from ..scene.vectors import unit
 from .spectral import (DEGREE, bare_mesh, EPS, LONG_EPS, MAX_NODES, MESH_SAMPLES, TWO_PI, Mesh, antiderivative, aligned, antiderivative_at, at_fractions, at_samples,
                        fraction_values, integrate, mesh, node_integration, nodes, product)
 
@@ -602,8 +603,7 @@ def placement(scene, fields):
     if scene.initial_frame is None:
         rotation = numpy.eye(3)
     else:
-        tangent, normal = (numpy.array(v, dtype=float) for v in scene.initial_frame)
-        tangent /= numpy.linalg.norm(tangent)
+        tangent, normal = (numpy.array(unit(v), dtype=float) for v in scene.initial_frame)  # 1e308 or 1e-320 components
         normal = normal - normal.dot(tangent) * tangent
         normal /= numpy.linalg.norm(normal)
         user = numpy.column_stack([tangent, normal, numpy.cross(tangent, normal)])

@@ -400,3 +400,25 @@ def test_a_string_given_for_a_number_says_what_it_most_likely_meant(tmp_path, ca
     assert main(["scene", str(path), "--out", str(tmp_path / "out")]) == 3
     message = capsys.readouterr().err.strip().splitlines()[-1]
     assert "[rod] length: expected a number" in message and re.search(hint, message), message
+
+
+def _frame_scene(tangent, normal):
+    return loads('[rod]\nlength = 1\nbending = "1"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
+                 f'initial_frame = {{tangent = {tangent}, normal = {normal}}}\n[output]\nwant = ["centerline"]\n'
+                 'samples = 11\n', "frame.toml")
+
+
+@pytest.mark.parametrize("tangent, normal, plain_tangent, plain_normal", [
+    ("[0, 1e308, 1e308]", "[1, 0, 0]", "[0, 1, 1]", "[1, 0, 0]"),
+    ("[0, 1e-320, 0]", "[1e-320, 0, 0]", "[0, 1, 0]", "[1, 0, 0]")])
+def test_an_initial_frame_at_float64s_edges_is_a_direction_like_any_other(tangent, normal, plain_tangent, plain_normal):
+    """(0, 1e308, 1e308) and (0, 1e-320, 0) were refused as not "nonzero finite" (their norm overflowed or
+    underflowed): scaled by the largest component first, they give the centerline of (0, 1, 1) and (0, 1, 0)."""
+    edge = compute(_frame_scene(tangent, normal)).tables["centerline"][1]
+    plain = compute(_frame_scene(plain_tangent, plain_normal)).tables["centerline"][1]
+    assert numpy.all(numpy.isfinite(edge)) and numpy.max(numpy.abs(edge - plain)) <= 1e-15 * numpy.max(numpy.abs(plain))
+
+
+def test_a_zero_initial_tangent_is_refused_saying_so():
+    with pytest.raises(SceneError, match=r"initial_frame\.tangent: is zero: it must give a direction"):
+        _frame_scene("[0, 0, 0]", "[1, 0, 0]")
