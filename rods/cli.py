@@ -141,8 +141,26 @@ def _scene_outputs(files, out):
     return [("--out", out, FOLDER)] + [("--out", Path(out) / Path(path).stem, SWAPPED) for path in files]
 
 
+def _same_stem(files):
+    """The first file whose stem (its folder under --out) an earlier file of the call has, as a refusal; or None."""
+    from pathlib import Path
+
+    seen = {}
+    for path in files:
+        stem = Path(path).stem
+        if stem in seen:
+            return (f"scene {path}: has the stem {stem!r} of {seen[stem]}, given earlier in this call; both would write "
+                    "one folder (rename one): nothing was run")
+        seen[stem] = str(path)
+    return None
+
+
 def _scene(args):
     command = getattr(args, "command", "scene")
+    clash = _same_stem(args.files)
+    if clash:  # before any work: the first scene's minutes are not spent on a call that is refused
+        print(f"rods {command}: {clash}", file=sys.stderr)
+        return 3
     if not args.plan and _refused(command, _scene_outputs(args.files, args.out)):
         return 3
     current = [None]

@@ -239,3 +239,16 @@ def test_the_centerline_warning_of_a_scene_with_units_gives_the_tolerance_and_th
     assert main(["scene", str(tight), "--out", str(tmp_path / "out")]) == 0
     warning = next(line for line in capsys.readouterr().out.splitlines() if "warning: centerline" in line)
     assert re.search(rf"tolerance 1e-25 nm not met \(error estimate {NUMBER} nm\)", warning), warning
+
+
+def test_two_scenes_of_one_stem_are_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    """`rods scene fig2c.toml fig2c.toml` computed the first scene and only then refused the second."""
+    import simulate.run
+
+    ran = []
+    monkeypatch.setattr(simulate.run, "run", lambda *a, **k: ran.append(a) or (0, {}))
+    shipped = str(SHIPPED / "fig2c.toml")
+    assert main(["scene", shipped, shipped, "--out", str(tmp_path / "out")]) == 3
+    err = capsys.readouterr().err
+    assert "has the stem 'fig2c'" in err and "nothing was run" in err and len(err.strip().splitlines()) == 1, err
+    assert ran == [] and not (tmp_path / "out").exists()
