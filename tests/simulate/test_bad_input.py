@@ -195,7 +195,7 @@ def test_two_scenes_with_one_stem_in_one_call_are_refused(tmp_path, capsys):
     second = variant(tmp_path / "b", "fig2b", "twin", {("output", "want"): ["torsion"]})
     assert main(["scene", str(first), str(second), "--out", str(tmp_path / "out")]) == 3
     assert "stem 'twin'" in capsys.readouterr().err
-    assert sorted(p.name for p in (tmp_path / "out" / "twin").iterdir()) == ["curvature.csv", "summary.json"]
+    assert not (tmp_path / "out").exists()  # refused before any work, the first scene's too
 
 
 def _run_in_background(scene, out):
