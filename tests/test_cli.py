@@ -257,3 +257,16 @@ def test_check_refuses_an_unreadable_baseline_before_any_check(tmp_path, capsys,
     err = capsys.readouterr().err.strip()
     assert status == 2 and time.perf_counter() - started < 3
     assert len(err.splitlines()) == 1 and err.startswith(f"rods check: --baseline: the baseline {path}"), err
+
+
+def test_two_scenes_of_one_stem_are_refused_before_any_work(tmp_path, capsys, monkeypatch):
+    """`rods scene fig2c.toml fig2c.toml` computed the first scene and only then refused the second."""
+    import simulate.run
+
+    ran = []
+    monkeypatch.setattr(simulate.run, "run", lambda *a, **k: ran.append(a) or (0, {}))
+    shipped = str(SHIPPED / "fig2c.toml")
+    assert main(["scene", shipped, shipped, "--out", str(tmp_path / "out")]) == 3
+    err = capsys.readouterr().err
+    assert "has the stem 'fig2c'" in err and "nothing was run" in err and len(err.strip().splitlines()) == 1, err
+    assert ran == [] and not (tmp_path / "out").exists()

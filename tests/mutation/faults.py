@@ -377,7 +377,7 @@ FAULTS = (
           "simulate/solvers/closed_stability.py", "binormal = kernels.force_binormal(B, kF, zero, M3)",
           "binormal = kernels.force_binormal(B, kF, zero, -M3)", (CLOSED_SOLVER,)),
     Fault("closed-index-unsettled-trusted", "a Ritz count that moved with the last doubling of the modes reported as the index",
-          "simulate/solvers/closed_stability.py", "[float(v) for v in values], index == half)",
+          "simulate/solvers/closed_stability.py", "[float(v) for v in values], index == half and not (index and near_zero))",
           "[float(v) for v in values], True)", (CLOSED_STUDIES,)),
     Fault("closed-ratio-unchecked", "a ring whose C / B puts rounding over every eigenvalue that could decide run on, not refused",
           "simulate/solvers/closed_stability.py", "if values[0] <= floor and low >= -floor:", "if False:",

@@ -1,6 +1,7 @@
 """Bad input ends in a clear refusal (exit 3, file/table/key named), never in "ok" with a wrong number."""
 import json
 import os
+import pathlib
 import re
 import signal
 import subprocess
@@ -194,7 +195,7 @@ def test_two_scenes_with_one_stem_in_one_call_are_refused(tmp_path, capsys):
     second = variant(tmp_path / "b", "fig2b", "twin", {("output", "want"): ["torsion"]})
     assert main(["scene", str(first), str(second), "--out", str(tmp_path / "out")]) == 3
     assert "stem 'twin'" in capsys.readouterr().err
-    assert sorted(p.name for p in (tmp_path / "out" / "twin").iterdir()) == ["curvature.csv", "summary.json"]
+    assert not (tmp_path / "out").exists()  # refused before any work, the first scene's too
 
 
 def _run_in_background(scene, out):
@@ -334,8 +335,11 @@ def test_constants_such_as_e_are_enclosed_like_numbers(bending, verdict):
 
 
 @pytest.mark.parametrize("rod, solution, named", [
-    ('length = 6.283185307179586e-200\nbending = "1e300"', "curvature = 1e200", r"\[solution\] curvature: .*c0 = B K\^2 .* overflows"),
-    ('length = 6.283185307179586e300\nbending = "1e-300"', "curvature = 1e-300", r"\[solution\] curvature: .*underflows to 0"),
+    ('length = 6.283185307179586e-200\nbending = "1e300"', "curvature = 1e200", r"\[solution\] curvature = 1e\+200: .*c0 = B K\^2 .* overflows"),
+    ('length = 6.283185307179586e300\nbending = "1e-300"', "curvature = 1e-300", r"\[solution\] curvature = 1e-300: .*underflows to 0"),
+    # c0 = 1 given with K = 1e-300: B = c0 / K^2 = 1e600 ("[solution] (ring stiffness): a constant overflows")
+    ('length = 6.283185307179586\ntwisting = "1.4"', "curvature = 1e-300\nc0 = 1",
+     r"\[solution\] curvature = 1e-300: the ring's stiffness c0 / K\^2 = 1 / \(1e-300\)\^2 overflows in float64"),
     ('length = 6.283185307179586\nbending = "1"\ntwisting = "1e-320"', "curvature = 1",
      r"\[rod\] twisting = '1e-320'; \[rod\] bending = '1': stability: C / B up to 1e-320"),
     # a minicircle in SI numbers without [units] (B in J m) with C left at 86 (kT nm): NaN in the count
@@ -361,6 +365,19 @@ def test_a_ring_at_the_edge_of_float64_is_refused_naming_what_fails(tmp_path, ca
     assert not (tmp_path / "out" / "edge").exists()
 
 
+def test_a_ring_torque_beyond_float64_is_refused_naming_the_torque(tmp_path, capsys):
+    """michell.toml with M3 = 1e300: the refusal named C = 1.4 and c0 = 1 (and asked about B and C's units),
+    never [rod] torsional_moment, the field out of range."""
+    text = (pathlib.Path(__file__).parents[2] / "scenes" / "michell.toml").read_text()
+    path = tmp_path / "edge.toml"
+    path.write_text(text.replace("torsional_moment = 1.5", "torsional_moment = 1e300")
+                    .replace('want = ["stability", "figure"]', 'want = ["stability"]'))
+    assert main(["scene", str(path), "--out", str(tmp_path / "out")]) == 3
+    err = capsys.readouterr().err
+    assert re.search(r"edge: \[rod\] torsional_moment = 1e\+300: stability: \|M3\| L / \(2 pi <B>\) = 1e\+300", err), err
+    assert "twisting" not in err and "same units" not in err and len(err.strip().splitlines()) == 1, err
+
+
 @pytest.mark.parametrize("bending", ['"1"', '"1.0"', '"1e0"', '"2/2"', "1"])
 def test_a_constant_ring_bending_with_a0_b0_c0_is_refused_whatever_its_spelling(bending):
     """bending = "1" with a0 = 0.3, c0 = 2 ran B = 2 + 0.3 cos s as if no bending were given ("1.0" was refused)."""
@@ -383,3 +400,25 @@ def test_a_string_given_for_a_number_says_what_it_most_likely_meant(tmp_path, ca
     assert main(["scene", str(path), "--out", str(tmp_path / "out")]) == 3
     message = capsys.readouterr().err.strip().splitlines()[-1]
     assert "[rod] length: expected a number" in message and re.search(hint, message), message
+
+
+def _frame_scene(tangent, normal):
+    return loads('[rod]\nlength = 1\nbending = "1"\n[solution]\nfamily = "planar"\ninitial_curvature = 1\n'
+                 f'initial_frame = {{tangent = {tangent}, normal = {normal}}}\n[output]\nwant = ["centerline"]\n'
+                 'samples = 11\n', "frame.toml")
+
+
+@pytest.mark.parametrize("tangent, normal, plain_tangent, plain_normal", [
+    ("[0, 1e308, 1e308]", "[1, 0, 0]", "[0, 1, 1]", "[1, 0, 0]"),
+    ("[0, 1e-320, 0]", "[1e-320, 0, 0]", "[0, 1, 0]", "[1, 0, 0]")])
+def test_an_initial_frame_at_float64s_edges_is_a_direction_like_any_other(tangent, normal, plain_tangent, plain_normal):
+    """(0, 1e308, 1e308) and (0, 1e-320, 0) were refused as not "nonzero finite" (their norm overflowed or
+    underflowed): scaled by the largest component first, they give the centerline of (0, 1, 1) and (0, 1, 0)."""
+    edge = compute(_frame_scene(tangent, normal)).tables["centerline"][1]
+    plain = compute(_frame_scene(plain_tangent, plain_normal)).tables["centerline"][1]
+    assert numpy.all(numpy.isfinite(edge)) and numpy.max(numpy.abs(edge - plain)) <= 1e-15 * numpy.max(numpy.abs(plain))
+
+
+def test_a_zero_initial_tangent_is_refused_saying_so():
+    with pytest.raises(SceneError, match=r"initial_frame\.tangent: is zero: it must give a direction"):
+        _frame_scene("[0, 0, 0]", "[1, 0, 0]")
