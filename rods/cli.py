@@ -253,35 +253,60 @@ def _reproduce(args):
     status = _derive(argparse.Namespace(explain=None, check=True, update=False, out=None))
     status = max(status, _check(argparse.Namespace(json=str(Path(args.out) / "check.json"), quiet=True)))
     print(f"== rods scene ({len(scenes)} scenes)")
-    status = max(status, _scene(argparse.Namespace(files=scenes, out=args.out, plan=False, strict=True)))
+    code = _scene(argparse.Namespace(files=scenes, out=args.out, plan=False, strict=True))
+    status = code if code in STOPPED else max(status, code)
+    if status in STOPPED:  # the scenes were stopped by a signal: so is the rest
+        return status
     for path in studies:
         print(f"== rods sweep {path.name}")
-        status = max(status, min(1, _sweep(argparse.Namespace(file=path, vary=[], workers=None, scheduler=None, quiet=True,
-                                                               out=str(sweeps), keep_points=False))))
+        code = _sweep(argparse.Namespace(file=path, vary=[], workers=None, scheduler=None, quiet=True, out=str(sweeps),
+                                         keep_points=False))
+        if code in STOPPED:  # stopped by Ctrl-C or SIGTERM: not the next study
+            return code
+        status = max(status, min(1, code))
     print("reproduce:", "ok" if status == 0 else "FAILED")
     return status
 
 
-def _positive_int(text):
+STOPPED = (130, 143)  # the exit statuses of Ctrl-C and SIGTERM
+
+
+def _max_workers():
+    """--workers' bound: 4 worker processes per core (more only queue for the cores and exhaust the process table)."""
+    import os
+
+    return 4 * (os.cpu_count() or 1)
+
+
+def _workers(text):
     try:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    if not 1 <= value <= _max_workers():
+        raise argparse.ArgumentTypeError(f"must be from 1 to {_max_workers()} (4 per core), got {value}")
     return value
 
 
-def _positive_seconds(text):
+def _worker_seconds(text):
     import math
+
+    from simulate.cluster import MAX_WORKER_SECONDS
 
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, got {text!r}")
+    if not (math.isfinite(value) and 0 < value <= MAX_WORKER_SECONDS):
+        raise argparse.ArgumentTypeError(f"must be more than 0 and at most {MAX_WORKER_SECONDS} seconds (a day), got {text!r}")
     return value
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse whose refusals are one line (its usage block buries the value that was wrong)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
 def _progress(stream=None):
@@ -357,10 +382,14 @@ class _Terminated(Exception):
 def _signals_as_interrupt():
     """SIGTERM ends the block as Ctrl-C does (KeyboardInterrupt, so every cleanup runs); yields a list
     that holds the signal when SIGTERM was the cause."""
-    received = []
+    received, raised = [], []
 
     def stop(signum, frame):
-        received.append(signum)
+        if signum == signal.SIGTERM:
+            received.append(signum)
+        if raised:  # a second signal while the first one's cleanup runs (ending the workers) would break it off
+            return
+        raised.append(signum)
         raise KeyboardInterrupt
 
     try:
@@ -368,6 +397,9 @@ def _signals_as_interrupt():
     except ValueError:  # not the main thread: signals stay as they are
         yield received
         return
+    interrupt = signal.getsignal(signal.SIGINT)
+    if interrupt is signal.default_int_handler:  # an ignored Ctrl-C (a background job) stays ignored
+        signal.signal(signal.SIGINT, stop)
     try:
         yield received
     except SystemExit as exit:
@@ -376,6 +408,7 @@ def _signals_as_interrupt():
         raise _Terminated from None
     finally:
         signal.signal(signal.SIGTERM, previous)
+        signal.signal(signal.SIGINT, interrupt)
 
 
 def _version():
@@ -390,7 +423,7 @@ def _version():
 def parser():
     from importlib.metadata import entry_points
 
-    top = argparse.ArgumentParser(prog="rods", description="Derive, check and evaluate the equilibria of Kirchhoff rods with varying bending and twisting stiffness.")
+    top = _Parser(prog="rods", description="Derive, check and evaluate the equilibria of Kirchhoff rods with varying bending and twisting stiffness.")
     top.add_argument("--version", action="version", version=f"rods {_version()}")
     commands = top.add_subparsers(dest="command", required=True)
 
@@ -431,12 +464,13 @@ def parser():
                        help="a [parameters] name or a dotted key (rod.length, solution.initial_curvature) over COUNT evenly "
                             "spaced values, START and STOP included (COUNT is how many values, not a step: 1:2:1 is refused, "
                             "1:2:2 is 1, 2), or NAME=v1,v2,...; several --vary make a grid")
-    sweep.add_argument("--workers", type=_positive_int, default=None, metavar="N", help="worker processes (default: one per core)")
+    sweep.add_argument("--workers", type=_workers, default=None, metavar="N",
+                       help=f"worker processes (default: one per core; at most 4 per core, {_max_workers()} here)")
     sweep.add_argument("--scheduler", metavar="ADDRESS", help="run the points on a dask.distributed cluster (tcp://HOST:PORT); "
                                                               "refused in one line unless it answers Dask's handshake "
                                                               "within 5 s and has a worker within --worker-wait")
-    sweep.add_argument("--worker-wait", type=_positive_seconds, default=None, metavar="SECONDS",
-                       help="how long --scheduler's cluster gets to have a worker (default: 60)")
+    sweep.add_argument("--worker-wait", type=_worker_seconds, default=None, metavar="SECONDS",
+                       help="how long --scheduler's cluster gets to have a worker (default: 60; at most 86400, a day)")
     sweep.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
     sweep.add_argument("--keep-points", action="store_true", help="also write each point's tables under DIR/<stem>/point-tables/")
     _allow_files(sweep)
@@ -467,5 +501,13 @@ def _allow_files(command):
 
 
 def main(argv=None):
+    """Run one command; Ctrl-C or SIGTERM anywhere in it (sympy, a pool of workers) is one line, exit 130 / 143."""
     args = parser().parse_args(argv)
-    return args.run(args)
+    received = []
+    try:
+        with _signals_as_interrupt() as received:
+            return args.run(args)
+    except (KeyboardInterrupt, _Terminated) as stop:
+        terminated = bool(received) or isinstance(stop, _Terminated)
+        print(f"rods {args.command}: stopped by {'SIGTERM' if terminated else 'Ctrl-C'}", file=sys.stderr)
+        return 143 if terminated else 130
