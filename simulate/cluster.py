@@ -13,6 +13,7 @@ from .scene.errors import SceneError
 
 ANSWER_SECONDS = 5  # how long a --scheduler gets to accept and answer Dask's handshake
 WORKER_SECONDS = 60  # how long a scheduler gets to have a worker (--worker-wait)
+MAX_WORKER_SECONDS = 86400  # --worker-wait's bound: a day
 
 
 def _refusal(address, problem):
@@ -113,20 +114,31 @@ def client_of(address, worker_seconds=WORKER_SECONDS, answer_seconds=ANSWER_SECO
     check_address(address)
     address = address.strip()
     info = asyncio.run(_identity(address, answer_seconds))
-    if not info.get("workers") and notice:
-        notice(f"rods sweep --scheduler {address}: no worker yet; waiting up to {worker_seconds:g} s for one "
-               "(--worker-wait SECONDS)")
     try:
         client = distributed.Client(address, timeout=answer_seconds)
     except (OSError, ValueError, TypeError, asyncio.TimeoutError) as error:  # it answered the probe a moment ago
         raise _refusal(address, f"no scheduler answered within {answer_seconds:g} s ({_first_line(error)})") from None
+    if not info.get("workers") and notice:  # told once the client is connected: what follows is the wait alone
+        notice(f"rods sweep --scheduler {address}: no worker yet; waiting up to {worker_seconds:g} s for one "
+               "(--worker-wait SECONDS)")
     try:
         client.wait_for_workers(1, timeout=worker_seconds)
     except TimeoutError:
         client.close()
         raise _refusal(address, f"the scheduler has no worker after {worker_seconds:g} s: start one (dask worker "
                                 f"{address}) or wait longer (--worker-wait SECONDS)") from None
+    except OSError as error:  # CommClosedError, or no reconnection: the scheduler went away while we waited
+        _close_quietly(client)
+        raise _refusal(address, f"the scheduler went away while waiting for a worker ({_first_line(error)})") from None
     except BaseException:  # Ctrl-C while waiting: no client left behind
         client.close()
         raise
     return client
+
+
+def _close_quietly(client):
+    """Close a client whose scheduler is gone (closing it tries to reach the scheduler once more)."""
+    try:
+        client.close(timeout=ANSWER_SECONDS)
+    except Exception:  # noqa: BLE001  nothing is left to close cleanly
+        pass
