@@ -470,7 +470,7 @@ def parser():
                                                               "refused in one line unless it answers Dask's handshake "
                                                               "within 5 s and has a worker within --worker-wait")
     sweep.add_argument("--worker-wait", type=_worker_seconds, default=None, metavar="SECONDS",
-                       help="how long --scheduler's cluster gets to have a worker (default: 60; at most 86400, a day)")
+                       help="how long --scheduler's cluster gets to have a worker, at most 86400, a day (default: 60)")
     sweep.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
     sweep.add_argument("--keep-points", action="store_true", help="also write each point's tables under DIR/<stem>/point-tables/")
     _allow_files(sweep)

@@ -8,6 +8,8 @@ wait for workers. Dask's own `Client` waits without bound for a handshake and al
 a foreign server's first bytes spell, so the address is probed first, each step under a deadline.
 """
 import asyncio
+import contextlib
+import logging
 
 from .scene.errors import SceneError
 
@@ -122,16 +124,19 @@ def client_of(address, worker_seconds=WORKER_SECONDS, answer_seconds=ANSWER_SECO
         notice(f"rods sweep --scheduler {address}: no worker yet; waiting up to {worker_seconds:g} s for one "
                "(--worker-wait SECONDS)")
     try:
-        client.wait_for_workers(1, timeout=worker_seconds)
+        with _quiet("distributed", "tornado"):  # their logs of a lost scheduler or a Ctrl-C: the one line we print says it
+            client.wait_for_workers(1, timeout=worker_seconds)
     except TimeoutError:
         client.close()
         raise _refusal(address, f"the scheduler has no worker after {worker_seconds:g} s: start one (dask worker "
                                 f"{address}) or wait longer (--worker-wait SECONDS)") from None
     except OSError as error:  # CommClosedError, or no reconnection: the scheduler went away while we waited
-        _close_quietly(client)
+        with _quiet("distributed", "tornado"):
+            _close_quietly(client)
         raise _refusal(address, f"the scheduler went away while waiting for a worker ({_first_line(error)})") from None
     except BaseException:  # Ctrl-C while waiting: no client left behind
-        client.close()
+        with _quiet("distributed", "tornado"):
+            _close_quietly(client)
         raise
     return client
 
@@ -142,3 +147,19 @@ def _close_quietly(client):
         client.close(timeout=ANSWER_SECONDS)
     except Exception:  # noqa: BLE001  nothing is left to close cleanly
         pass
+
+
+@contextlib.contextmanager
+def _quiet(*names):
+    """The loggers `names` and those below them (Dask sets some levels of their own) silent within the block."""
+    loggers = [logging.getLogger(name) for name in names] + [
+        logging.getLogger(other) for other in list(logging.root.manager.loggerDict)
+        if any(other.startswith(name + ".") for name in names)]
+    levels = [logger.level for logger in loggers]
+    for logger in loggers:
+        logger.setLevel(logging.CRITICAL + 1)
+    try:
+        yield
+    finally:
+        for logger, level in zip(loggers, levels):
+            logger.setLevel(level)

@@ -99,4 +99,4 @@ def test_a_bad_worker_wait_is_one_line(capsys, value):
 
 def test_the_help_states_the_bound_of_workers():
     text = " ".join(cli.parser()._subparsers._group_actions[0].choices["sweep"].format_help().split())
-    assert f"at most 4 per core, {4 * (os.cpu_count() or 1)} here" in text and "at most 86400, a day" in text
+    assert f"at most 4 per core, {4 * (os.cpu_count() or 1)} here" in text and "at most 86400, a day (default: 60)" in text

@@ -143,28 +143,64 @@ def test_the_help_states_the_waits():
     assert f"within {cluster.ANSWER_SECONDS} s" in text and f"(default: {cluster.WORKER_SECONDS})" in text
 
 
-def test_ctrl_c_while_waiting_for_a_worker_is_one_line_and_exit_130(tmp_path):
+LOADED = 300  # seconds: a bound on a child's start and stop on a machine at load average 25
+
+
+@contextlib.contextmanager
+def _sweep_waiting_for_a_worker(tmp_path, address):
+    """A `rods sweep --scheduler` child process, once it says it waits for a worker; killed however the test ends."""
     import os
-    import signal
+    import queue
     import subprocess
     import sys
 
     from tests.simulate.test_sweep_signals import ROOT, _as_from_a_terminal
 
-    with _cluster(0) as local:
-        child = subprocess.Popen([sys.executable, "-m", "rods", "sweep", str(_study(tmp_path)), "--vary", "amp=0,0.1",
-                                  "--scheduler", local.scheduler_address, "--worker-wait", "60", "--out", str(tmp_path / "o")],
-                                 cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                 env={**os.environ, "PYTHONUNBUFFERED": "1"}, preexec_fn=_as_from_a_terminal)
-        try:
-            waiting = ""
-            while "no worker yet" not in waiting:  # the child is waiting for a worker
-                waiting = child.stdout.readline()
-                assert waiting or child.poll() is None, "the sweep ended before it waited"
-            child.send_signal(signal.SIGINT)
-            _, err = child.communicate(timeout=BOUND)
-        finally:
-            child.kill()
+    child = subprocess.Popen([sys.executable, "-m", "rods", "sweep", str(_study(tmp_path)), "--vary", "amp=0,0.1",
+                              "--scheduler", address, "--worker-wait", "3600", "--out", str(tmp_path / "o")],
+                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             env={**os.environ, "PYTHONUNBUFFERED": "1"}, preexec_fn=_as_from_a_terminal)
+    lines = queue.Queue()
+    reader = threading.Thread(target=lambda: [lines.put(line) for line in child.stdout] and None, daemon=True)
+    try:
+        reader.start()
+        deadline = time.monotonic() + LOADED
+        while True:  # the child is waiting for a worker (bounded: a child that never says so fails the test)
+            try:
+                line = lines.get(timeout=max(0.1, deadline - time.monotonic()))
+            except queue.Empty:
+                pytest.fail(f"the sweep did not say it waits for a worker within {LOADED} s")
+            if "no worker yet" in line:
+                break
+        yield child
+    finally:
+        child.kill()
+        child.wait(timeout=LOADED)
+        reader.join(timeout=LOADED)
+
+
+def _stderr_of(child):
+    """What the child wrote on stderr, once it ended (within LOADED seconds)."""
+    child.wait(timeout=LOADED)
+    return child.stderr.read()
+
+
+def test_ctrl_c_while_waiting_for_a_worker_is_one_line_and_exit_130(tmp_path):
+    import signal
+
+    with _cluster(0) as local, _sweep_waiting_for_a_worker(tmp_path, local.scheduler_address) as child:
+        child.send_signal(signal.SIGINT)
+        err = _stderr_of(child)
     assert child.returncode == 130
     assert err == (f"rods sweep: stopped by Ctrl-C: 0 of 2 points are stored under {tmp_path / 'o' / 'twisted' / 'points'}; "
                    "the same command resumes from them\n")
+
+
+def test_a_scheduler_that_goes_away_during_the_wait_is_one_line_and_exit_101(tmp_path):
+    with _cluster(0) as local:
+        address = local.scheduler_address
+        with _sweep_waiting_for_a_worker(tmp_path, address) as child:
+            local.close()  # the scheduler goes away while the sweep waits for a worker
+            err = _stderr_of(child)
+    assert child.returncode == 101 and "Traceback" not in err and len(err.splitlines()) == 1
+    assert err.startswith(f"error: rods sweep --scheduler {address}: the scheduler went away while waiting for a worker")
