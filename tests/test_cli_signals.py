@@ -46,8 +46,7 @@ def test_reproduce_stops_at_a_study_stopped_by_sigterm(tmp_path, capsys, monkeyp
 
 def test_sigterm_between_the_steps_of_reproduce_stops_it_at_once(tmp_path, capsys, monkeypatch, _steps):
     seen = []
-    monkeypatch.setattr(signal, "signal", signal.signal)  # restored however the test ends
-    signal.signal(signal.SIGTERM, lambda *a: seen.append("outside"))  # the old code would go on past the signal
+    previous = signal.signal(signal.SIGTERM, lambda *a: seen.append("outside"))  # the old code would go on past it
 
     def scenes_then_sigterm(args):
         _steps.append("scene")
@@ -59,7 +58,7 @@ def test_sigterm_between_the_steps_of_reproduce_stops_it_at_once(tmp_path, capsy
     try:
         status = main(["reproduce", "--out", str(tmp_path / "o")])
     finally:
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, previous)
     assert status == 143 and seen == [] and "sweep" not in _steps
     assert capsys.readouterr().err == "rods reproduce: stopped by SIGTERM\n"
 
