@@ -8,11 +8,14 @@ wait for workers. Dask's own `Client` waits without bound for a handshake and al
 a foreign server's first bytes spell, so the address is probed first, each step under a deadline.
 """
 import asyncio
+import contextlib
+import logging
 
 from .scene.errors import SceneError
 
 ANSWER_SECONDS = 5  # how long a --scheduler gets to accept and answer Dask's handshake
 WORKER_SECONDS = 60  # how long a scheduler gets to have a worker (--worker-wait)
+MAX_WORKER_SECONDS = 86400  # --worker-wait's bound: a day
 
 
 def _refusal(address, problem):
@@ -113,20 +116,50 @@ def client_of(address, worker_seconds=WORKER_SECONDS, answer_seconds=ANSWER_SECO
     check_address(address)
     address = address.strip()
     info = asyncio.run(_identity(address, answer_seconds))
-    if not info.get("workers") and notice:
-        notice(f"rods sweep --scheduler {address}: no worker yet; waiting up to {worker_seconds:g} s for one "
-               "(--worker-wait SECONDS)")
     try:
         client = distributed.Client(address, timeout=answer_seconds)
     except (OSError, ValueError, TypeError, asyncio.TimeoutError) as error:  # it answered the probe a moment ago
         raise _refusal(address, f"no scheduler answered within {answer_seconds:g} s ({_first_line(error)})") from None
+    if not info.get("workers") and notice:  # told once the client is connected: what follows is the wait alone
+        notice(f"rods sweep --scheduler {address}: no worker yet; waiting up to {worker_seconds:g} s for one "
+               "(--worker-wait SECONDS)")
     try:
-        client.wait_for_workers(1, timeout=worker_seconds)
+        with _quiet("distributed", "tornado"):  # their logs of a lost scheduler or a Ctrl-C: the one line we print says it
+            client.wait_for_workers(1, timeout=worker_seconds)
     except TimeoutError:
         client.close()
         raise _refusal(address, f"the scheduler has no worker after {worker_seconds:g} s: start one (dask worker "
                                 f"{address}) or wait longer (--worker-wait SECONDS)") from None
+    except OSError as error:  # CommClosedError, or no reconnection: the scheduler went away while we waited
+        with _quiet("distributed", "tornado"):
+            _close_quietly(client)
+        raise _refusal(address, f"the scheduler went away while waiting for a worker ({_first_line(error)})") from None
     except BaseException:  # Ctrl-C while waiting: no client left behind
-        client.close()
+        with _quiet("distributed", "tornado"):
+            _close_quietly(client)
         raise
     return client
+
+
+def _close_quietly(client):
+    """Close a client whose scheduler is gone (closing it tries to reach the scheduler once more)."""
+    try:
+        client.close(timeout=ANSWER_SECONDS)
+    except Exception:  # noqa: BLE001  nothing is left to close cleanly
+        pass
+
+
+@contextlib.contextmanager
+def _quiet(*names):
+    """The loggers `names` and those below them (Dask sets some levels of their own) silent within the block."""
+    loggers = [logging.getLogger(name) for name in names] + [
+        logging.getLogger(other) for other in list(logging.root.manager.loggerDict)
+        if any(other.startswith(name + ".") for name in names)]
+    levels = [logger.level for logger in loggers]
+    for logger in loggers:
+        logger.setLevel(logging.CRITICAL + 1)
+    try:
+        yield
+    finally:
+        for logger, level in zip(loggers, levels):
+            logger.setLevel(level)
