@@ -17,7 +17,7 @@ a piece is accepted only where also what B can hide from sampling at the fine sp
 every stretch narrower than the fine spacing B is within hidden.deviation (|dB|, from the enclosures of
 B^(k), k up to 12) of a polynomial, and h |dB| <= HIDDEN B max(h, u). The sum over the pieces of
 h |dB| / (B (B - |dB|)) is kept (`hidden_effect`): with theta' = c / B it bounds how far theta can move
-per unit of |c|, and the centerline adds |c| (1 + L) times it to its estimate.
+per unit of |c|, and the centerline adds |c| L times it to its estimate.
 
 Bounded work: a stretch longer than STRETCH u of failing pieces no wider than PRUNE u is a fast
 variation all along (an oscillation: every mesh's samples fall in it and see it), not refined

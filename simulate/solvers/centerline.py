@@ -131,7 +131,7 @@ def with_hidden(found, scene, fields):
     if not effect and unresolved is None:
         return found
     strength = abs(float(fields.turning_rate(numpy.array([0.0]))[0]) * float(fields.bending(numpy.array([0.0]))[0]))
-    bound = strength * effect * (1 + scene.length) * (1 + 2.0 ** -40)
+    bound = strength * effect * scene.length * (1 + 2.0 ** -40)  # x(0) is exact: only the integral of t(theta) moves
     if unresolved is None:
         return dataclasses.replace(found, error=found.error + bound)
     where, width, share = unresolved
