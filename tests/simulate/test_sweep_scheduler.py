@@ -93,7 +93,7 @@ def _refused(tmp_path, capsys, address, *extra):
 def test_a_web_server_is_refused_for_not_speaking_dasks_protocol(tmp_path, capsys):
     with _web_server() as address:
         err, seconds, _ = _refused(tmp_path, capsys, address)
-    assert err.startswith(f"error: rods sweep --scheduler {address}: does not speak Dask's protocol") and seconds < 5
+    assert err.startswith(f"error: rods sweep --scheduler {address}: does not speak Dask's protocol") and seconds < cluster.ANSWER_SECONDS  # its first bytes, not the deadline
 
 
 def test_a_port_that_never_answers_is_refused_after_five_seconds(tmp_path, capsys):
@@ -101,7 +101,7 @@ def test_a_port_that_never_answers_is_refused_after_five_seconds(tmp_path, capsy
         err, seconds, _ = _refused(tmp_path, capsys, address)
     assert err == (f"error: rods sweep --scheduler {address}: accepted the connection but gave no Dask handshake "
                    f"within {cluster.ANSWER_SECONDS} s (not a Dask scheduler?)")
-    assert cluster.ANSWER_SECONDS - 0.5 < seconds < cluster.ANSWER_SECONDS + 5
+    assert cluster.ANSWER_SECONDS - 0.5 < seconds < cluster.ANSWER_SECONDS + BOUND  # it waited the deadline, and no longer than a hang
 
 
 def test_a_scheduler_without_workers_is_refused_after_the_stated_wait(tmp_path, capsys):
@@ -110,7 +110,7 @@ def test_a_scheduler_without_workers_is_refused_after_the_stated_wait(tmp_path, 
         err, seconds, out = _refused(tmp_path, capsys, address, "--worker-wait", "1.5")
     assert err == (f"error: rods sweep --scheduler {address}: the scheduler has no worker after 1.5 s: start one "
                    f"(dask worker {address}) or wait longer (--worker-wait SECONDS)")
-    assert 1.4 < seconds < 10
+    assert 1.4 < seconds < 1.5 + BOUND  # it waited the stated 1.5 s, and ended
     assert (f"rods sweep --scheduler {address}: no worker yet; waiting up to 1.5 s for one (--worker-wait SECONDS)"
             in out.splitlines())
 
