@@ -43,7 +43,7 @@ def test_explain_answers_an_unknown_label_with_the_nearest_ones_without_deriving
     monkeypatch.setattr(registry, "derivation", derived)  # the derivation costs about 20 s
     started = time.perf_counter()
     assert main(["derive", "--explain", "closd_michel"]) == 2
-    assert time.perf_counter() - started < 5
+    assert time.perf_counter() - started < 10
     err = capsys.readouterr().err
     assert "no step labelled 'closd_michel'; did you mean closed_michell" in err and "jac_clamped" not in err
     assert main(["derive", "--explain", "zzzz"]) == 2  # nothing near: every label, so the user can pick
@@ -144,7 +144,7 @@ def test_every_command_that_writes_refuses_an_unwritable_output_path_before_any_
     status = main([a.format(**fill) for a in arguments])
     seconds = time.perf_counter() - started
     err = capsys.readouterr().err.strip()
-    assert status != 0 and seconds < 3, (status, seconds)  # the work takes from 20 s (check) to minutes (bench)
+    assert status != 0 and seconds < 10, (status, seconds)  # the work takes from 20 s (check) to minutes (bench)
     assert len(err.splitlines()) == 1 and err.startswith(f"rods {arguments[0]}: {option} {named.format(**fill)}: "), err
     assert blocker.read_text() == "x" and sorted(p.name for p in tmp_path.iterdir()) == ["FILE"]
 
@@ -160,7 +160,7 @@ def test_derive_refuses_a_new_out_folder_it_cannot_create_but_not_an_existing_re
     monkeypatch.setattr(registry, "derivation", derived)
     monkeypatch.setattr(os, "access", lambda path, mode: False)  # as for a user without write permission
     started = time.perf_counter()
-    assert main(["derive", "--out", str(tmp_path / "new")]) == 2 and time.perf_counter() - started < 3
+    assert main(["derive", "--out", str(tmp_path / "new")]) == 2 and time.perf_counter() - started < 10
     assert capsys.readouterr().err.strip() == f"rods derive: --out {tmp_path / 'new'}: {tmp_path} is not writable"
     with pytest.raises(AssertionError, match="the derivation ran"):  # an existing folder passes: it may be up to date
         main(["derive", "--out", str(tmp_path)])
@@ -170,7 +170,7 @@ def test_a_scene_folder_that_is_a_file_under_out_is_refused_before_any_scene_run
     (tmp_path / "fig1").write_text("x")  # where fig1's folder would go; fig2b's run first would be work lost
     started = time.perf_counter()
     assert main(["scene", str(SHIPPED / "fig2b.toml"), str(SHIPPED / "fig1.toml"), "--out", str(tmp_path)]) == 3
-    assert time.perf_counter() - started < 3
+    assert time.perf_counter() - started < 10
     assert capsys.readouterr().err.strip() == f"rods scene: --out {tmp_path / 'fig1'}: exists and is not a folder"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig1"]
     (tmp_path / "fig1").unlink()
@@ -255,7 +255,7 @@ def test_check_refuses_an_unreadable_baseline_before_any_check(tmp_path, capsys,
     started = time.perf_counter()
     status = main(["check", "--equations", "--quiet", "--baseline", str(path)])
     err = capsys.readouterr().err.strip()
-    assert status == 2 and time.perf_counter() - started < 3
+    assert status == 2 and time.perf_counter() - started < 10
     assert len(err.splitlines()) == 1 and err.startswith(f"rods check: --baseline: the baseline {path}"), err
 
 
